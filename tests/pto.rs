@@ -828,6 +828,9 @@ impl wecstudy::simulation::buoy::Excitation for Exc {
     fn elevation(&self, t: f64) -> f64 {
         self.0.elevation(t)
     }
+    fn elevation_rate(&self, t: f64) -> f64 {
+        self.0.elevation_rate(t)
+    }
 }
 
 #[test]

@@ -368,6 +368,52 @@ fn ramp_scales_elevation_and_force_alike_from_zero() {
     assert_eq!(ramped.eval(50.0, &mut fr), plain.eval(50.0, &mut fp));
 }
 
+/// dη/dt is the derivative of the interpolant η itself (what event location relies on to
+/// find where η turns): central differences of `elevation` agree to their own O(δ²) error,
+/// through the ramp and in an irregular sea, and for a regular wave it is −aω sin(ωt + θ).
+#[test]
+fn elevation_rate_is_the_derivative_of_the_interpolated_elevation() {
+    let h = hydro(4.0);
+    let irr = SeaState::irregular(SpectrumShape::jonswap(3.3), 2.0, 7.0)
+        .components(h.omega_range(), &Discretisation::new(300.0, 1))
+        .unwrap()
+        .components;
+    let exc = WaveExcitation::new(&irr, &h, 300.0, Ramp { duration: 20.0 }).unwrap();
+    let d = 1e-5;
+    let mut worst: f64 = 0.0;
+    for j in 0..3000 {
+        let t = 0.1 * j as f64 + 0.0123;
+        let fd = (exc.elevation(t + d) - exc.elevation(t - d)) / (2.0 * d);
+        worst = worst.max((exc.elevation_rate(t) - fd).abs());
+    }
+    // The third derivative of η is about Σ aₙωₙ³ ≈ 1 m/s³ here: the difference's own error
+    // d²/6 · 1 ≈ 2e-11 m/s, plus round-off 1e-16 / d ≈ 1e-11 m/s.
+    assert!(worst < 1e-8, "worst |dη/dt − FD| = {worst}");
+
+    let (a, period) = (0.5, 6.0);
+    let reg = SeaState::Regular {
+        height: 2.0 * a,
+        period,
+    }
+    .components(h.omega_range(), &Discretisation::new(100.0, 0))
+    .unwrap()
+    .components;
+    let exc = WaveExcitation::new(&reg, &h, 100.0, Ramp::default()).unwrap();
+    let w = 2.0 * PI / period;
+    // Cubic Hermite's derivative error bound: (√3/216) Δt³ max|η⁗| = (√3/216) Δt³ a ω⁴.
+    let bound = 3f64.sqrt() / 216.0 * exc.dt().powi(3) * a * w.powi(4) * (1.0 + 1e-9);
+    for j in 0..200 {
+        let t = 0.37 * j as f64;
+        let exact = -a * w * (w * t + reg.phase[0]).sin();
+        assert!(
+            (exc.elevation_rate(t) - exact).abs() <= bound,
+            "t {t}: {} vs {exact} ({:?})",
+            exc.elevation_rate(t),
+            reg
+        );
+    }
+}
+
 #[test]
 fn evaluation_past_t_end_holds_the_last_grid_value() {
     let h = hydro(4.0);

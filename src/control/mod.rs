@@ -316,6 +316,17 @@ impl Controller {
         }
     }
 
+    /// d/dt of [`Controller::release_switch`] given dη/dt, 1/s or m/s (for event location
+    /// to find a release the elevation only grazes).
+    pub fn release_switch_rate(&self, latch: &Latch, eta_rate: f64) -> f64 {
+        match (self.kind, latch.side) {
+            (LatchKind::Never, _) => 0.0,
+            (LatchKind::Duration(_), _) => 1.0,
+            (LatchKind::Threshold(_), LatchSide::Bottom) => eta_rate,
+            (LatchKind::Threshold(_), LatchSide::Top) => -eta_rate,
+        }
+    }
+
     /// The direction of the release crossing: always rising, as
     /// [`Controller::release_switch`] is signed to be negative while held.
     pub fn release_crossing(&self, _latch: &Latch) -> Crossing {

@@ -36,6 +36,14 @@
 //!   at the restart. A function that is exactly zero at a restart (e.g. a velocity that
 //!   an impact set to zero) takes its starting sign from a probe a little way into the
 //!   next step, so a crossing later in that step is still found.
+//! - A crossing need not show as a sign change between step ends: a function that
+//!   passes its threshold and returns within one step (a release that the elevation only
+//!   grazes) has equal signs at both ends. Systems that give
+//!   [`HybridSystem::switch_rates`] have such steps searched: where the rate at the two
+//!   ends says g has an extremum between them on the side of zero it would cross from,
+//!   the extremum is located (a root of dg/dt on the dense output and its derivative),
+//!   and if g has crossed there, the first crossing is located as any other. So whether
+//!   an event fires does not depend on the step size or the tolerance, only on g.
 //! - A system should leave each event in a mode whose switching functions are not
 //!   already past their thresholds (e.g. do not latch when the release condition already
 //!   holds): a function that starts on the wrong side never crosses, so never fires.
@@ -73,6 +81,20 @@ impl Direction {
     }
 }
 
+impl Direction {
+    /// With g of one sign at both ends of a step and rates dg0, dg1 there: does g turn
+    /// inside the step (an extremum) on the side from which this direction crosses?
+    fn may_graze(self, g0: f64, g1: f64, dg0: f64, dg1: f64) -> bool {
+        let from_below = g0 < 0.0 && g1 < 0.0 && dg0 > 0.0 && dg1 < 0.0;
+        let from_above = g0 > 0.0 && g1 > 0.0 && dg0 < 0.0 && dg1 > 0.0;
+        match self {
+            Direction::Rising => from_below,
+            Direction::Falling => from_above,
+            Direction::Either => from_below || from_above,
+        }
+    }
+}
+
 /// What the integrator does after an event has been handled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EventAction {
@@ -99,6 +121,17 @@ pub trait HybridSystem {
     fn n_switches(&self) -> usize;
     /// The switching functions g_k(t, y), k < [`HybridSystem::n_switches`], of the current mode.
     fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]);
+    /// dg_k/dt along the solution at (t, y), with ẏ = `dy` already evaluated, into `dg`
+    /// (k < [`HybridSystem::n_switches`]); returns whether rates are given at all.
+    ///
+    /// Optional, and what makes grazing safe: with rates, a switching function that
+    /// crosses its threshold and comes back within one step (equal signs at both ends,
+    /// an extremum between them) is still found, at the first of its two crossings,
+    /// whatever the step size. A component left NaN opts that function out. The default
+    /// gives none, so only sign changes between step ends fire.
+    fn switch_rates(&mut self, _t: f64, _y: &[f64], _dy: &[f64], _dg: &mut [f64]) -> bool {
+        false
+    }
     /// The crossing direction that makes switching function `k` fire.
     fn direction(&self, k: usize) -> Direction;
     /// Switching function `k` fired at `t` with state `y`: change mode, optionally
@@ -279,6 +312,22 @@ impl Step<'_> {
     }
 }
 
+/// The time derivative of the DOPRI5 continuous extension at `t` (same step), into `out`.
+#[inline]
+fn dense_rate(r: &[&[f64]; 5], t0: f64, h: f64, t: f64, out: &mut [f64]) {
+    let th = if h != 0.0 { (t - t0) / h } else { 0.0 };
+    let th1 = 1.0 - th;
+    for i in 0..out.len() {
+        // y = r0 + θ R, R = r1 + (1−θ) Q, Q = r2 + θ P, P = r3 + (1−θ) r4.
+        let p = r[3][i] + th1 * r[4][i];
+        let q = r[2][i] + th * p;
+        let dq = p - th * r[4][i];
+        let rr = r[1][i] + th1 * q;
+        let dr = -q + th1 * dq;
+        out[i] = (rr + th * dr) / h;
+    }
+}
+
 /// Evaluates the DOPRI5 continuous extension at `t` for a step that started at `t0` with length `h`.
 #[inline]
 fn dense_eval(r: &[&[f64]; 5], t0: f64, h: f64, t: f64, out: &mut [f64]) {
@@ -339,8 +388,12 @@ pub struct Dopri5 {
     g0: Vec<f64>,
     g1: Vec<f64>,
     gt: Vec<f64>,
+    dg0: Vec<f64>,
+    dg1: Vec<f64>,
+    rates: bool,
     armed: Vec<bool>,
     yt: Vec<f64>,
+    ydt: Vec<f64>,
 }
 
 impl Dopri5 {
@@ -357,8 +410,12 @@ impl Dopri5 {
             g0: Vec::new(),
             g1: Vec::new(),
             gt: Vec::new(),
+            dg0: Vec::new(),
+            dg1: Vec::new(),
+            rates: false,
             armed: Vec::new(),
             yt: v(),
+            ydt: v(),
         }
     }
 
@@ -540,6 +597,9 @@ impl Dopri5 {
             if ns > 0 {
                 sys.switches(t1, &self.y1, &mut self.g1[..ns]);
                 stats.switch_evals += 1;
+                if self.rates {
+                    self.rates = sys.switch_rates(t1, &self.y1, &self.k[6], &mut self.dg1[..ns]);
+                }
                 // A function that was at zero at the restart is armed with its sign a
                 // little way into the step, so a crossing later in this step is still seen.
                 let probe = (t + 2.0 * self.opts.event_time_tol).min(t1);
@@ -567,11 +627,28 @@ impl Dopri5 {
                         self.armed[k] = true;
                         a = probe;
                     }
-                    if sys.direction(k).fires(self.g0[k], self.g1[k]) {
-                        let te = self.locate(sys, k, a, t, h, &mut stats);
-                        if event.is_none_or(|(_, tb)| te < tb) {
-                            event = Some((k, te));
-                        }
+                    let dir = sys.direction(k);
+                    let te = if dir.fires(self.g0[k], self.g1[k]) {
+                        Some(self.locate(
+                            sys,
+                            k,
+                            (a, self.g0[k]),
+                            (t1, self.g1[k]),
+                            t,
+                            h,
+                            &mut stats,
+                        ))
+                    } else if self.rates
+                        && dir.may_graze(self.g0[k], self.g1[k], self.dg0[k], self.dg1[k])
+                    {
+                        self.graze(sys, k, a, t, h, &mut stats)
+                    } else {
+                        None
+                    };
+                    if let Some(te) = te
+                        && event.is_none_or(|(_, tb)| te < tb)
+                    {
+                        event = Some((k, te));
                     }
                 }
             }
@@ -592,6 +669,7 @@ impl Dopri5 {
                             self.armed[k] = true;
                         }
                         self.g0[k] = self.g1[k];
+                        self.dg0[k] = self.dg1[k];
                     }
                     // Step-size control (PI), as DOPRI5.
                     let mut fac = fac11 / facold.powf(BETA);
@@ -673,6 +751,8 @@ impl Dopri5 {
             self.g0.resize(ns, 0.0);
             self.g1.resize(ns, 0.0);
             self.gt.resize(ns, 0.0);
+            self.dg0.resize(ns, f64::NAN);
+            self.dg1.resize(ns, f64::NAN);
             self.armed.resize(ns, false);
         }
         if ns == 0 {
@@ -680,6 +760,10 @@ impl Dopri5 {
         }
         sys.switches(t, y, &mut self.g0[..ns]);
         stats.switch_evals += 1;
+        // Expects k[0] = f(t, y), as at every (re)start.
+        self.dg0[..ns].fill(f64::NAN);
+        self.dg1[..ns].fill(f64::NAN);
+        self.rates = sys.switch_rates(t, y, &self.k[0], &mut self.dg0[..ns]);
         for k in 0..ns {
             self.armed[k] = self.g0[k] != 0.0 && self.g0[k].is_finite();
         }
@@ -762,10 +846,11 @@ impl Dopri5 {
         (100.0 * h).min(h1).min(h_max)
     }
 
-    /// Locates the crossing of switching function `k` in the step [t, t + h] on the dense
-    /// output (Illinois regula falsi) between `start` (where g = g0[k]) and t + h; returns
-    /// the end of the final bracket, past the crossing.
-    fn locate<S: HybridSystem + ?Sized>(
+    /// Switching function `k` has the same sign at `start` and at t + h but turns between
+    /// them towards zero: locates the extremum (the root of dg_k/dt, Illinois on the dense
+    /// output and its derivative) and, if g has crossed zero there in its direction,
+    /// returns the first crossing. `None` when the extremum stays short of zero.
+    fn graze<S: HybridSystem + ?Sized>(
         &mut self,
         sys: &mut S,
         k: usize,
@@ -773,10 +858,89 @@ impl Dopri5 {
         t: f64,
         h: f64,
         stats: &mut Stats,
+    ) -> Option<f64> {
+        let ns = sys.n_switches();
+        let t1 = t + h;
+        let (mut a, mut b) = (start, t1);
+        let (mut da, mut db) = (self.dg0[k], self.dg1[k]);
+        // The extremum need not be found to the event tolerance: g is flat there.
+        let tol = (1e-9 * h).max(self.opts.event_time_tol);
+        let mut side = 0i8;
+        let mut g_ext = f64::NAN;
+        let mut t_ext = 0.5 * (a + b);
+        for _ in 0..100 {
+            let mut c = (a * db - b * da) / (db - da);
+            if !c.is_finite() || c <= a || c >= b {
+                c = 0.5 * (a + b);
+            }
+            {
+                let refs = [
+                    &self.r[0][..],
+                    &self.r[1][..],
+                    &self.r[2][..],
+                    &self.r[3][..],
+                    &self.r[4][..],
+                ];
+                dense_eval(&refs, t, h, c, &mut self.yt);
+                dense_rate(&refs, t, h, c, &mut self.ydt);
+            }
+            sys.switches(c, &self.yt, &mut self.gt[..ns]);
+            stats.switch_evals += 1;
+            let gc = self.gt[k];
+            (t_ext, g_ext) = (c, gc);
+            if sys.direction(k).fires(self.g0[k], gc) || gc == 0.0 {
+                break; // crossed before the extremum: enough to bracket the first crossing
+            }
+            if b - a <= tol {
+                break;
+            }
+            if !sys.switch_rates(c, &self.yt, &self.ydt, &mut self.gt[..ns]) {
+                break;
+            }
+            let dc = self.gt[k];
+            if !dc.is_finite() {
+                break;
+            }
+            if (dc > 0.0) == (da > 0.0) && dc != 0.0 {
+                a = c;
+                da = dc;
+                if side == 1 {
+                    db *= 0.5;
+                }
+                side = 1;
+            } else {
+                b = c;
+                db = dc;
+                if side == -1 {
+                    da *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        let g_start = self.g0[k];
+        if !(sys.direction(k).fires(g_start, g_ext) || g_ext == 0.0) {
+            return None;
+        }
+        Some(self.locate(sys, k, (start, g_start), (t_ext, g_ext), t, h, stats))
+    }
+
+    /// Locates the crossing of switching function `k` on the dense output of the step
+    /// [t, t + h] (Illinois regula falsi) between `lo` = (time, g) before it and `hi` after
+    /// it; returns the end of the final bracket, past the crossing.
+    #[allow(clippy::too_many_arguments)]
+    fn locate<S: HybridSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        k: usize,
+        lo: (f64, f64),
+        hi: (f64, f64),
+        t: f64,
+        h: f64,
+        stats: &mut Stats,
     ) -> f64 {
         let ns = sys.n_switches();
-        let (mut a, mut b) = (start, t + h);
-        let (mut ga, mut gb) = (self.g0[k], self.g1[k]);
+        let (mut a, mut b) = (lo.0, hi.0);
+        let (mut ga, mut gb) = (lo.1, hi.1);
         let tol = self.opts.event_time_tol.max(4.0 * f64::EPSILON * b.abs());
         let mut side = 0i8;
         for _ in 0..200 {
@@ -860,6 +1024,108 @@ mod tests {
                 y[0]
             );
         }
+    }
+
+    /// g(t) = ±(c − (t − 5)²): with c = 1e-8 beyond zero only for 0.2 ms around t = 5,
+    /// inside one step of a trivially smooth ODE (the step grows to seconds).
+    struct Graze {
+        rates: bool,
+        direction: Direction,
+        sign: f64,
+        offset: f64,
+        fired: Vec<f64>,
+    }
+    impl HybridSystem for Graze {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _y: &[f64], dy: &mut [f64]) {
+            dy[0] = 1.0;
+        }
+        fn n_switches(&self) -> usize {
+            1
+        }
+        fn switches(&mut self, t: f64, _y: &[f64], g: &mut [f64]) {
+            g[0] = self.sign * (self.offset - (t - 5.0) * (t - 5.0));
+        }
+        fn switch_rates(&mut self, t: f64, _y: &[f64], _dy: &[f64], dg: &mut [f64]) -> bool {
+            dg[0] = self.sign * (-2.0 * (t - 5.0));
+            self.rates
+        }
+        fn direction(&self, _k: usize) -> Direction {
+            self.direction
+        }
+        fn on_event(&mut self, _k: usize, t: f64, _y: &mut [f64]) -> EventAction {
+            self.fired.push(t);
+            EventAction::Continue
+        }
+    }
+
+    #[test]
+    fn a_crossing_that_returns_within_one_step_is_found_with_switch_rates() {
+        for (direction, sign) in [
+            (Direction::Rising, 1.0),
+            (Direction::Falling, -1.0),
+            (Direction::Either, 1.0),
+            (Direction::Either, -1.0),
+        ] {
+            for tol in [1e-3, 1e-6] {
+                let mut sys = Graze {
+                    rates: true,
+                    direction,
+                    sign,
+                    offset: 1e-8,
+                    fired: vec![],
+                };
+                let mut y = [0.0];
+                let mut s = Dopri5::new(1, Options::with_tolerances(tol, tol));
+                let out = s.integrate(&mut sys, 0.0, &mut y, 20.0, |_| {});
+                assert_eq!(out.status, Status::Finished);
+                assert!(out.stats.accepted < 20, "{:?}", out.stats);
+                // Both crossings, 5 ∓ 1e-4, to the event tolerance (the second only for Either).
+                let expect: &[f64] = if direction == Direction::Either {
+                    &[5.0 - 1e-4, 5.0 + 1e-4]
+                } else {
+                    &[5.0 - 1e-4]
+                };
+                assert_eq!(
+                    sys.fired.len(),
+                    expect.len(),
+                    "{direction:?} {sign}: {:?}",
+                    sys.fired
+                );
+                for (a, b) in sys.fired.iter().zip(expect) {
+                    assert!((a - b).abs() < 1e-9, "{direction:?}: {a} vs {b}");
+                }
+            }
+        }
+        // Without rates the same crossing falls between two step ends and is not seen:
+        // the reason the rates exist.
+        let mut sys = Graze {
+            rates: false,
+            direction: Direction::Rising,
+            sign: 1.0,
+            offset: 1e-8,
+            fired: vec![],
+        };
+        let mut y = [0.0];
+        Dopri5::new(1, Options::default()).integrate(&mut sys, 0.0, &mut y, 20.0, |_| {});
+        assert!(sys.fired.is_empty(), "{:?}", sys.fired);
+    }
+
+    #[test]
+    fn an_extremum_short_of_zero_fires_nothing() {
+        let mut sys = Graze {
+            rates: true,
+            direction: Direction::Rising,
+            sign: 1.0,
+            offset: -1e-8,
+            fired: vec![],
+        };
+        let mut y = [0.0];
+        let out = Dopri5::new(1, Options::default()).integrate(&mut sys, 0.0, &mut y, 20.0, |_| {});
+        assert_eq!(out.status, Status::Finished);
+        assert!(sys.fired.is_empty(), "{:?}", sys.fired);
     }
 
     #[test]

@@ -72,6 +72,8 @@ pub trait Excitation: Send + Sync {
     fn eval(&self, t: f64, force: &mut [f64]) -> f64;
     /// η(t) at the body, m.
     fn elevation(&self, t: f64) -> f64;
+    /// dη/dt at the body, m/s (consistent with [`Excitation::elevation`]).
+    fn elevation_rate(&self, t: f64) -> f64;
 }
 
 /// The forces on the buoy at one instant (each slice per DOF, N or N·m).

@@ -264,6 +264,24 @@ impl HybridSystem for IdealSystem {
         }
     }
 
+    fn switch_rates(&mut self, t: f64, _y: &[f64], dy: &[f64], dg: &mut [f64]) -> bool {
+        let n = self.buoy.n_dofs();
+        let h = self.buoy.heave();
+        if let Some(k) = self.sample_switch() {
+            dg[k] = 1.0;
+        }
+        if self.controller.latches() {
+            dg[0] = match self.mode {
+                Mode::Free(_) => dy[n + h],
+                Mode::Latched(l) => {
+                    let rate = self.buoy.excitation().elevation_rate(t);
+                    self.controller.release_switch_rate(&l, rate)
+                }
+            };
+        }
+        true
+    }
+
     fn direction(&self, k: usize) -> Direction {
         if Some(k) == self.sample_switch() {
             return Direction::Rising;

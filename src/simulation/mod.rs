@@ -72,6 +72,9 @@ impl Excitation for Calm {
     fn elevation(&self, _t: f64) -> f64 {
         0.0
     }
+    fn elevation_rate(&self, _t: f64) -> f64 {
+        0.0
+    }
 }
 
 /// The result of one run.
@@ -374,6 +377,15 @@ mod tests {
         fn elevation(&self, t: f64) -> f64 {
             let mut f = [0.0];
             self.eval(t, &mut f)
+        }
+        fn elevation_rate(&self, t: f64) -> f64 {
+            let (r, dr) = if t < self.3 {
+                let w = std::f64::consts::PI / self.3;
+                (0.5 * (1.0 - (w * t).cos()), 0.5 * w * (w * t).sin())
+            } else {
+                (1.0, 0.0)
+            };
+            self.2 * (dr * (self.1 * t).cos() - r * self.1 * (self.1 * t).sin())
         }
     }
 

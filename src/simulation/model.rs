@@ -54,6 +54,9 @@ impl Excitation for WaveExcitation {
     fn elevation(&self, t: f64) -> f64 {
         WaveExcitation::elevation(self, t)
     }
+    fn elevation_rate(&self, t: f64) -> f64 {
+        WaveExcitation::elevation_rate(self, t)
+    }
 }
 
 /// The wave height and period a controller resolves its threshold with: H and T of a

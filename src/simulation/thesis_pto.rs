@@ -776,6 +776,22 @@ impl HybridSystem for ThesisSystem<'_> {
         };
     }
 
+    fn switch_rates(&mut self, t: f64, _y: &[f64], dy: &[f64], dg: &mut [f64]) -> bool {
+        // Rates for the latch switch only (the release against the elevation, the
+        // oscillator's velocity zero); the wire and clutch functions opt out.
+        dg[..3].fill(f64::NAN);
+        dg[3] = if !self.ctl.latches() {
+            0.0
+        } else if let Some(l) = &self.latch {
+            self.ctl.release_switch_rate(l, self.exc.elevation_rate(t))
+        } else if self.mode.taut {
+            dy[self.base() + 1]
+        } else {
+            0.0
+        };
+        true
+    }
+
     fn direction(&self, k: usize) -> Direction {
         if k == 3 && self.ctl.latches() {
             if self.latch.is_some() {

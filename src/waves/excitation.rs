@@ -197,6 +197,34 @@ impl WaveExcitation {
         r * (h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1])
     }
 
+    /// dη/dt, m/s: the exact derivative of the interpolant [`WaveExcitation::elevation`]
+    /// evaluates (ramp included), so the two are consistent to round-off — what event
+    /// location needs to find where η turns.
+    #[inline]
+    pub fn elevation_rate(&self, t: f64) -> f64 {
+        let x = (t.max(0.0) * self.inv_dt).min((self.n_points - 1) as f64);
+        let i = (x as usize).min(self.n_points - 2);
+        let s = x - i as f64;
+        let s2 = s * s;
+        // d/dt of the Hermite basis (h00, h10·Δt, h01, h11·Δt).
+        let d00 = (6.0 * s2 - 6.0 * s) * self.inv_dt;
+        let d10 = 3.0 * s2 - 4.0 * s + 1.0;
+        let d01 = (-6.0 * s2 + 6.0 * s) * self.inv_dt;
+        let d11 = 3.0 * s2 - 2.0 * s;
+        let stride = 2 * (1 + self.n_dofs);
+        let a = &self.data[i * stride..i * stride + 2];
+        let b = &self.data[(i + 1) * stride..(i + 1) * stride + 2];
+        let (_, h) = self.locate(t);
+        let unramped = h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1];
+        let slope = d00 * a[0] + d10 * a[1] + d01 * b[0] + d11 * b[1];
+        let slope = if t < 0.0 || x >= (self.n_points - 1) as f64 {
+            0.0
+        } else {
+            slope
+        };
+        self.ramp.factor(t) * slope + self.ramp.rate(t) * unramped
+    }
+
     /// η(t), m (ramped), as [`WaveExcitation::eval`] returns it.
     #[inline]
     pub fn elevation(&self, t: f64) -> f64 {

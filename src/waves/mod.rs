@@ -145,6 +145,15 @@ impl Ramp {
             0.5 * (1.0 - (std::f64::consts::PI * t / self.duration).cos())
         }
     }
+    /// d/dt of [`Ramp::factor`]: ½ (π/T_r) sin(π t / T_r) for 0 < t < T_r, 0 elsewhere, 1/s.
+    pub fn rate(&self, t: f64) -> f64 {
+        if self.duration <= 0.0 || t >= self.duration || t <= 0.0 {
+            0.0
+        } else {
+            let w = std::f64::consts::PI / self.duration;
+            0.5 * w * (w * t).sin()
+        }
+    }
     /// Checks that the duration is finite and ≥ 0.
     pub fn validate(&self) -> Result<()> {
         if self.duration.is_finite() && self.duration >= 0.0 {
