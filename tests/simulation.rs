@@ -200,24 +200,46 @@ fn check_energy_balance(model: &Model, cfg: &SimulationConfig, label: &str) {
     }
 }
 
-/// W_exc = Δ(KE + PE) + W_rad + W_drag + W_pto (+ latch impulse) to 1e-4 of W_pto. The
-/// residual is the integration error and scales with rtol: on the built-in buoy (7 radiation
-/// states) it is ~1–2e-4 at the thesis's rtol 1e-4, ~1e-5 at rtol 1e-5, which this test uses.
+/// W_exc = Δ(KE + PE) + W_rad + W_drag + W_pto (+ latch impulse) to 1e-4 of W_pto, at the
+/// default tolerances. The residual is the integration error and scales with rtol: on the
+/// built-in buoy (7 radiation states) it is ≈1–1.5e-5 at the default rtol 1e-5 and 1–2e-4 at
+/// the thesis's 1e-4 — why the default is ten times the thesis's.
 #[test]
 fn every_run_closes_its_energy_balance_on_the_builtin_buoy() {
     let model = Model::load(&DeviceConfig::default()).unwrap(); // with drag
     let cfg = SimulationConfig {
         duration_s: 600.0,
-        rtol: 1e-5,
-        atol: 1e-6,
         ..Default::default()
     };
     check_energy_balance(&model, &cfg, "builtin");
 }
 
-/// The same at the thesis's tolerances (rtol 1e-4, atol 1e-5) on the WAMIT hemisphere.
+/// The residual is the integration error: it falls with rtol, by ≥ 5× per decade (DOPRI5's
+/// global error goes as rtol^(4/5..1)), so it is not a modelling term left out.
 #[test]
-fn every_run_closes_its_energy_balance_on_the_wamit_hemisphere_at_thesis_tolerances() {
+fn energy_balance_residual_falls_with_the_tolerance() {
+    let model = Model::load(&DeviceConfig::default()).unwrap();
+    let irr = SeaState::irregular(SpectrumShape::jonswap(3.3), 2.26, 8.0);
+    let res: Vec<f64> = [1e-4, 1e-5, 1e-6]
+        .iter()
+        .map(|&rtol| {
+            let cfg = SimulationConfig {
+                duration_s: 300.0,
+                rtol,
+                atol: rtol / 10.0,
+                ..Default::default()
+            };
+            let r = model.simulate(&irr, &Strategy::default(), &cfg).unwrap();
+            r.summary.energy_residual
+        })
+        .collect();
+    eprintln!("residual at rtol 1e-4, 1e-5, 1e-6: {res:?}");
+    assert!(res.windows(2).all(|w| w[1] < 0.2 * w[0]), "{res:?}");
+}
+
+/// The same on the WAMIT hemisphere.
+#[test]
+fn every_run_closes_its_energy_balance_on_the_wamit_hemisphere() {
     let Some(model) = hemisphere_model(true) else {
         return;
     };
@@ -430,7 +452,10 @@ fn best_fixed_latch_duration_lies_near_the_classical_optimum() {
 
 #[test]
 fn velocity_error_falls_as_the_tolerance_tightens() {
-    let model = with_damping(&hemisphere_model(false).unwrap(), 3e5);
+    let Some(hemisphere) = hemisphere_model(false) else {
+        return;
+    };
+    let model = with_damping(&hemisphere, 3e5);
     let base = SimulationConfig {
         duration_s: 200.0,
         transient_s: 50.0,
@@ -463,14 +488,16 @@ fn velocity_error_falls_as_the_tolerance_tightens() {
         }
         let e: Vec<f64> = pts.iter().map(|p| p.rms_velocity_error).collect();
         assert!(e[4] < 1e-6 * pts[4].rms_velocity, "{name}: {e:?}");
-        assert!(e[4] < e[0], "{name}: {e:?}");
-        if name == "regular" {
-            // Smooth dependence: the error falls by a factor of ≥ 5 per decade of atol.
-            assert!(e.windows(2).all(|w| w[1] < 0.2 * w[0]), "{e:?}");
-        }
-        // In the irregular sea the looser runs (atol ≥ 1e-5) step over a grazing release at
-        // t ≈ 132.6 s (η passes the threshold by 0.06 mm for 30 ms), a different but equally
-        // admissible switching sequence: their error is that of a missed latch, not of the steps.
+        // The error falls by a factor of ≥ 5 per decade of atol (DOPRI5: global error ∝
+        // tol^(4/5..1)), in the irregular sea too.
+        assert!(e.windows(2).all(|w| w[1] < 0.2 * w[0]), "{name}: {e:?}");
+        // Every tolerance takes the same switching sequence. In this irregular record η
+        // passes the release threshold at t ≈ 132.6 s by only 0.06 mm for 30 ms — inside
+        // one step at atol ≥ 1e-5; the switch rates find it at every tolerance.
+        assert!(
+            pts.iter().all(|p| p.events == pts[0].events),
+            "{name}: {pts:?}"
+        );
     }
 }
 

@@ -92,6 +92,8 @@ impl CellEvaluator for Analytic {
             slack_fraction: None,
             outside_validity_fraction: 0.0,
             threshold_used_m: thr,
+            // A stand-in integration error: over the 1e-4 limit where a > 1 m (Hs = 3 m).
+            energy_residual: 1e-4 * a,
         })
     }
 }
@@ -277,7 +279,10 @@ fn power_matrix_read_back_with_polars_equals_what_was_computed() {
         output::metadata_value(&kv, "wecstudy.git_commit"),
         Some("abc123")
     );
-    assert_eq!(output::metadata_value(&kv, "wecstudy.rtol"), Some("0.0001"));
+    assert_eq!(
+        output::metadata_value(&kv, "wecstudy.rtol"),
+        Some("0.00001")
+    );
     // The ratio matrix is phase control over linear damping.
     let r = &m.ratio[0];
     assert_eq!(r.strategy, "phase_control_over_linear_damping");
@@ -321,6 +326,9 @@ fn cells_parquet_has_the_documented_columns() {
         "max_wire_tension_n",
         "latched_fraction",
         "slack_fraction",
+        "outside_validity_fraction",
+        "threshold_used_m",
+        "energy_residual",
         "evaluations",
         "status",
         "message",
@@ -476,6 +484,29 @@ fn a_failing_cell_is_recorded_with_its_reason_and_the_sweep_goes_on() {
     let m = Matrices::build(&study, &recs);
     assert_eq!(m.power[0].values[5], vec![None, None, None]);
     assert!(m.aep[0].occurrence_missing > 0.0);
+}
+
+/// A run whose energy balance closes worse than 1e-4 is kept but flagged, with the residual
+/// in its row; the others carry no such message.
+#[test]
+fn cells_whose_energy_balance_does_not_close_are_flagged() {
+    let dir = common::temp_dir("study-residual");
+    let study = study_in(&dir);
+    let recs = run_sweep(
+        &study,
+        &Analytic { fail_above: 99.0 },
+        &SweepOptions::default(),
+    )
+    .unwrap();
+    let mut flagged = 0;
+    for r in &recs {
+        let m = r.metrics.unwrap();
+        let says = r.message.contains("energy balance closes only to");
+        assert_eq!(says, m.energy_residual > 1e-4, "{r:?}");
+        flagged += usize::from(says);
+    }
+    // Only the Hs = 3 m row (a = 1.06 m): 3 periods × 2 strategies × 2 seeds.
+    assert_eq!(flagged, 12);
 }
 
 #[test]

@@ -27,6 +27,7 @@ use serde::Deserialize;
 
 use crate::control::Strategy;
 use crate::simulation::config::{DeviceConfig, SimulationConfig};
+use crate::simulation::response::{ENERGY_RESIDUAL_LIMIT, energy_balance_closes};
 use crate::simulation::{Model, Response, Series};
 use crate::waves::{SeaState, SpectrumShape};
 
@@ -276,9 +277,14 @@ fn report(
     );
     let _ = writeln!(
         o,
-        "mean power  {:.2} kW mechanical [3.14], {:.2} kW electrical (equal for the ideal PTO)",
+        "mean power  {:.2} kW mechanical [3.14], {:.2} kW electrical{}",
         s.mean_power_mech_w / 1e3,
-        s.mean_power_elec_w / 1e3
+        s.mean_power_elec_w / 1e3,
+        if s.max_wire_tension_n.is_none() {
+            " (equal for the ideal PTO)"
+        } else {
+            ""
+        }
     );
     let _ = writeln!(
         o,
@@ -311,6 +317,14 @@ fn report(
         "energy      W_exc {:.4e} J = ΔE {:.3e} + W_rad {:.4e} + W_drag {:.4e} + W_pto {:.4e}; residual {:.2e} of W_pto",
         e.excitation, e.stored_change, e.radiation, e.drag, e.pto, s.energy_residual
     );
+    if !energy_balance_closes(s.energy_residual) {
+        let _ = writeln!(
+            o,
+            "warning     the energy balance closes only to {:.1e} (> {:.0e}): this is the \
+             integration error; tighten simulation.rtol (now {:e})",
+            s.energy_residual, ENERGY_RESIDUAL_LIMIT, cfg.rtol
+        );
+    }
     let _ = writeln!(
         o,
         "numerics    {}: {} steps ({} rejected), {} events, rtol {:e}, atol {:e}, wall {:.1} ms",

@@ -14,6 +14,7 @@ use std::time::Instant;
 use anyhow::Context;
 
 use crate::output;
+use crate::simulation::response::{ENERGY_RESIDUAL_LIMIT, energy_balance_closes};
 use crate::study::grid::Shard;
 use crate::study::sweep::{SweepOptions, run_sweep};
 use crate::study::{CellEvaluator, Status, Study};
@@ -147,6 +148,28 @@ pub fn report(
             100.0 * a.occurrence_covered,
             if a.occurrence_missing > 0.0 {
                 format!(", {:.2} % in failed cells", 100.0 * a.occurrence_missing)
+            } else {
+                String::new()
+            }
+        );
+    }
+    let residuals: Vec<f64> = records
+        .iter()
+        .filter_map(|r| r.metrics.map(|m| m.energy_residual))
+        .collect();
+    if !residuals.is_empty() {
+        let worst = residuals.iter().cloned().fold(0.0, f64::max);
+        let flagged = residuals
+            .iter()
+            .filter(|&&e| !energy_balance_closes(e))
+            .count();
+        println!(
+            "  energy balance: worst residual {worst:.1e} of the absorbed energy{}",
+            if flagged > 0 {
+                format!(
+                    "; {flagged} cells above {:.0e} (see their message: tighten simulation.rtol)",
+                    ENERGY_RESIDUAL_LIMIT
+                )
             } else {
                 String::new()
             }

@@ -291,6 +291,7 @@ pub fn cells_frame(records: &[CellRecord], study: &Study) -> Result<DataFrame> {
                 .map(|r| r.metrics.and_then(|m| m.threshold_used_m))
                 .collect::<Vec<_>>(),
         ),
+        col("energy_residual", m(|m| m.energy_residual)),
         col(
             "evaluations",
             records
@@ -373,6 +374,7 @@ pub fn read_cells(path: &Path) -> Result<(Vec<CellRecord>, Metadata)> {
         "slack_fraction",
         "outside_validity_fraction",
         "threshold_used_m",
+        "energy_residual",
     ];
     let mut fl = Vec::new();
     for n in names {
@@ -422,6 +424,7 @@ pub fn read_cells(path: &Path) -> Result<(Vec<CellRecord>, Metadata)> {
                 slack_fraction: fl[13][i],
                 outside_validity_fraction: x(14)?,
                 threshold_used_m: fl[15][i],
+                energy_residual: x(16)?,
             }),
             None => None,
         };

@@ -1,6 +1,7 @@
 //! What a run is made of: the device (`[device]` of a study file) and the numerics
 //! (`[simulation]`). Both deserialise from TOML with every field optional; the
-//! defaults are the built-in buoy (model.md section 8) and the thesis's tolerances.
+//! defaults are the built-in buoy (model.md section 8) and tolerances ten times tighter
+//! than the thesis's (see [`SimulationConfig::rtol`]).
 //!
 //! ```
 //! use wecstudy::simulation::config::{DeviceConfig, SimulationConfig, PtoConfig};
@@ -16,7 +17,7 @@
 //! let PtoConfig::Ideal(p) = &dev.pto else { unreachable!() };
 //! assert_eq!(p.damping_n_s_per_m, 3.0e5);
 //! let sim = SimulationConfig::default();
-//! assert_eq!((sim.rtol, sim.atol), (1e-4, 1e-5));
+//! assert_eq!((sim.rtol, sim.atol), (1e-5, 1e-6));
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -417,9 +418,14 @@ pub struct SimulationConfig {
     /// Averages (power, amplitude, …) start here, s (default 100; must be ≥ ramp_s and < duration_s).
     /// In regular waves the averaging window is shortened to whole wave periods.
     pub transient_s: f64,
-    /// Relative tolerance of the integrator (thesis: 1e-4).
+    /// Relative tolerance of the integrator (default 1e-5; the thesis's ode45 ran at 1e-4).
+    ///
+    /// Why tighter than the thesis: the energy balance of a run (work of the waves =
+    /// ΔE + radiated + drag + absorbed) closes only to the integration error, which scales
+    /// with rtol. At the thesis's 1e-4 / 1e-5 it closes to 1–2·10⁻⁴ of the absorbed energy
+    /// on the built-in buoy; at 1e-5 / 1e-6 to ≈1.5·10⁻⁵, for about 1.5× the steps.
     pub rtol: f64,
-    /// Absolute tolerance of the integrator (thesis: 1e-5).
+    /// Absolute tolerance of the integrator (default 1e-6; thesis: 1e-5).
     pub atol: f64,
     /// Interval of the written time series, s (default 0.1; 0 writes every accepted step).
     pub output_dt_s: f64,
@@ -442,8 +448,8 @@ impl Default for SimulationConfig {
             duration_s: 600.0,
             ramp_s: 20.0,
             transient_s: 100.0,
-            rtol: 1e-4,
-            atol: 1e-5,
+            rtol: 1e-5,
+            atol: 1e-6,
             output_dt_s: 0.1,
             max_step_s: None,
             max_steps: 10_000_000,

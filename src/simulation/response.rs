@@ -113,6 +113,16 @@ impl EnergyBalance {
     }
 }
 
+/// The energy-balance residual, relative to the absorbed energy, a run is held to (10⁻⁴).
+/// The residual is the integration error: a run above it is flagged (a warning from
+/// `simulate`, a message on its sweep cell), not failed.
+pub const ENERGY_RESIDUAL_LIMIT: f64 = 1e-4;
+
+/// Whether a relative residual is within [`ENERGY_RESIDUAL_LIMIT`] (NaN is not).
+pub fn energy_balance_closes(relative_residual: f64) -> bool {
+    relative_residual <= ENERGY_RESIDUAL_LIMIT
+}
+
 /// Named columns of equal length (t first), ready for Parquet.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Series {

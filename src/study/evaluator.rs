@@ -141,6 +141,7 @@ impl CellEvaluator for SimulationEvaluator {
             slack_fraction: s.slack_fraction,
             outside_validity_fraction: ((s.submerged_time_s + s.emerged_time_s) / window).min(1.0),
             threshold_used_m: s.threshold_m,
+            energy_residual: s.energy_residual,
         })
     }
 

@@ -24,7 +24,7 @@ use crate::study::sweep::{CellMetrics, CellRecord, Status};
 use crate::{Error, Result};
 
 const MAGIC: &str = "wecstudy-journal 1";
-const FIELDS: usize = 31;
+const FIELDS: usize = 32;
 
 /// An open journal, appending.
 #[derive(Debug)]
@@ -95,6 +95,7 @@ pub fn encode(r: &CellRecord) -> String {
         opt(m.and_then(|m| m.slack_fraction)),
         opt(m.map(|m| m.outside_validity_fraction)),
         opt(m.and_then(|m| m.threshold_used_m)),
+        opt(m.map(|m| m.energy_residual)),
         r.wave_power_flux_w_per_m.to_string(),
         r.evaluations.to_string(),
         opt(r.on_bound),
@@ -132,6 +133,7 @@ pub fn decode(line: &str) -> Option<CellRecord> {
             slack_fraction: ox(f[22])?,
             outside_validity_fraction: x(f[23])?,
             threshold_used_m: ox(f[24])?,
+            energy_residual: x(f[25])?,
         })
     } else {
         None
@@ -164,16 +166,16 @@ pub fn decode(line: &str) -> Option<CellRecord> {
         latch_threshold_m: ox(f[14])?,
         latch_duration_s: ox(f[15])?,
         metrics,
-        wave_power_flux_w_per_m: x(f[25])?,
-        evaluations: u(f[26])?,
-        on_bound: match f[27] {
+        wave_power_flux_w_per_m: x(f[26])?,
+        evaluations: u(f[27])?,
+        on_bound: match f[28] {
             "" => None,
             "true" => Some(true),
             "false" => Some(false),
             _ => return None,
         },
-        status: Status::parse(f[28])?,
-        message: unesc(f[29]),
+        status: Status::parse(f[29])?,
+        message: unesc(f[30]),
     })
 }
 

@@ -25,6 +25,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::control::Strategy;
+use crate::simulation::response::energy_balance_closes;
 use crate::study::grid::{Cell, CellKey, SeaStateSpec, Shard};
 use crate::study::journal::Journal;
 use crate::study::schema::{BoundScale, GridKind, Objective, StrategyKind};
@@ -55,6 +56,10 @@ pub struct CellMetrics {
     pub outside_validity_fraction: f64,
     /// The threshold actually used, m (rules are resolved by the evaluator).
     pub threshold_used_m: Option<f64>,
+    /// The run's energy-balance residual relative to the absorbed energy: its integration
+    /// error. Above [`crate::simulation::response::ENERGY_RESIDUAL_LIMIT`] the record's
+    /// message says so.
+    pub energy_residual: f64,
 }
 
 impl CellMetrics {
@@ -426,13 +431,23 @@ pub fn evaluate_prepared<E: CellEvaluator>(
             if on_bound == Some(true) {
                 rec.message = "tuned optimum on a bound of the search".to_string();
             }
-            if metrics.outside_validity_fraction > 0.0 {
+            let mut note = |text: String| {
                 if !rec.message.is_empty() {
                     rec.message.push_str("; ");
                 }
-                rec.message.push_str(&format!(
+                rec.message.push_str(&text);
+            };
+            if metrics.outside_validity_fraction > 0.0 {
+                note(format!(
                     "buoy outside the linear model's validity {:.1} % of the time",
                     100.0 * metrics.outside_validity_fraction
+                ));
+            }
+            if !energy_balance_closes(metrics.energy_residual) {
+                note(format!(
+                    "energy balance closes only to {:.1e} of the absorbed energy (integration \
+                     error: tighten simulation.rtol)",
+                    metrics.energy_residual
                 ));
             }
         }
