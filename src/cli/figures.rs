@@ -552,15 +552,28 @@ fn fig_4_4(args: &Args, ctx: &Context) -> Result<Made> {
             .copied()
     };
     let thesis_point = at(&reg, 1e-5).or_else(|| reg.first().copied());
+    // The same switching sequence at every tolerance (the integrator's switch rates)?
+    let same_events = |pts: &[crate::simulation::tolerance::TolerancePoint]| {
+        pts.iter().all(|p| p.events == pts[0].events)
+    };
     let headline = match thesis_point {
         Some(p) => format!(
-            "regular, atol {:e} (the thesis's choice): RMS error {:.2e} m/s ({:.1e} of RMS q̇₃), {} steps, {:.2} ms wall; irregular at the same atol {:.2e} m/s",
+            "regular, atol {:e} (the thesis's atol): RMS error {:.2e} m/s ({:.1e} of RMS q̇₃), {} steps, {:.2} ms wall; irregular at the same atol {:.2e} m/s; {}",
             p.atol,
             p.rms_velocity_error,
             p.rms_velocity_error / p.rms_velocity,
             p.steps,
             1e3 * p.wall_time_s,
-            at(&irr, p.atol).map_or(f64::NAN, |q| q.rms_velocity_error)
+            at(&irr, p.atol).map_or(f64::NAN, |q| q.rms_velocity_error),
+            if same_events(&reg) && same_events(&irr) {
+                "every tolerance takes the same latch and release events".to_string()
+            } else {
+                format!(
+                    "event counts differ between tolerances (regular {:?}, irregular {:?})",
+                    reg.iter().map(|p| p.events).collect::<Vec<_>>(),
+                    irr.iter().map(|p| p.events).collect::<Vec<_>>()
+                )
+            }
         ),
         None => "no tolerance studied".to_string(),
     };

@@ -363,14 +363,7 @@ const SUPERSCRIPT: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '
 pub(crate) fn power_of_ten_label(exponent: f64) -> String {
     let r = exponent.round();
     if (exponent - r).abs() > 1e-6 {
-        // between decades: two significant digits, plainly where that reads well
-        let v = 10f64.powf(exponent);
-        return if (1e-3..1e4).contains(&v) {
-            let d = (1.0 - v.log10().floor()).max(0.0) as usize;
-            format!("{v:.d$}")
-        } else {
-            format!("{v:.1e}")
-        };
+        return plain_power_label(exponent);
     }
     let mut s = String::from("10");
     let e = r as i64;
@@ -384,9 +377,26 @@ pub(crate) fn power_of_ten_label(exponent: f64) -> String {
     s
 }
 
-/// Formats a tick at `v` on an axis (log: power of ten; linear: `decimals` decimals).
-fn tick_label(v: f64, log: bool, decimals: usize) -> String {
-    if log {
+/// 10^exponent with two significant digits, plainly where that reads well (`0.63`, `2.5`),
+/// else as `3.2e-7`.
+fn plain_power_label(exponent: f64) -> String {
+    let v = 10f64.powf(exponent);
+    if (1e-3..1e4).contains(&v) {
+        // (1 + 1e-9): 10^0 computed as 0.99999… is a decade, not below it
+        let d = (1.0 - (v * (1.0 + 1e-9)).log10().floor()).max(0.0) as usize;
+        format!("{v:.d$}")
+    } else {
+        format!("{v:.1e}")
+    }
+}
+
+/// Formats a tick at `v` on an axis (log: power of ten — plainly on an axis of under two
+/// decades, whose ticks fall between decades, so that a decade among them reads `1.0`, not
+/// `10⁰`; linear: `decimals` decimals).
+fn tick_label(v: f64, log: bool, decimals: usize, short_log: bool) -> String {
+    if log && short_log {
+        plain_power_label(v)
+    } else if log {
         power_of_ten_label(v)
     } else {
         let s = format!("{v:.decimals$}");
@@ -504,8 +514,9 @@ fn draw_panel<DB: DrawingBackend>(
     let xd = tick_decimals(x1 - x0);
     let yd = tick_decimals(y1 - y0);
     let (log_x, log_y) = (p.log_x, p.log_y);
-    let fx = move |v: &f64| tick_label(*v, log_x, xd);
-    let fy = move |v: &f64| tick_label(*v, log_y, yd);
+    let (short_x, short_y) = (x1 - x0 < 2.0, y1 - y0 < 2.0);
+    let fx = move |v: &f64| tick_label(*v, log_x, xd, short_x);
+    let fy = move |v: &f64| tick_label(*v, log_y, yd, short_y);
     let mut mesh = chart.configure_mesh();
     mesh.label_style((FONT_FAMILY, 15))
         .axis_desc_style((FONT_FAMILY, 17))
@@ -698,6 +709,11 @@ mod tests {
         assert_eq!(power_of_ten_label(0.5), "3.2");
         assert_eq!(power_of_ten_label(-2.2), "0.0063");
         assert_eq!(power_of_ten_label(-4.5), "3.2e-5");
+        // On an axis of under two decades a decade reads plainly among its neighbours.
+        assert_eq!(tick_label(0.0, true, 0, true), "1.0");
+        assert_eq!(tick_label(0.0, true, 0, false), "10⁰");
+        assert_eq!(tick_label(-0.2, true, 0, true), "0.63");
+        assert_eq!(tick_label(-1e-12, true, 0, true), "1.0");
     }
 
     #[test]
