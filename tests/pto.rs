@@ -599,14 +599,13 @@ fn latching() -> Strategy {
 
 #[test]
 fn energy_balance_closes_with_the_full_pto_latching_in_an_irregular_sea() {
-    // Excitation work = Δ(stored) + radiated + drag + friction + generators + impacts.
+    // Excitation work = Δ(stored) + radiated + drag + friction + generators + impacts, at
+    // the default tolerances (the residual is their integration error).
     let dev = device(&["surge", "heave"], &ThesisPtoConfig::default(), true);
     let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 2.26, 8.0);
     let sim = SimulationConfig {
         duration_s: 400.0,
         transient_s: 50.0,
-        rtol: 1e-9,
-        atol: 1e-10,
         keep_series: false,
         ..Default::default()
     };
@@ -937,8 +936,8 @@ fn a_thesis_pto_table_runs_through_the_core_response() {
     assert_eq!(s.status, "finished");
     assert!(s.max_wire_tension_n.unwrap() > 0.0 && s.slack_fraction.is_some());
     assert!(s.latches > 10 && s.mean_power_elec_w > 0.0);
-    // default tolerances (1e-4 / 1e-5): the balance still closes to well under a per cent of the PTO's energy
-    assert!(s.energy_residual < 1e-2, "{:?}", s.energy);
+    // At the default tolerances the balance closes to the validation's 1e-4 here too.
+    assert!(s.energy_residual < 1e-4, "{:?}", s.energy);
     let series = r.series.unwrap();
     for c in [
         "t",
