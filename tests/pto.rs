@@ -935,7 +935,7 @@ fn a_thesis_pto_table_runs_through_the_core_response() {
     eprintln!("{s:#?}");
     assert_eq!(s.status, "finished");
     assert!(s.max_wire_tension_n.unwrap() > 0.0 && s.slack_fraction.is_some());
-    assert!(s.latches > 10 && s.mean_power_elec_w > 0.0);
+    assert!(s.latches > 10 && s.mean_power_elec_w.is_some_and(|p| p > 0.0));
     // At the default tolerances the balance closes to the validation's 1e-4 here too.
     assert!(s.energy_residual < 1e-4, "{:?}", s.energy);
     let series = r.series.unwrap();
@@ -951,4 +951,28 @@ fn a_thesis_pto_table_runs_through_the_core_response() {
     ] {
         assert!(series.column(c).is_some(), "missing column {c}");
     }
+}
+
+/// The linear-damping baseline runs with the flywheels off: its power is mechanical [3.13]
+/// and no electrical power is reported for it (not a zero), so a study cannot tune or
+/// compare it on an electrical objective by mistake.
+#[test]
+fn the_linear_damping_baseline_reports_no_electrical_power() {
+    use wecstudy::simulation::thesis_pto::run_thesis;
+    let dev: DeviceConfig =
+        toml::from_str("dofs = [\"heave\"]\n[pto]\nkind = \"thesis\"\n").unwrap();
+    let sim = SimulationConfig {
+        duration_s: 200.0,
+        transient_s: 50.0,
+        keep_series: false,
+        ..Default::default()
+    };
+    let damping = Strategy::LinearDamping {
+        damping_n_s_per_m: 2e5,
+    };
+    let r = run_thesis(&synthetic_buoy(), &dev, &regular(), &damping, &sim).unwrap();
+    assert!(r.summary.mean_power_mech_w > 0.0);
+    assert_eq!(r.summary.mean_power_elec_w, None);
+    let latch = run_thesis(&synthetic_buoy(), &dev, &regular(), &latching(), &sim).unwrap();
+    assert!(latch.summary.mean_power_elec_w.is_some_and(|p| p > 0.0));
 }

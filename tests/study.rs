@@ -565,6 +565,31 @@ fn an_unknown_key_inside_device_is_an_error_naming_it_and_its_line() {
 }
 
 #[test]
+fn an_electrical_objective_for_the_thesis_ptos_damping_baseline_is_an_error() {
+    let text = good()
+        .replace(
+            "characteristic_width_m = 8.0",
+            "characteristic_width_m = 8.0\nobjective = \"electrical\"",
+        )
+        .replace(
+            "[simulation]",
+            "[device.pto]\nkind = \"thesis\"\n\n[simulation]",
+        );
+    let err = parse_err(&text);
+    let line = text
+        .lines()
+        .position(|l| l == "name = \"linear_damping\"")
+        .unwrap();
+    assert!(
+        err.starts_with(&format!("bad.toml:{line}:")) && err.contains("strategy[1].kind"),
+        "{err}"
+    );
+    // The same study on the mechanical objective is fine.
+    let ok = text.replace("objective = \"electrical\"", "objective = \"mechanical\"");
+    assert!(Study::parse(&ok, "ok.toml", &ratio).is_ok());
+}
+
+#[test]
 fn a_wrong_type_is_an_error_naming_the_line() {
     let text = good().replace("duration_s = 300.0", "duration_s = \"long\"");
     let err = parse_err(&text);
@@ -632,7 +657,7 @@ fn the_simulation_seed_is_refused_because_seeds_belong_to_the_study() {
 
 #[test]
 fn the_shipped_study_files_are_valid() {
-    for f in ["north_sea.toml", "thesis.toml"] {
+    for f in ["north_sea.toml", "north_sea_thesis_pto.toml", "thesis.toml"] {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("studies")
             .join(f);

@@ -195,6 +195,12 @@ fn write_index(args: &Args, made: &[Made]) -> Result<PathBuf> {
              of the `studies/north_sea.toml` sweep are in [north_sea/](north_sea/README.md).\n",
         );
     }
+    if args.out.join("north_sea_thesis_pto").is_dir() {
+        md.push_str(
+            "The same study on the thesis's PTO (`studies/north_sea_thesis_pto.toml`) is in\n\
+             [north_sea_thesis_pto/](north_sea_thesis_pto/README.md).\n",
+        );
+    }
     for m in made {
         let title = FIGURES.iter().find(|f| f.0 == m.id).map_or("", |f| f.1);
         md.push_str(&format!(
@@ -807,7 +813,7 @@ fn fig_4_3(args: &Args, _ctx: &Context) -> Result<Made> {
         headline: format!(
             "thesis PTO, latching: mean power {:.1} kW mechanical, {:.1} kW electrical; peak heave velocity {:.2} m/s; latched {:.0} %",
             s.mean_power_mech_w / 1e3,
-            s.mean_power_elec_w / 1e3,
+            s.mean_power_elec_w.unwrap_or(f64::NAN) / 1e3,
             s.peak_velocity_m_per_s,
             100.0 * s.latched_fraction
         ),

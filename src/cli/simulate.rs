@@ -277,13 +277,14 @@ fn report(
     );
     let _ = writeln!(
         o,
-        "mean power  {:.2} kW mechanical [3.14], {:.2} kW electrical{}",
+        "mean power  {:.2} kW mechanical [3.14], {}",
         s.mean_power_mech_w / 1e3,
-        s.mean_power_elec_w / 1e3,
-        if s.max_wire_tension_n.is_none() {
-            " (equal for the ideal PTO)"
-        } else {
-            ""
+        match s.mean_power_elec_w {
+            None => "no generator modelled (linear-damping baseline: flywheels off)".to_string(),
+            Some(p) if s.max_wire_tension_n.is_none() => {
+                format!("{:.2} kW electrical (equal for the ideal PTO)", p / 1e3)
+            }
+            Some(p) => format!("{:.2} kW electrical", p / 1e3),
         }
     );
     let _ = writeln!(

@@ -223,7 +223,7 @@ pub fn run_ideal(
     };
     let summary = Summary {
         mean_power_mech_w: mean_power,
-        mean_power_elec_w: mean_power,
+        mean_power_elec_w: Some(mean_power),
         heave_amplitude_m: 0.5 * (qmax - qmin),
         heave_std_m: std,
         peak_velocity_m_per_s: vmax,

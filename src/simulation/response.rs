@@ -22,8 +22,10 @@ pub struct Summary {
     /// Mean mechanical power absorbed by the PTO over the window, W (exact: from the
     /// integrated PTO work at the window's ends).
     pub mean_power_mech_w: f64,
-    /// Mean electrical power, W (= mechanical for the ideal PTO).
-    pub mean_power_elec_w: f64,
+    /// Mean electrical power, W: = mechanical for the ideal PTO, the generators' for the
+    /// thesis PTO; `None` where no generator is modelled (the thesis PTO's linear-damping
+    /// baseline, flywheels off, whose power is mechanical [3.13]).
+    pub mean_power_elec_w: Option<f64>,
     /// Half the range of heave over the window, m.
     pub heave_amplitude_m: f64,
     /// Standard deviation of heave over the window, m.

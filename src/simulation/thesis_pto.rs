@@ -1196,8 +1196,8 @@ impl ThesisResponse {
     /// The run in the core's terms ([`crate::simulation::Response`]), so that studies and
     /// output treat every PTO kind alike: the PTO energy is friction + damping + generators,
     /// the impulse energy the impact losses, the stroke the oscillator's, and the electrical
-    /// power the generators' (0 for the linear-damping baseline, whose power is mechanical,
-    /// [3.13]). The series columns are named as in [`ThesisSeries`] (flags as 0/1).
+    /// power the generators' (`None` for the linear-damping baseline, whose power is
+    /// mechanical, [3.13]). The series columns are named as in [`ThesisSeries`] (flags as 0/1).
     pub fn to_core(&self, natural_period_s: f64) -> crate::simulation::Response {
         let e = &self.energy;
         let mut energy = EnergyBalance {
@@ -1215,7 +1215,8 @@ impl ThesisResponse {
         let (wa, wb) = s.window_s;
         let summary = Summary {
             mean_power_mech_w: s.mean_power_mech_w,
-            mean_power_elec_w: s.mean_power_elec_w,
+            // the linear-damping baseline (µ_damp > 0) runs with the flywheels off
+            mean_power_elec_w: (self.damping_n_s_per_m == 0.0).then_some(s.mean_power_elec_w),
             heave_amplitude_m: s.heave_amplitude_m,
             heave_std_m: self.heave_std_m,
             peak_velocity_m_per_s: s.peak_heave_velocity_m_s,

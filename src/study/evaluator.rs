@@ -134,7 +134,7 @@ impl CellEvaluator for SimulationEvaluator {
         let window = (s.window_end_s - s.window_start_s).max(f64::MIN_POSITIVE);
         Ok(CellMetrics {
             mean_power_mech_w: s.mean_power_mech_w,
-            mean_power_elec_w: Some(s.mean_power_elec_w),
+            mean_power_elec_w: s.mean_power_elec_w,
             max_stroke_m: s.max_stroke_m,
             max_wire_tension_n: s.max_wire_tension_n,
             latched_fraction: s.latched_fraction,

@@ -567,6 +567,18 @@ impl Study {
                     );
                 }
             };
+            if raw.study.objective == Objective::Electrical
+                && s.kind == StrategyKind::LinearDamping
+                && matches!(device.pto, crate::simulation::PtoConfig::Thesis(_))
+            {
+                return cx.err(
+                    span,
+                    &key("kind"),
+                    "linear_damping runs the thesis PTO with its flywheels off (mechanical \
+                     power [3.13]), so it has no electrical power to tune on \
+                     `study.objective = \"electrical\"`: use \"mechanical\"",
+                );
+            }
             strategies.push(StrategySpec {
                 name: s.name.clone(),
                 kind: s.kind,
