@@ -571,15 +571,22 @@ pub fn summary_markdown(study: &Study, records: &[CellRecord], m: &Matrices) -> 
     let evals: usize = records.iter().map(|r| r.evaluations).sum();
     let mut s = format!("# {}\n\n{}\n\n", study.name, study.description);
     s.push_str(&format!(
-        "{} cells ({} failed, {} tuned on a bound), {} simulations; {} mean power; {}, {} s records, seeds {:?}.\n\n",
+        "{} cells ({} failed, {} tuned on a bound), {} simulations; {} mean power; {} (Te/Tp = {:.4}), {} s records, seeds {:?}; integrator rtol {:e}, atol {:e}; worst energy-balance residual {:.1e}.\n\n",
         records.len(),
         failed,
         on_bound,
         evals,
         study.objective.name(),
         study.spectrum.describe(),
+        study.te_over_tp,
         study.simulation.duration_s,
-        study.seeds
+        study.seeds,
+        study.simulation.rtol,
+        study.simulation.atol,
+        records
+            .iter()
+            .filter_map(|r| r.metrics.map(|m| m.energy_residual))
+            .fold(0.0, f64::max)
     ));
     for p in &m.power {
         s.push_str(&format!(
