@@ -976,3 +976,48 @@ fn the_linear_damping_baseline_reports_no_electrical_power() {
     let latch = run_thesis(&synthetic_buoy(), &dev, &regular(), &latching(), &sim).unwrap();
     assert!(latch.summary.mean_power_elec_w.is_some_and(|p| p > 0.0));
 }
+
+/// Surge + heave + pitch with the thesis PTO in the design wave, 600 s: the wire slackens
+/// while latched several times. The latch holds the span at velocity level, so the held
+/// oscillator and the wire's length drift apart by the integration error (3.5e-5 m); a slack
+/// gap started from that drift was already closed and never fired its retightening (the
+/// oscillator fell 7 m through the wire and the balance closed only to 0.14 of W_pto). Now
+/// the gap is measured from the length at slackening and a latch that makes the tension
+/// negative slackens at once. What is left is integration error of a violent run (oscillator
+/// at up to 19 m/s, 11 MN retightening impacts): 1.1e-4 at the defaults (flagged by the
+/// run), 2.8e-5 at rtol 1e-6.
+#[test]
+fn a_wire_slackening_while_latched_retightens_and_the_pitching_run_balances_energy() {
+    use wecstudy::simulation::Model;
+    let dev: DeviceConfig = toml::from_str(
+        "dofs = [\"surge\", \"heave\", \"pitch\"]\nmass_kg = 25000.0\n\
+         pitch_inertia_kg_m2 = 1.0e5\n[pto]\nkind = \"thesis\"\n",
+    )
+    .unwrap();
+    let model = Model::load(&dev).unwrap();
+    let residual = |rtol: f64| {
+        let sim = SimulationConfig {
+            duration_s: 600.0,
+            rtol,
+            atol: rtol / 10.0,
+            keep_series: false,
+            ..Default::default()
+        };
+        let r = model.simulate(&regular(), &latching(), &sim).unwrap();
+        let s = &r.summary;
+        eprintln!(
+            "pitching thesis PTO at rtol {rtol:e}: {:.1} kW, residual {:.2e}, slack {:.1} %",
+            s.mean_power_mech_w / 1e3,
+            s.energy_residual,
+            100.0 * s.slack_fraction.unwrap_or(0.0)
+        );
+        assert_eq!(s.status, "finished");
+        assert!(s.slack_fraction.unwrap() > 0.0, "the wire must slacken");
+        s.energy_residual
+    };
+    let (at_default, tight) = (residual(1e-5), residual(1e-6));
+    // No energy lost outside the books (the bug: 0.14) ...
+    assert!(at_default < 1e-3, "{at_default:e}");
+    // ... and what remains is integration error: below the validation's 1e-4 at rtol 1e-6.
+    assert!(tight < 1e-4, "{tight:e}");
+}

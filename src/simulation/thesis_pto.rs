@@ -403,6 +403,9 @@ pub struct ThesisSystem<'a> {
     /// Current mode.
     pub mode: Mode,
     latch: Option<Latch>,
+    /// The slack gap the wire had when it went slack (its numerical drift while latched,
+    /// ~1e-5 m), from which the gap is measured until it retightens, m.
+    gap_offset: f64,
     previous_side: Option<LatchSide>,
     n: usize,
     nz: usize,
@@ -450,6 +453,7 @@ impl<'a> ThesisSystem<'a> {
             mu_damp,
             mode: Mode::TAUT_FREE,
             latch: None,
+            gap_offset: 0.0,
             previous_side: None,
             n,
             nz: dev.radiation.n_states(),
@@ -623,6 +627,21 @@ impl<'a> ThesisSystem<'a> {
         self.sync_taut(y);
     }
 
+    /// The taut wire goes slack: the oscillator is left at the wire's end, so the slack gap
+    /// starts at zero.
+    fn slacken(&mut self, y: &mut [f64]) {
+        self.sync_taut(y);
+        // While latched the span is held at velocity level, so the held x and the wire's
+        // length drift apart by the integration error (3.5e-5 m measured in a pitching run,
+        // far above GAP_EPS_M). The wire is taut up to this instant, so that drift is its
+        // zero: the gap is measured from it, or it starts already closed and its retightening
+        // never fires. (x itself stays put: a latched oscillator does not move.)
+        let n = self.n;
+        let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
+        self.gap_offset = self.dev.pto.wire.slack_gap(y[self.base()], wk.length);
+        self.mode.taut = false;
+    }
+
     /// The slack wire retightens: a plastic impact along it.
     fn retighten(&mut self, y: &mut [f64]) {
         let n = self.n;
@@ -645,6 +664,7 @@ impl<'a> ThesisSystem<'a> {
             }
         }
         self.mode.taut = true;
+        self.gap_offset = 0.0;
         self.sync_taut(y);
         if !self.mode.latched && self.dev.pto.flywheels && !self.mode.engaged[0] {
             let c = self.dev.pto.converters[0];
@@ -749,7 +769,7 @@ impl HybridSystem for ThesisSystem<'_> {
             // offset by GAP_EPS_M so that a gap that is exactly 0 at a restart (the slack event
             // syncs it to 0) is armed positive and its closing is still seen
             (WireModel::Slack, false) => {
-                self.dev.pto.wire.slack_gap(e.s.x, e.wk.length) + GAP_EPS_M
+                self.dev.pto.wire.slack_gap(e.s.x, e.wk.length) - self.gap_offset + GAP_EPS_M
             }
         };
         for j in 0..2 {
@@ -814,8 +834,7 @@ impl HybridSystem for ThesisSystem<'_> {
         match k {
             0 => {
                 if self.mode.taut {
-                    self.sync_taut(y);
-                    self.mode.taut = false;
+                    self.slacken(y);
                     self.event_log.push((t, "wire slack"));
                 } else {
                     self.retighten(y);
@@ -875,13 +894,23 @@ impl HybridSystem for ThesisSystem<'_> {
                 }
             }
         }
+        // A taut wire whose tension the new mode makes negative (e.g. a latch that holds the
+        // oscillator while the buoy falls) is slack now: its tension would start below zero, on
+        // the far side of its crossing, and never fire.
+        if self.mode.taut
+            && self.dev.pto.wire_model == WireModel::Slack
+            && self.eval(t, y, self.mode).acc.tension < 0.0
+        {
+            self.slacken(y);
+            self.event_log.push((t, "wire slack"));
+        }
         // A slack wire at its full length whose oscillator pulls on it (e.g. released while
         // the wire had only just slackened) is taut now: the gap would leave zero downwards at
         // once, a crossing no sign change can show.
         if !self.mode.taut && self.dev.pto.wire_model == WireModel::Slack {
             let n = self.n;
             let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-            let gap = self.dev.pto.wire.slack_gap(y[b], wk.length);
+            let gap = self.dev.pto.wire.slack_gap(y[b], wk.length) - self.gap_offset;
             if gap <= GAP_TOL_M {
                 let v_rel = wk.rate - if self.mode.latched { 0.0 } else { y[b + 1] };
                 let pulls = v_rel > 1e-9 || {
