@@ -1021,3 +1021,41 @@ fn a_wire_slackening_while_latched_retightens_and_the_pitching_run_balances_ener
     // ... and what remains is integration error: below the validation's 1e-4 at rtol 1e-6.
     assert!(tight < 1e-4, "{tight:e}");
 }
+
+/// A wire can only pull. In a steep sea (Hs 6 m, Te 6 s) the latch often holds the
+/// oscillator while the buoy falls: the wire must go slack then. (Before the fix a latch
+/// event could leave the wire taut in compression, down to −1.6 MN for 97 s of a 900 s
+/// record, and the mean power came out 221 kW instead of 307 kW.)
+#[test]
+fn the_wire_never_pushes() {
+    use wecstudy::simulation::Model;
+    let dev: DeviceConfig =
+        toml::from_str("dofs = [\"heave\"]\nmass_kg = 25000.0\n[pto]\nkind = \"thesis\"\n")
+            .unwrap();
+    let model = Model::load(&dev).unwrap();
+    let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 6.0, 6.0);
+    let sim = SimulationConfig {
+        duration_s: 400.0,
+        output_dt_s: 0.01,
+        ..Default::default()
+    };
+    let r = model.simulate(&sea, &latching(), &sim).unwrap();
+    let s = r.series.as_ref().unwrap();
+    let (tension, taut) = (
+        s.column("wire_tension").unwrap(),
+        s.column("wire_taut").unwrap(),
+    );
+    let taut_samples = taut.iter().filter(|&&f| f > 0.5).count();
+    let slack_samples = taut.len() - taut_samples;
+    let min = tension
+        .iter()
+        .zip(taut)
+        .filter(|(_, f)| **f > 0.5)
+        .map(|(t, _)| *t)
+        .fold(f64::INFINITY, f64::min);
+    eprintln!("taut {taut_samples}, slack {slack_samples} samples; least taut tension {min:.1} N");
+    assert!(slack_samples > 100, "this sea must slacken the wire");
+    // The tension is located to zero at slackening: allow the root-finding's few newtons.
+    assert!(min > -10.0, "the wire pushed with {min} N");
+    assert!(r.summary.energy_residual < 1e-4, "{:?}", r.summary.energy);
+}
