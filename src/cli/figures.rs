@@ -639,46 +639,28 @@ fn damping_of(model: &Model) -> f64 {
     }
 }
 
-/// The best mean power over the linear damping coefficient: golden-section search on
-/// log₁₀ B in [3, 7] (1 kN·s/m … 10 MN·s/m). Returns (power, damping).
+/// The best mean power over the linear damping coefficient, tuned as a study tunes it
+/// (`study::tuning::maximise`: Brent's method on ln B) in [1 kN·s/m, 10 MN·s/m].
+/// Returns (power, damping).
 fn optimal_damping(
     model: &Model,
     sea: &SeaState,
     cfg: &SimulationConfig,
     evaluations: usize,
 ) -> Result<(f64, f64)> {
-    let power = |log_b: f64| -> Result<f64> {
-        let s = Strategy::LinearDamping {
-            damping_n_s_per_m: 10f64.powf(log_b),
-        };
-        let r = checked(model.simulate(sea, &s, cfg)?, "linear damping")?;
-        Ok(r.summary.mean_power_mech_w)
+    let spec = crate::study::tuning::TuneSpec {
+        lower: 1e3,
+        upper: 1e7,
+        log: true,
+        max_evaluations: evaluations.max(3),
+        tolerance: 1e-3,
     };
-    let phi = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut a, mut b) = (3.0, 7.0);
-    let mut c = b - phi * (b - a);
-    let mut d = a + phi * (b - a);
-    let (mut fc, mut fd) = (power(c)?, power(d)?);
-    for _ in 2..evaluations.max(3) {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - phi * (b - a);
-            fc = power(c)?;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + phi * (b - a);
-            fd = power(d)?;
-        }
-    }
-    Ok(if fc > fd {
-        (fc, 10f64.powf(c))
-    } else {
-        (fd, 10f64.powf(d))
-    })
+    let best = crate::study::tuning::maximise(&spec, |damping_n_s_per_m| {
+        let s = Strategy::LinearDamping { damping_n_s_per_m };
+        let r = checked(model.simulate(sea, &s, cfg)?, "linear damping")?;
+        Ok((r.summary.mean_power_mech_w, ()))
+    })?;
+    Ok((best.power, best.param))
 }
 
 /// Fig. 4.7: mean mechanical power in regular waves against T (H = 2 m) and H (T = 8 s).
