@@ -939,6 +939,32 @@ fn a_thesis_pto_table_runs_through_the_core_response() {
     // At the default tolerances the balance closes to the validation's 1e-4 here too.
     assert!(s.energy_residual < 1e-4, "{:?}", s.energy);
     let series = r.series.unwrap();
+    // The same motion, force and energy columns as the ideal PTO's series.
+    for c in [
+        "v_heave",
+        "f_exc_heave",
+        "f_rad_heave",
+        "f_drag_heave",
+        "w_exc",
+        "w_rad",
+        "w_drag",
+        "w_pto",
+    ] {
+        assert!(series.column(c).is_some(), "missing column {c}");
+    }
+    // The accumulated work ends where the run's energy account does (sampled at t_end).
+    let (t, w_exc) = (series.column("t").unwrap(), series.column("w_exc").unwrap());
+    assert!(
+        (t[t.len() - 1] - sim.duration_s).abs() < 1e-9,
+        "last sample at {}",
+        t[t.len() - 1]
+    );
+    let last = w_exc[w_exc.len() - 1];
+    assert!(
+        (last - s.energy.excitation).abs() <= 1e-9 * s.energy.excitation.abs(),
+        "{last} vs {}",
+        s.energy.excitation
+    );
     for c in [
         "t",
         "q_heave",

@@ -331,6 +331,21 @@ pub struct ThesisSeries {
     pub clutch_torque_up: Vec<f64>,
     /// Clutch torque of converter 2, N·m.
     pub clutch_torque_down: Vec<f64>,
+    /// The model's DOF names, in the order of the per-DOF columns below.
+    pub dof_names: Vec<&'static str>,
+    /// Per DOF (outer index): displacement q, m or rad.
+    pub q: Vec<Vec<f64>>,
+    /// Per DOF: velocity q̇, m/s or rad/s.
+    pub qdot: Vec<Vec<f64>>,
+    /// Per DOF: excitation force τexc, N or N·m.
+    pub f_exc: Vec<Vec<f64>>,
+    /// Per DOF: radiation force µrad, N or N·m.
+    pub f_rad: Vec<Vec<f64>>,
+    /// Per DOF: drag force τdrag, N or N·m.
+    pub f_drag: Vec<Vec<f64>>,
+    /// Energy accumulated from t = 0, J: [excitation, radiated, drag, PTO (friction +
+    /// damping + generators)], as the balance books them.
+    pub work: [Vec<f64>; 4],
 }
 
 /// The energy account of a run from t = 0, J (see [`ThesisResponse::energy`]).
@@ -1134,7 +1149,15 @@ pub fn simulate_with(
     // series and extremes from the samples, with the mode from the log
     let n = sys.n;
     let b = sys.base();
-    let mut series = ThesisSeries::default();
+    let mut series = ThesisSeries {
+        dof_names: dev.hydro.dofs.iter().map(|d| d.name()).collect(),
+        q: vec![Vec::new(); n],
+        qdot: vec![Vec::new(); n],
+        f_exc: vec![Vec::new(); n],
+        f_rad: vec![Vec::new(); n],
+        f_drag: vec![Vec::new(); n],
+        ..Default::default()
+    };
     let (mut hmin, mut hmax, mut vmax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
     let (mut hsum, mut hsum2, mut hcnt) = (0.0, 0.0, 0usize);
     let (mut submerged, mut emerged) = (0.0, 0.0);
@@ -1194,6 +1217,18 @@ pub fn simulate_with(
             series.power_elec.push(pel);
             series.clutch_torque_up.push(e.acc.clutch_torque[0]);
             series.clutch_torque_down.push(e.acc.clutch_torque[1]);
+            for i in 0..n {
+                series.q[i].push(ys[i]);
+                series.qdot[i].push(ys[n + i]);
+                series.f_exc[i].push(e.fexc[i]);
+                series.f_rad[i].push(e.frad[i]);
+                series.f_drag[i].push(e.fdrag[i]);
+            }
+            let acc = &ys[b + 4..];
+            series.work[0].push(acc[A_EXC]);
+            series.work[1].push(acc[A_RAD]);
+            series.work[2].push(acc[A_DRAG]);
+            series.work[3].push(acc[A_FRIC] + acc[A_DAMP] + acc[A_GEN]);
         }
     }
     if hmax >= hmin {
@@ -1285,9 +1320,21 @@ impl ThesisResponse {
             let mut out = Series::default();
             out.push("t", x.t.clone());
             out.push("eta", x.eta.clone());
-            out.push("q_heave", x.heave.clone());
-            out.push("v_heave", x.heave_velocity.clone());
-            out.push("q_surge", x.surge.clone());
+            for (i, name) in x.dof_names.iter().enumerate() {
+                out.push(format!("q_{name}"), x.q[i].clone());
+            }
+            for (i, name) in x.dof_names.iter().enumerate() {
+                out.push(format!("v_{name}"), x.qdot[i].clone());
+            }
+            for (label, f) in [
+                ("f_exc", &x.f_exc),
+                ("f_rad", &x.f_rad),
+                ("f_drag", &x.f_drag),
+            ] {
+                for (i, name) in x.dof_names.iter().enumerate() {
+                    out.push(format!("{label}_{name}"), f[i].clone());
+                }
+            }
             out.push("x_osc", x.x_osc.clone());
             out.push("v_osc", x.x_osc_dot.clone());
             out.push("flywheel_up_rad_s", x.flywheel_up.clone());
@@ -1302,6 +1349,9 @@ impl ThesisResponse {
             out.push("p_elec", x.power_elec.clone());
             out.push("clutch_torque_up", x.clutch_torque_up.clone());
             out.push("clutch_torque_down", x.clutch_torque_down.clone());
+            for (label, w) in ["w_exc", "w_rad", "w_drag", "w_pto"].iter().zip(&x.work) {
+                out.push(*label, w.clone());
+            }
             out
         });
         crate::simulation::Response {
