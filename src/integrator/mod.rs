@@ -312,6 +312,13 @@ impl Step<'_> {
     }
 }
 
+/// The five coefficient vectors of a step's continuous extension, as slices (a free
+/// function, so the solver can read them while writing its other work vectors).
+#[inline]
+fn coeffs(r: &[Vec<f64>; 5]) -> [&[f64]; 5] {
+    [&r[0], &r[1], &r[2], &r[3], &r[4]]
+}
+
 /// The time derivative of the DOPRI5 continuous extension at `t` (same step), into `out`.
 #[inline]
 fn dense_rate(r: &[&[f64]; 5], t0: f64, h: f64, t: f64, out: &mut [f64]) {
@@ -608,13 +615,7 @@ impl Dopri5 {
                     let mut a = t;
                     if !self.armed[k] {
                         if !probed {
-                            let refs = [
-                                &self.r[0][..],
-                                &self.r[1][..],
-                                &self.r[2][..],
-                                &self.r[3][..],
-                                &self.r[4][..],
-                            ];
+                            let refs = coeffs(&self.r);
                             dense_eval(&refs, t, h, probe, &mut self.yt);
                             sys.switches(probe, &self.yt, &mut self.gt[..ns]);
                             stats.switch_evals += 1;
@@ -735,7 +736,7 @@ impl Dopri5 {
     }
 
     fn step_refs(&self) -> [&[f64]; 5] {
-        [&self.r[0], &self.r[1], &self.r[2], &self.r[3], &self.r[4]]
+        coeffs(&self.r)
     }
 
     /// Evaluates the switching functions at a (re)start and arms those not at zero.
@@ -874,13 +875,7 @@ impl Dopri5 {
                 c = 0.5 * (a + b);
             }
             {
-                let refs = [
-                    &self.r[0][..],
-                    &self.r[1][..],
-                    &self.r[2][..],
-                    &self.r[3][..],
-                    &self.r[4][..],
-                ];
+                let refs = coeffs(&self.r);
                 dense_eval(&refs, t, h, c, &mut self.yt);
                 dense_rate(&refs, t, h, c, &mut self.ydt);
             }
@@ -954,13 +949,7 @@ impl Dopri5 {
             // Keep every new point at least tol/2 inside the bracket, so it always shrinks.
             c = c.max(a + 0.5 * tol).min(b - 0.5 * tol);
             {
-                let refs = [
-                    &self.r[0][..],
-                    &self.r[1][..],
-                    &self.r[2][..],
-                    &self.r[3][..],
-                    &self.r[4][..],
-                ];
+                let refs = coeffs(&self.r);
                 dense_eval(&refs, t, h, c, &mut self.yt);
             }
             sys.switches(c, &self.yt, &mut self.gt[..ns]);
