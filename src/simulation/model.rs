@@ -313,7 +313,10 @@ impl Model {
         // While held, the buoy's own equations are smooth enough for long steps, which could
         // step over a brief excursion of η past the release threshold (a crossing and its
         // return inside one step show no sign change): bound the step by T/32 so that the
-        // elevation the release function watches is resolved as in a free run.
+        // elevation the release function watches is resolved as in a free run. The switch
+        // rates find one such excursion per step, but not two extrema in one long step:
+        // without this bound, fig. 4.4's irregular run takes 28 events at atol 1e-3 and 1e-4
+        // against 32 at tighter tolerances (measured).
         let mut config = config.clone();
         if controller.threshold().is_some() && t.is_finite() && t > 0.0 {
             let cap = t / MAX_STEP_PER_PERIOD;

@@ -62,7 +62,8 @@ use crate::{Error, Result};
 /// Speed margin that lets a flywheel at rest engage, rad/s (see the module docs).
 pub const ENGAGE_EPS_RAD_S: f64 = 1e-6;
 
-/// Longest step while latching by threshold, s (see [`simulate_with`]).
+/// Longest step while latching by threshold, s (see [`simulate_with`]): resolves the wire
+/// and clutch switches, which have no rates.
 pub const MAX_LATCHED_STEP_S: f64 = 0.25;
 
 /// The retightening event fires at a gap of −GAP_EPS_M (a nanometre's overlap), m.
@@ -1051,9 +1052,12 @@ pub fn simulate_with(
     let mut sys = ThesisSystem::new(dev, exc, ctl, mu_damp)?;
     let dim = sys.dim();
     let mut y = sys.initial_state();
-    // While latched the held system is smooth and steps grow long; a brief excursion of η
-    // past the release threshold inside one step would show no sign change. Bound the step
-    // (as the core does) by T/32 in regular waves, 0.25 s otherwise, when latching by threshold.
+    // While latched the held system is smooth and steps grow long. The release switch has
+    // rates (a brief excursion of η past the threshold is found anyway), but the wire and
+    // clutch switches have none: a brief crossing and return inside one long step would show
+    // no sign change. Bound the step by T/32 in regular waves, 0.25 s otherwise, when latching
+    // by threshold. (Measured, H 2.26 m, T 8 s, 1200 s: without the bound the run has 1525
+    // events instead of 1624 and 0.6 % less mean power, at rtol 1e-5 and 1e-8 alike.)
     let mut max_step = sim.max_step_s.unwrap_or(f64::INFINITY);
     if release_threshold_m.is_some() {
         let cap = regular_period.map_or(MAX_LATCHED_STEP_S, |t| (t / 32.0).min(MAX_LATCHED_STEP_S));
