@@ -594,6 +594,7 @@ fn latching() -> Strategy {
     Strategy::LatchThreshold {
         threshold_m: None,
         rule: wecstudy::control::ThresholdRule::Thesis,
+        damping_n_s_per_m: None,
     }
 }
 

@@ -177,7 +177,10 @@ fn check_energy_balance(model: &Model, cfg: &SimulationConfig, label: &str) {
         (
             "duration regular",
             &reg,
-            Strategy::LatchDuration { duration_s: 2.5 },
+            Strategy::LatchDuration {
+                duration_s: 2.5,
+                damping_n_s_per_m: None,
+            },
         ),
         ("threshold irregular", &irr, Strategy::default()),
         (
@@ -402,6 +405,7 @@ fn latching_power_stays_below_the_falnes_limit_and_beats_damping_at_long_periods
                 Strategy::LatchThreshold {
                     threshold_m: None,
                     rule,
+                    damping_n_s_per_m: None,
                 },
             );
             let p = r.summary.mean_power_mech_w;
@@ -432,7 +436,14 @@ fn best_fixed_latch_duration_lies_near_the_classical_optimum() {
     let mut best = (0.0, f64::NEG_INFINITY);
     let mut d = 0.0;
     while d <= 0.5 * t {
-        let r = latching_run(&model, t, Strategy::LatchDuration { duration_s: d });
+        let r = latching_run(
+            &model,
+            t,
+            Strategy::LatchDuration {
+                duration_s: d,
+                damping_n_s_per_m: None,
+            },
+        );
         eprintln!("duration {d:.2} s: {:.0} W", r.summary.mean_power_mech_w);
         if r.summary.mean_power_mech_w > best.1 {
             best = (d, r.summary.mean_power_mech_w);

@@ -77,7 +77,8 @@ impl CellEvaluator for Analytic {
                     Some(thr),
                 )
             }
-            Strategy::LatchDuration { duration_s } => (
+            Strategy::LatchDuration { duration_s, .. }
+            | Strategy::DeclutchDuration { duration_s, .. } => (
                 3.0 * p_lin_opt * (-((duration_s / t - 0.3) / 0.2).powi(2)).exp(),
                 0.4,
                 None,
@@ -94,6 +95,8 @@ impl CellEvaluator for Analytic {
             threshold_used_m: thr,
             // A stand-in integration error: over the 1e-4 limit where a > 1 m (Hs = 3 m).
             energy_residual: 1e-4 * a,
+            radiation_limit_w: None,
+            stroke_limit_w: None,
         })
     }
 }
@@ -523,7 +526,13 @@ fn latching_threshold_is_tuned_within_its_bounds() {
         let a = r.hs_m / (2.0 * 2f64.sqrt());
         let thr = r.latch_threshold_m.unwrap();
         assert!((thr / a - 0.4).abs() < 0.01, "threshold {thr} for a = {a}");
-        assert!(r.damping_n_s_per_m.is_none() && r.latch_duration_s.is_none());
+        // The damping it latched with is recorded: the PTO's, as it is not tuned jointly.
+        assert!(
+            matches!(&study.device.pto, wecstudy::simulation::PtoConfig::Ideal(p)
+            if r.damping_n_s_per_m == Some(p.damping_n_s_per_m))
+        );
+        assert!(r.latch_duration_s.is_none() && r.damping_on_bound.is_none());
+        assert_eq!(r.control_on_bound, r.on_bound);
     }
 }
 
@@ -938,10 +947,12 @@ fn the_shared_excitation_run_equals_the_models_own_simulation() {
         Strategy::LatchThreshold {
             threshold_m: Some(0.3),
             rule: Default::default(),
+            damping_n_s_per_m: None,
         },
         Strategy::LatchThreshold {
             threshold_m: None,
             rule: Default::default(),
+            damping_n_s_per_m: None,
         },
         Strategy::None,
     ];

@@ -111,6 +111,7 @@ pub fn run() -> anyhow::Result<()> {
     let latch = Strategy::LatchThreshold {
         threshold_m: None,
         rule: ThresholdRule::Thesis,
+        damping_n_s_per_m: None,
     };
     let damp = Strategy::LinearDamping {
         damping_n_s_per_m: 2.0e5,

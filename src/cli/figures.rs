@@ -378,6 +378,7 @@ fn latching() -> Strategy {
     Strategy::LatchThreshold {
         threshold_m: None,
         rule: ThresholdRule::Thesis,
+        damping_n_s_per_m: None,
     }
 }
 

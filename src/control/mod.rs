@@ -6,7 +6,7 @@
 //! ```
 //! use wecstudy::control::{Controller, ControlContext, Strategy, ThresholdRule, LatchSide};
 //! let s: Strategy = toml::from_str("kind = \"latch-threshold\"").unwrap();
-//! assert_eq!(s, Strategy::LatchThreshold { threshold_m: None, rule: ThresholdRule::Thesis });
+//! assert_eq!(s, Strategy::LatchThreshold { threshold_m: None, rule: ThresholdRule::Thesis, damping_n_s_per_m: None });
 //! let ctx = ControlContext { wave_height_m: 2.26, wave_period_s: 8.0, natural_period_s: 2.7, pto_damping_n_s_per_m: 2e5 };
 //! let c = Controller::new(&s, &ctx).unwrap();
 //! // Heave velocity crosses zero upwards at the trough: latch at the bottom (η is low there).
@@ -51,11 +51,27 @@ pub enum Strategy {
         /// Closed form used when `threshold_m` is `None` (default: the thesis's).
         #[serde(default)]
         rule: ThresholdRule,
+        /// The damping while unlatched, N·s/m; `None`: the PTO's own.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        damping_n_s_per_m: Option<f64>,
     },
     /// Latch at each heave velocity zero for a fixed time; regular-wave optimum (T − T_N)/2.
     LatchDuration {
         /// Hold time, s.
         duration_s: f64,
+        /// The damping while unlatched, N·s/m; `None`: the PTO's own.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        damping_n_s_per_m: Option<f64>,
+    },
+    /// Declutching (WEC-Sim's Controls/Declutching): at each heave velocity zero the PTO's
+    /// damping force is switched off for a fixed time, then the damper acts again until the
+    /// next velocity zero. The buoy moves freely meanwhile (it is not held).
+    DeclutchDuration {
+        /// Time without PTO damping after each velocity zero, s.
+        duration_s: f64,
+        /// The damping while engaged, N·s/m; `None`: the PTO's own.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        damping_n_s_per_m: Option<f64>,
     },
 }
 
@@ -64,6 +80,7 @@ impl Default for Strategy {
         Strategy::LatchThreshold {
             threshold_m: None,
             rule: ThresholdRule::Thesis,
+            damping_n_s_per_m: None,
         }
     }
 }
@@ -76,6 +93,7 @@ impl Strategy {
             Strategy::LinearDamping { .. } => "linear-damping",
             Strategy::LatchThreshold { .. } => "latch-threshold",
             Strategy::LatchDuration { .. } => "latch-duration",
+            Strategy::DeclutchDuration { .. } => "declutch-duration",
         }
     }
 
@@ -85,6 +103,23 @@ impl Strategy {
             self,
             Strategy::LatchThreshold { .. } | Strategy::LatchDuration { .. }
         )
+    }
+
+    /// The damping a switching strategy (latching, declutching) sets for the time it is
+    /// engaged, overriding the PTO's (`None`: the PTO's own, or not a switching strategy).
+    pub fn engaged_damping(&self) -> Option<f64> {
+        match *self {
+            Strategy::LatchThreshold {
+                damping_n_s_per_m, ..
+            }
+            | Strategy::LatchDuration {
+                damping_n_s_per_m, ..
+            }
+            | Strategy::DeclutchDuration {
+                damping_n_s_per_m, ..
+            } => damping_n_s_per_m,
+            Strategy::None | Strategy::LinearDamping { .. } => None,
+        }
     }
 
     /// Checks the parameters; `prefix` is how the table is named (e.g. `"control"`).
@@ -105,10 +140,18 @@ impl Strategy {
             } if !(h.is_finite() && h >= 0.0) => {
                 Err(bad("threshold_m", h, "must be finite and ≥ 0"))
             }
-            Strategy::LatchDuration { duration_s: d } if !(d.is_finite() && d >= 0.0) => {
+            Strategy::LatchDuration { duration_s: d, .. }
+            | Strategy::DeclutchDuration { duration_s: d, .. }
+                if !(d.is_finite() && d >= 0.0) =>
+            {
                 Err(bad("duration_s", d, "must be finite and ≥ 0"))
             }
-            _ => Ok(()),
+            _ => match self.engaged_damping() {
+                Some(b) if !(b.is_finite() && b >= 0.0) => {
+                    Err(bad("damping_n_s_per_m", b, "must be finite and ≥ 0"))
+                }
+                _ => Ok(()),
+            },
         }
     }
 }
@@ -185,6 +228,7 @@ enum LatchKind {
     Never,
     Threshold(f64),
     Duration(f64),
+    Declutch(f64),
 }
 
 impl Controller {
@@ -202,7 +246,9 @@ impl Controller {
         let (damping, kind) = match *strategy {
             Strategy::None => (ctx.pto_damping_n_s_per_m, LatchKind::Never),
             Strategy::LinearDamping { damping_n_s_per_m } => (damping_n_s_per_m, LatchKind::Never),
-            Strategy::LatchThreshold { threshold_m, rule } => {
+            Strategy::LatchThreshold {
+                threshold_m, rule, ..
+            } => {
                 let thr = match threshold_m {
                     Some(h) => h,
                     None => {
@@ -225,10 +271,14 @@ impl Controller {
                 };
                 (ctx.pto_damping_n_s_per_m, LatchKind::Threshold(thr))
             }
-            Strategy::LatchDuration { duration_s } => {
+            Strategy::LatchDuration { duration_s, .. } => {
                 (ctx.pto_damping_n_s_per_m, LatchKind::Duration(duration_s))
             }
+            Strategy::DeclutchDuration { duration_s, .. } => {
+                (ctx.pto_damping_n_s_per_m, LatchKind::Declutch(duration_s))
+            }
         };
+        let damping = strategy.engaged_damping().unwrap_or(damping);
         if !(damping.is_finite() && damping >= 0.0) {
             return Err(Error::invalid(
                 "device.pto.damping_n_s_per_m",
@@ -247,14 +297,22 @@ impl Controller {
         &self.strategy
     }
 
-    /// The PTO damping while free (unlatched), N·s/m.
+    /// The PTO damping while free (unlatched, or engaged when declutching), N·s/m.
     pub fn damping(&self) -> f64 {
         self.damping
     }
 
-    /// Whether this controller ever latches.
+    /// Whether this controller ever switches at velocity zeros (latching or declutching):
+    /// its [`Latch`] is then a hold of the buoy or, when [`Controller::declutches`], a
+    /// time without PTO damping.
     pub fn latches(&self) -> bool {
         !matches!(self.kind, LatchKind::Never)
+    }
+
+    /// Whether its switched state is declutched (PTO damping off, the buoy free) rather
+    /// than latched (the buoy held).
+    pub fn declutches(&self) -> bool {
+        matches!(self.kind, LatchKind::Declutch(_))
     }
 
     /// The release threshold η_thres in m, for the threshold strategy.
@@ -265,10 +323,10 @@ impl Controller {
         }
     }
 
-    /// The hold time in s, for the duration strategy.
+    /// The hold (latch) or free (declutch) time in s, for the duration strategies.
     pub fn duration(&self) -> Option<f64> {
         match self.kind {
-            LatchKind::Duration(d) => Some(d),
+            LatchKind::Duration(d) | LatchKind::Declutch(d) => Some(d),
             _ => None,
         }
     }
@@ -298,7 +356,7 @@ impl Controller {
         let latch = Latch { side, since: t };
         match self.kind {
             LatchKind::Never => None,
-            LatchKind::Duration(d) => (d > 0.0).then_some(latch),
+            LatchKind::Duration(d) | LatchKind::Declutch(d) => (d > 0.0).then_some(latch),
             LatchKind::Threshold(_) => (self.release_switch(&latch, t, eta) < 0.0).then_some(latch),
         }
     }
@@ -310,7 +368,7 @@ impl Controller {
     pub fn release_switch(&self, latch: &Latch, t: f64, eta: f64) -> f64 {
         match (self.kind, latch.side) {
             (LatchKind::Never, _) => -1.0,
-            (LatchKind::Duration(d), _) => t - (latch.since + d),
+            (LatchKind::Duration(d) | LatchKind::Declutch(d), _) => t - (latch.since + d),
             (LatchKind::Threshold(h), LatchSide::Bottom) => eta - h,
             (LatchKind::Threshold(h), LatchSide::Top) => -(eta + h),
         }
@@ -321,7 +379,7 @@ impl Controller {
     pub fn release_switch_rate(&self, latch: &Latch, eta_rate: f64) -> f64 {
         match (self.kind, latch.side) {
             (LatchKind::Never, _) => 0.0,
-            (LatchKind::Duration(_), _) => 1.0,
+            (LatchKind::Duration(_) | LatchKind::Declutch(_), _) => 1.0,
             (LatchKind::Threshold(_), LatchSide::Bottom) => eta_rate,
             (LatchKind::Threshold(_), LatchSide::Top) => -eta_rate,
         }
@@ -383,12 +441,39 @@ mod tests {
 
     #[test]
     fn duration_latch_releases_after_its_hold_time() {
-        let s = Strategy::LatchDuration { duration_s: 2.5 };
+        let s = Strategy::LatchDuration {
+            duration_s: 2.5,
+            damping_n_s_per_m: None,
+        };
         let c = Controller::new(&s, &ctx()).unwrap();
         let l = c.on_velocity_zero(10.0, 0.3, false).unwrap();
         assert_eq!(l.side, LatchSide::Top);
         assert!(c.release_switch(&l, 12.4, 0.0) < 0.0 && c.release_switch(&l, 12.6, 0.0) > 0.0);
         assert_eq!(c.velocity_crossing(Some(LatchSide::Top)), Crossing::Rising);
+        assert!(!c.declutches());
+    }
+
+    #[test]
+    fn a_switching_strategy_sets_its_engaged_damping_and_declutching_frees_for_its_duration() {
+        let s = Strategy::DeclutchDuration {
+            duration_s: 0.8,
+            damping_n_s_per_m: Some(4e5),
+        };
+        let c = Controller::new(&s, &ctx()).unwrap();
+        assert!(c.latches() && c.declutches());
+        assert_eq!(c.damping(), 4e5);
+        assert_eq!(c.duration(), Some(0.8));
+        let l = c.on_velocity_zero(3.0, 0.0, true).unwrap();
+        assert!(c.release_switch(&l, 3.7, 0.0) < 0.0 && c.release_switch(&l, 3.9, 0.0) > 0.0);
+        // Without an override the PTO's own damping is used.
+        let s = Strategy::LatchThreshold {
+            threshold_m: Some(0.2),
+            rule: ThresholdRule::Thesis,
+            damping_n_s_per_m: None,
+        };
+        assert_eq!(Controller::new(&s, &ctx()).unwrap().damping(), 1e5);
+        let s: Strategy = toml::from_str("kind = \"declutch-duration\"\nduration_s = 0.5").unwrap();
+        assert_eq!(s.name(), "declutch-duration");
     }
 
     #[test]
@@ -414,15 +499,25 @@ mod tests {
             s,
             Strategy::LatchThreshold {
                 threshold_m: Some(0.4),
-                rule: ThresholdRule::Timing
+                rule: ThresholdRule::Timing,
+                damping_n_s_per_m: None,
             }
         );
         let s: Strategy = toml::from_str("kind = \"none\"").unwrap();
         assert_eq!(s, Strategy::None);
         assert!(toml::from_str::<Strategy>("kind = \"latch-duration\"\nduration = 1").is_err());
-        let bad = Strategy::LatchDuration { duration_s: -1.0 };
+        let bad = Strategy::LatchDuration {
+            duration_s: -1.0,
+            damping_n_s_per_m: None,
+        };
         let e = Controller::new(&bad, &ctx()).unwrap_err().to_string();
         assert!(e.contains("control.duration_s"), "{e}");
+        let bad = Strategy::DeclutchDuration {
+            duration_s: 1.0,
+            damping_n_s_per_m: Some(-1.0),
+        };
+        let e = Controller::new(&bad, &ctx()).unwrap_err().to_string();
+        assert!(e.contains("control.damping_n_s_per_m"), "{e}");
         assert!((classical_latch_duration(8.0, 2.7) - 2.65).abs() < 1e-12);
     }
 }

@@ -293,6 +293,20 @@ pub fn cells_frame(records: &[CellRecord], study: &Study) -> Result<DataFrame> {
         ),
         col("energy_residual", m(|m| m.energy_residual)),
         col(
+            "radiation_limit_w",
+            records
+                .iter()
+                .map(|r| r.metrics.and_then(|m| m.radiation_limit_w))
+                .collect::<Vec<_>>(),
+        ),
+        col(
+            "stroke_limit_w",
+            records
+                .iter()
+                .map(|r| r.metrics.and_then(|m| m.stroke_limit_w))
+                .collect::<Vec<_>>(),
+        ),
+        col(
             "evaluations",
             records
                 .iter()
@@ -302,6 +316,20 @@ pub fn cells_frame(records: &[CellRecord], study: &Study) -> Result<DataFrame> {
         col(
             "on_bound",
             records.iter().map(|r| r.on_bound).collect::<Vec<_>>(),
+        ),
+        col(
+            "damping_on_bound",
+            records
+                .iter()
+                .map(|r| r.damping_on_bound)
+                .collect::<Vec<_>>(),
+        ),
+        col(
+            "control_on_bound",
+            records
+                .iter()
+                .map(|r| r.control_on_bound)
+                .collect::<Vec<_>>(),
         ),
         col(
             "status",
@@ -375,6 +403,8 @@ pub fn read_cells(path: &Path) -> Result<(Vec<CellRecord>, Metadata)> {
         "outside_validity_fraction",
         "threshold_used_m",
         "energy_residual",
+        "radiation_limit_w",
+        "stroke_limit_w",
     ];
     let mut fl = Vec::new();
     for n in names {
@@ -399,13 +429,18 @@ pub fn read_cells(path: &Path) -> Result<(Vec<CellRecord>, Metadata)> {
         .map_err(|e| pl(path, e))?
         .iter()
         .collect();
-    let on_bound: Vec<Option<bool>> = df
-        .column("on_bound")
-        .map_err(|e| pl(path, e))?
-        .bool()
-        .map_err(|e| pl(path, e))?
-        .iter()
-        .collect();
+    let bools = |name: &str| -> Result<Vec<Option<bool>>> {
+        Ok(df
+            .column(name)
+            .map_err(|e| pl(path, e))?
+            .bool()
+            .map_err(|e| pl(path, e))?
+            .iter()
+            .collect())
+    };
+    let on_bound = bools("on_bound")?;
+    let damping_on_bound = bools("damping_on_bound")?;
+    let control_on_bound = bools("control_on_bound")?;
     let mut out = Vec::with_capacity(df.height());
     for i in 0..df.height() {
         let k = |j: usize| ix[j][i].map(|v| v as usize).ok_or_else(|| bad(i, keys[j]));
@@ -425,6 +460,8 @@ pub fn read_cells(path: &Path) -> Result<(Vec<CellRecord>, Metadata)> {
                 outside_validity_fraction: x(14)?,
                 threshold_used_m: fl[15][i],
                 energy_residual: x(16)?,
+                radiation_limit_w: fl[17][i],
+                stroke_limit_w: fl[18][i],
             }),
             None => None,
         };
@@ -455,6 +492,8 @@ pub fn read_cells(path: &Path) -> Result<(Vec<CellRecord>, Metadata)> {
             wave_power_flux_w_per_m: x(9)?,
             evaluations: k(5)?,
             on_bound: on_bound[i],
+            damping_on_bound: damping_on_bound[i],
+            control_on_bound: control_on_bound[i],
             status: st,
             message: message[i].clone().unwrap_or_default(),
         });
@@ -588,6 +627,7 @@ pub fn summary_markdown(study: &Study, records: &[CellRecord], m: &Matrices) -> 
             .filter_map(|r| r.metrics.map(|m| m.energy_residual))
             .fold(0.0, f64::max)
     ));
+    s.push_str(&bounds_line(records));
     for p in &m.power {
         s.push_str(&format!(
             "## Power matrix `{}` — grid `{}` (kW)\n\n",
@@ -639,6 +679,32 @@ pub fn summary_markdown(study: &Study, records: &[CellRecord], m: &Matrices) -> 
         }
     }
     s
+}
+
+/// The summary's line on the physical bounds: how many cells exceed the Falnes or the
+/// stroke bound (a model error: 0 in a correct run) and how close the closest comes.
+pub fn bounds_line(records: &[CellRecord]) -> String {
+    let with: Vec<&CellMetrics> = records.iter().filter_map(|r| r.metrics.as_ref()).collect();
+    let above = with
+        .iter()
+        .filter(|m| m.bound_violation().is_some())
+        .count();
+    let closest = |f: fn(&CellMetrics) -> Option<f64>| {
+        with.iter()
+            .filter_map(|m| f(m).map(|b| m.mean_power_mech_w / b))
+            .fold(f64::NAN, f64::max)
+    };
+    let checked = with
+        .iter()
+        .filter(|m| m.radiation_limit_w.is_some() || m.stroke_limit_w.is_some())
+        .count();
+    format!(
+        "Physical bounds: {above} of {checked} checked cells above the radiation (Falnes) or \
+         stroke (Budal) bound (must be 0); highest mean power / Falnes limit {:.3}, / stroke \
+         bound {:.3}.\n\n",
+        closest(|m| m.radiation_limit_w),
+        closest(|m| m.stroke_limit_w)
+    )
 }
 
 /// Writes everything of a study into `study.output_dir`; returns the files written.

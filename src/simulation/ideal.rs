@@ -16,6 +16,10 @@
 //!   controller decides to latch (and the velocity is set exactly to 0) or not.
 //! - Latched: heave held by the exact constraint (q̇₃ = q̈₃ = 0); the switching function
 //!   is the controller's release function (elevation threshold or elapsed time), rising.
+//! - Declutched (a declutching controller's [`Mode::Latched`]): the buoy free, the PTO's
+//!   damping force off (its spring, if any, stays) for the controller's duration; the
+//!   damper then acts again until the next velocity zero, whose direction is the opposite
+//!   of the velocity's sign at the re-engagement.
 //!
 //! ```
 //! use std::sync::Arc;
@@ -60,7 +64,7 @@ use crate::simulation::buoy::Buoy;
 pub enum Mode {
     /// Free, watching the heave velocity in this direction for the next zero.
     Free(Crossing),
-    /// Held by a latch.
+    /// Held by a latch (or, for a declutching controller, free with the damper off).
     Latched(Latch),
 }
 
@@ -189,10 +193,20 @@ impl IdealSystem {
         self.buoy.mechanical_energy(y) + self.pto.stored_energy(y[self.buoy.heave()])
     }
 
-    /// The PTO force on heave at state `y`, N.
+    /// The PTO force on heave at state `y`, N (the spring alone while declutched).
     pub fn pto_force(&self, y: &[f64]) -> f64 {
         let h = self.buoy.heave();
-        self.pto.force(y[h], y[self.buoy.n_dofs() + h])
+        let v3 = if self.declutched() {
+            0.0
+        } else {
+            y[self.buoy.n_dofs() + h]
+        };
+        self.pto.force(y[h], v3)
+    }
+
+    /// Whether the damper is off (a declutching controller in its switched state).
+    fn declutched(&self) -> bool {
+        matches!(self.mode, Mode::Latched(_)) && self.controller.declutches()
     }
 
     /// The heave acceleration the free equations give at (t, y).
@@ -231,11 +245,12 @@ impl HybridSystem for IdealSystem {
         let n = self.buoy.n_dofs();
         let h = self.buoy.heave();
         let d = self.buoy.dim();
-        let held = matches!(self.mode, Mode::Latched(_));
+        let declutched = self.declutched();
+        let held = matches!(self.mode, Mode::Latched(_)) && !declutched;
         self.ext.fill(0.0);
-        self.ext[h] = self.pto.force(y[h], y[n + h]);
+        self.ext[h] = self.pto_force(y);
         let r = self.buoy.rhs(t, &y[..d], &mut dy[..d], &self.ext, held);
-        let v3 = if held { 0.0 } else { y[n + h] };
+        let v3 = if held || declutched { 0.0 } else { y[n + h] };
         dy[d + W_EXC] = r.p_exc;
         dy[d + W_RAD] = r.p_rad;
         dy[d + W_DRAG] = r.p_drag;
@@ -314,11 +329,13 @@ impl HybridSystem for IdealSystem {
                 let eta = self.buoy.excitation().elevation(t);
                 match self.controller.on_velocity_zero(t, eta, rising) {
                     Some(latch) => {
-                        let before = self.buoy.body().kinetic_energy(&y[n..2 * n]);
                         let v3 = y[n + h];
-                        y[n + h] = 0.0;
-                        self.impulse_energy +=
-                            before - self.buoy.body().kinetic_energy(&y[n..2 * n]);
+                        if !self.controller.declutches() {
+                            let before = self.buoy.body().kinetic_energy(&y[n..2 * n]);
+                            y[n + h] = 0.0;
+                            self.impulse_energy +=
+                                before - self.buoy.body().kinetic_energy(&y[n..2 * n]);
+                        }
                         self.latches.push(LatchInterval {
                             side: latch.side,
                             start: t,
@@ -342,9 +359,16 @@ impl HybridSystem for IdealSystem {
                 if let Some(last) = self.latches.last_mut() {
                     last.end = Some(t);
                 }
-                // The first motion after release sets which velocity zero comes next.
+                // The first motion after release sets which velocity zero comes next: the
+                // sign of the velocity (declutching: the buoy moved meanwhile), or of the
+                // acceleration where the velocity is zero (a held buoy).
                 self.mode = Mode::Free(Crossing::Either);
-                let a = self.free_heave_acceleration(t, y);
+                let v3 = y[n + h];
+                let a = if self.controller.declutches() && v3 != 0.0 {
+                    v3
+                } else {
+                    self.free_heave_acceleration(t, y)
+                };
                 self.mode = Mode::Free(if a > 0.0 {
                     Crossing::Falling
                 } else if a < 0.0 {

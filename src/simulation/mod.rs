@@ -457,7 +457,14 @@ mod tests {
             natural_period_s: 2.6,
             pto_damping_n_s_per_m: 2e5,
         };
-        let ctl = Controller::new(&Strategy::LatchDuration { duration_s: 3.0 }, &ctx).unwrap();
+        let ctl = Controller::new(
+            &Strategy::LatchDuration {
+                duration_s: 3.0,
+                damping_n_s_per_m: None,
+            },
+            &ctx,
+        )
+        .unwrap();
         let cfg = SimulationConfig {
             duration_s: 200.0,
             transient_s: 50.0,

@@ -248,6 +248,16 @@ impl Model {
     ) -> Result<Response> {
         config.validate()?;
         if let (Some(dev), PtoConfig::Thesis(_)) = (&self.thesis, &self.device.pto) {
+            // Its latching runs have no damper: the generators behind the flywheels load it.
+            if matches!(strategy, Strategy::DeclutchDuration { .. })
+                || strategy.engaged_damping().is_some()
+            {
+                return Err(Error::invalid(
+                    "strategy",
+                    "declutching and a latching strategy's damping are modelled with the \
+                     ideal PTO only (`device.pto.kind = \"ideal\"`)",
+                ));
+            }
             let ctx = ControlContext {
                 wave_height_m: h,
                 wave_period_s: t,

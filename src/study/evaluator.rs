@@ -2,7 +2,9 @@
 //! device (`simulation::Model`). A cell's wave components *and* its precomputed excitation
 //! force τexc(t), η(t) [3.5] are built once, from the cell's seed, and shared by every
 //! evaluation of its tuning (common random numbers; it also saves the precomputation, ~95 %
-//! of a 600 s run's cost when redone per evaluation).
+//! of a 600 s run's cost when redone per evaluation). The record's physical bounds
+//! ([`crate::study::bounds`]) are computed with it, and each run's stroke bound from the
+//! excursion it used.
 //!
 //! ```no_run
 //! use wecstudy::study::{Study, evaluator::SimulationEvaluator, sweep::{run_sweep, SweepOptions}};
@@ -18,6 +20,7 @@ use std::sync::Arc;
 use crate::control::Strategy;
 use crate::simulation::config::SimulationConfig;
 use crate::simulation::{Model, Response};
+use crate::study::bounds::PowerBounds;
 use crate::study::grid::{Cell, SeaStateSpec};
 use crate::study::{CellEvaluator, CellMetrics, SpectrumShape, Study};
 use crate::waves::{self, SeaState, WaveComponents, WaveExcitation};
@@ -41,6 +44,9 @@ pub struct PreparedCell {
     period: f64,
     regular_period: Option<f64>,
     config: SimulationConfig,
+    /// The record's Falnes limit and stroke-bound rate (`None` for a device with DOFs
+    /// besides heave).
+    pub bounds: Option<PowerBounds>,
 }
 
 impl SimulationEvaluator {
@@ -106,6 +112,8 @@ impl CellEvaluator for SimulationEvaluator {
         let excitation = self.model.excitation(&d.components, &config)?;
         let regular_period =
             matches!(cell.sea, SeaStateSpec::Regular { .. }).then_some(cell.sea.period());
+        let bounds =
+            PowerBounds::of_record(&self.model.hydro, &d.components, regular_period.is_some())?;
         Ok(PreparedCell {
             components: d.components,
             excitation: Arc::new(excitation),
@@ -113,6 +121,7 @@ impl CellEvaluator for SimulationEvaluator {
             period: cell.sea.period(),
             regular_period,
             config,
+            bounds,
         })
     }
 
@@ -142,6 +151,8 @@ impl CellEvaluator for SimulationEvaluator {
             outside_validity_fraction: ((s.submerged_time_s + s.emerged_time_s) / window).min(1.0),
             threshold_used_m: s.threshold_m,
             energy_residual: s.energy_residual,
+            radiation_limit_w: p.bounds.map(|b| b.radiation_limit_w),
+            stroke_limit_w: p.bounds.map(|b| b.stroke_limit_w(s.max_stroke_m)),
         })
     }
 

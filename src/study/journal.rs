@@ -23,8 +23,8 @@ use crate::study::schema::GridKind;
 use crate::study::sweep::{CellMetrics, CellRecord, Status};
 use crate::{Error, Result};
 
-const MAGIC: &str = "wecstudy-journal 1";
-const FIELDS: usize = 32;
+const MAGIC: &str = "wecstudy-journal 2";
+const FIELDS: usize = 36;
 
 /// An open journal, appending.
 #[derive(Debug)]
@@ -101,6 +101,10 @@ pub fn encode(r: &CellRecord) -> String {
         opt(r.on_bound),
         r.status.name().into(),
         esc(&r.message),
+        opt(m.and_then(|m| m.radiation_limit_w)),
+        opt(m.and_then(|m| m.stroke_limit_w)),
+        opt(r.damping_on_bound),
+        opt(r.control_on_bound),
         "END".into(),
     ];
     debug_assert_eq!(f.len(), FIELDS);
@@ -122,6 +126,14 @@ pub fn decode(line: &str) -> Option<CellRecord> {
             x(s).map(Some)
         }
     };
+    let ob = |s: &str| -> Option<Option<bool>> {
+        match s {
+            "" => Some(None),
+            "true" => Some(Some(true)),
+            "false" => Some(Some(false)),
+            _ => None,
+        }
+    };
     let has_metrics = f[16] == "1";
     let metrics = if has_metrics {
         Some(CellMetrics {
@@ -134,6 +146,8 @@ pub fn decode(line: &str) -> Option<CellRecord> {
             outside_validity_fraction: x(f[23])?,
             threshold_used_m: ox(f[24])?,
             energy_residual: x(f[25])?,
+            radiation_limit_w: ox(f[31])?,
+            stroke_limit_w: ox(f[32])?,
         })
     } else {
         None
@@ -168,12 +182,9 @@ pub fn decode(line: &str) -> Option<CellRecord> {
         metrics,
         wave_power_flux_w_per_m: x(f[26])?,
         evaluations: u(f[27])?,
-        on_bound: match f[28] {
-            "" => None,
-            "true" => Some(true),
-            "false" => Some(false),
-            _ => return None,
-        },
+        on_bound: ob(f[28])?,
+        damping_on_bound: ob(f[33])?,
+        control_on_bound: ob(f[34])?,
         status: Status::parse(f[29])?,
         message: unesc(f[30]),
     })

@@ -10,9 +10,11 @@
 //! ```
 //!
 //! The pieces: [`schema`] (the file as written), [`grid`] (sea states and cells),
-//! [`occurrence`] (Haver–Nyhus scatter), [`tuning`] (argmin Brent), [`sweep`] (rayon,
+//! [`occurrence`] (Haver–Nyhus scatter), [`tuning`] (argmin Brent, Nelder–Mead), [`bounds`]
+//! (Falnes and Budal limits of each cell), [`sweep`] (rayon,
 //! journal, shards), [`matrix`] (power matrices, ratios, AEP).
 
+pub mod bounds;
 pub mod evaluator;
 pub mod grid;
 pub mod journal;
@@ -100,6 +102,9 @@ pub struct StrategySpec {
     pub kind: StrategyKind,
     /// How its parameter is chosen.
     pub param: ParamSpec,
+    /// Bounds (N·s/m) of a switching strategy's damping tuned jointly with `param`
+    /// (`tune.damping_n_s_per_m`); `None`: it uses the PTO's damping.
+    pub joint_damping: Option<(f64, f64)>,
 }
 
 /// A validated `[site]`.
@@ -426,20 +431,30 @@ impl Study {
                     format!("`{}` is used by two strategies", s.name),
                 );
             }
-            // Which fixed-value key this kind takes, and which ones it must not have.
-            let fixed: [(&str, &Option<Spanned<f64>>, StrategyKind); 3] = [
+            // Which fixed-value key each kind takes, and which ones it must not have.
+            type Fixed<'a> = (&'a str, &'a Option<Spanned<f64>>, &'a [StrategyKind]);
+            let fixed: [Fixed; 3] = [
                 (
                     "damping_n_s_per_m",
                     &s.damping_n_s_per_m,
-                    StrategyKind::LinearDamping,
+                    &[StrategyKind::LinearDamping],
                 ),
-                ("threshold_m", &s.threshold_m, StrategyKind::LatchThreshold),
-                ("duration_s", &s.duration_s, StrategyKind::LatchDuration),
+                (
+                    "threshold_m",
+                    &s.threshold_m,
+                    &[StrategyKind::LatchThreshold],
+                ),
+                (
+                    "duration_s",
+                    &s.duration_s,
+                    &[StrategyKind::LatchDuration, StrategyKind::DeclutchDuration],
+                ),
             ];
             let mut value = None;
-            for (k, v, kind) in fixed {
+            for (k, v, kinds) in fixed {
                 if let Some(v) = v {
-                    if kind != s.kind {
+                    let kind = s.kind;
+                    if !kinds.contains(&kind) {
                         return cx.err(
                             v.span(),
                             &key(k),
@@ -480,6 +495,7 @@ impl Study {
                     }
                 }
             };
+            let mut joint_damping = None;
             let tuned = match &s.tune {
                 None => None,
                 Some(t) => {
@@ -529,6 +545,45 @@ impl Study {
                             format!("must be in (0, 1), got {}", t.tolerance),
                         );
                     }
+                    if let Some([lo, hi]) = t.damping_n_s_per_m {
+                        let k = key("tune.damping_n_s_per_m");
+                        if !s.kind.switches() {
+                            return cx.err(
+                                tspan,
+                                &k,
+                                format!(
+                                    "applies to latching and declutching kinds, not `{}`",
+                                    s.kind.name()
+                                ),
+                            );
+                        }
+                        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < hi) {
+                            return cx.err(
+                                tspan,
+                                &k,
+                                format!(
+                                    "needs 0 < lower < upper (searched on its logarithm), \
+                                     got [{lo}, {hi}]"
+                                ),
+                            );
+                        }
+                        if matches!(device.pto, crate::simulation::PtoConfig::Thesis(_)) {
+                            return cx.err(
+                                tspan,
+                                &k,
+                                "the thesis PTO's latching runs have no damper to tune \
+                                 (its generators load it): use `device.pto.kind = \"ideal\"`",
+                            );
+                        }
+                        if t.max_evaluations < 4 {
+                            return cx.err(
+                                tspan,
+                                &key("tune.max_evaluations"),
+                                "a joint tuning needs at least 4 (the first simplex is 3)",
+                            );
+                        }
+                        joint_damping = Some((lo, hi));
+                    }
                     Some(ParamSpec::Tuned {
                         lower: t.lower,
                         upper: t.upper,
@@ -538,6 +593,16 @@ impl Study {
                     })
                 }
             };
+            if s.kind == StrategyKind::DeclutchDuration
+                && matches!(device.pto, crate::simulation::PtoConfig::Thesis(_))
+            {
+                return cx.err(
+                    span,
+                    &key("kind"),
+                    "declutch_duration is modelled with the ideal PTO only \
+                     (`device.pto.kind = \"ideal\"`)",
+                );
+            }
             let given = value.is_some() as u8 + rule.is_some() as u8 + tuned.is_some() as u8;
             if given > 1 {
                 return cx.err(
@@ -583,6 +648,7 @@ impl Study {
                 name: s.name.clone(),
                 kind: s.kind,
                 param,
+                joint_damping,
             });
         }
 

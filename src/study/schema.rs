@@ -180,6 +180,8 @@ pub enum StrategyKind {
     LatchThreshold,
     /// Latch at zero heave velocity, release after a fixed duration.
     LatchDuration,
+    /// Switch the PTO damping off at zero heave velocity for a fixed duration (declutching).
+    DeclutchDuration,
 }
 
 impl StrategyKind {
@@ -190,7 +192,19 @@ impl StrategyKind {
             StrategyKind::LinearDamping => "linear_damping",
             StrategyKind::LatchThreshold => "latch_threshold",
             StrategyKind::LatchDuration => "latch_duration",
+            StrategyKind::DeclutchDuration => "declutch_duration",
         }
+    }
+
+    /// True for the kinds that switch at velocity zeros (latching, declutching): their
+    /// damping while engaged can be tuned jointly with their own parameter.
+    pub fn switches(self) -> bool {
+        matches!(
+            self,
+            StrategyKind::LatchThreshold
+                | StrategyKind::LatchDuration
+                | StrategyKind::DeclutchDuration
+        )
     }
 }
 
@@ -200,7 +214,7 @@ impl StrategyKind {
 pub struct StrategySection {
     /// Name in the results (`strategy` column, file names).
     pub name: String,
-    /// `none`, `linear_damping`, `latch_threshold` or `latch_duration`.
+    /// `none`, `linear_damping`, `latch_threshold`, `latch_duration` or `declutch_duration`.
     pub kind: StrategyKind,
     /// Threshold rule of `latch_threshold` when not tuned: `thesis` [2.60] or `timing`.
     #[serde(default)]
@@ -211,7 +225,8 @@ pub struct StrategySection {
     /// A fixed threshold, m (`latch_threshold` without `tune` and without `rule`).
     #[serde(default)]
     pub threshold_m: Option<Spanned<f64>>,
-    /// A fixed latching duration, s (`latch_duration` without `tune`).
+    /// A fixed latching or declutching duration, s (`latch_duration`, `declutch_duration`
+    /// without `tune`).
     #[serde(default)]
     pub duration_s: Option<Spanned<f64>>,
     /// Tune the strategy's parameter per sea state within bounds.
@@ -232,7 +247,9 @@ pub enum BoundScale {
     Period,
 }
 
-/// `tune = { … }`: bounded 1-D tuning with Brent's method (argmin).
+/// `tune = { … }`: bounded 1-D tuning with Brent's method (argmin), or with
+/// `damping_n_s_per_m` a joint 2-D tuning of a switching strategy's parameter and its
+/// damping with Nelder–Mead (argmin).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TuneSection {
@@ -246,9 +263,14 @@ pub struct TuneSection {
     /// Most objective evaluations (simulations) per tuning, ≥ 3.
     #[serde(default = "default_max_evaluations")]
     pub max_evaluations: usize,
-    /// Relative tolerance on the tuned variable (on log(damping) for a damping).
+    /// Relative tolerance on the tuned variable (on log(damping) for a damping); for a
+    /// joint tuning, on the spread of mean power over the simplex.
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
+    /// `[lower, upper]`, N·s/m: tune the damping of a latching or declutching strategy
+    /// jointly with its parameter (searched on its logarithm); absent: the PTO's damping.
+    #[serde(default)]
+    pub damping_n_s_per_m: Option<[f64; 2]>,
 }
 
 fn default_max_evaluations() -> usize {

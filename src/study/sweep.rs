@@ -29,7 +29,7 @@ use crate::simulation::response::energy_balance_closes;
 use crate::study::grid::{Cell, CellKey, SeaStateSpec, Shard};
 use crate::study::journal::Journal;
 use crate::study::schema::{BoundScale, GridKind, Objective, StrategyKind};
-use crate::study::tuning::{TuneSpec, maximise};
+use crate::study::tuning::{JointSpec, TuneSpec, maximise, maximise_joint};
 use crate::study::{ParamSpec, StrategySpec, Study};
 use crate::{Error, Result};
 
@@ -60,9 +60,37 @@ pub struct CellMetrics {
     /// error. Above [`crate::simulation::response::ENERGY_RESIDUAL_LIMIT`] the record's
     /// message says so.
     pub energy_residual: f64,
+    /// Falnes' radiation limit of the mean absorbed power in the cell's record, W (heave
+    /// alone; `None` where not computed): Σ |F̂₃(ωⱼ)|² aⱼ² / (8 B₃₃(ωⱼ)) [model.md section 9].
+    pub radiation_limit_w: Option<f64>,
+    /// The stroke-limited (Budal) bound of the mean absorbed power for the largest heave
+    /// excursion this run used, W (`None` where not computed) [model.md section 9].
+    pub stroke_limit_w: Option<f64>,
 }
 
 impl CellMetrics {
+    /// The physical bounds the mechanical power exceeds, as a note for the record's message
+    /// (`None` when within both): a model or integration error, never a result.
+    pub fn bound_violation(&self) -> Option<String> {
+        let p = self.mean_power_mech_w;
+        let over: Vec<String> = [
+            ("radiation (Falnes) limit", self.radiation_limit_w),
+            ("stroke (Budal) bound", self.stroke_limit_w),
+        ]
+        .into_iter()
+        .filter_map(|(what, b)| {
+            b.filter(|b| p > *b)
+                .map(|b| format!("{what} {:.4e} W by {:.2} %", b, 100.0 * (p / b - 1.0)))
+        })
+        .collect();
+        (!over.is_empty()).then(|| {
+            format!(
+                "ABOVE A PHYSICAL BOUND: mean power {p:.4e} W exceeds the {} (a model error)",
+                over.join(" and the ")
+            )
+        })
+    }
+
     /// The objective's mean power, W.
     pub fn power(&self, objective: Objective) -> Result<f64> {
         match objective {
@@ -162,7 +190,7 @@ pub struct CellRecord {
     pub seed: Option<u64>,
     /// Simulated duration, s.
     pub duration_s: f64,
-    /// Damping used, N·s/m.
+    /// Damping used, N·s/m (by a latching or declutching strategy: while engaged).
     pub damping_n_s_per_m: Option<f64>,
     /// Latching threshold used, m.
     pub latch_threshold_m: Option<f64>,
@@ -176,6 +204,10 @@ pub struct CellRecord {
     pub evaluations: usize,
     /// Whether a tuned optimum sits on a bound (`None` when not tuned).
     pub on_bound: Option<bool>,
+    /// Whether the tuned damping sits on a bound of its search (`None` when not tuned).
+    pub damping_on_bound: Option<bool>,
+    /// Whether the tuned threshold or duration sits on a bound (`None` when not tuned).
+    pub control_on_bound: Option<bool>,
     /// Ok or failed.
     pub status: Status,
     /// Why it failed, or notes (empty when none).
@@ -324,7 +356,9 @@ fn tune_spec(strategy: &StrategySpec, sea: &SeaStateSpec) -> Option<TuneSpec> {
     })
 }
 
-fn params_of(kind: StrategyKind, x: f64) -> Params {
+/// The strategy with parameter `x` and, for a switching kind, the damping `b` while engaged
+/// (`None`: the PTO's).
+fn params_of(kind: StrategyKind, x: f64, b: Option<f64>) -> Params {
     match kind {
         StrategyKind::None => Strategy::None,
         StrategyKind::LinearDamping => Strategy::LinearDamping {
@@ -333,9 +367,28 @@ fn params_of(kind: StrategyKind, x: f64) -> Params {
         StrategyKind::LatchThreshold => Strategy::LatchThreshold {
             threshold_m: Some(x),
             rule: Default::default(),
+            damping_n_s_per_m: b,
         },
-        StrategyKind::LatchDuration => Strategy::LatchDuration { duration_s: x },
+        StrategyKind::LatchDuration => Strategy::LatchDuration {
+            duration_s: x,
+            damping_n_s_per_m: b,
+        },
+        StrategyKind::DeclutchDuration => Strategy::DeclutchDuration {
+            duration_s: x,
+            damping_n_s_per_m: b,
+        },
     }
+}
+
+/// Where a joint tuning starts: the middle of the control parameter's span (the sweep
+/// knows no model of the optimum) and the ideal PTO's damping (the fixed-damping point;
+/// clamped into the search), else the geometric middle of the damping's span.
+fn joint_start(study: &Study, control: &TuneSpec, damping: &TuneSpec) -> [f64; 2] {
+    let b = match &study.device.pto {
+        crate::simulation::PtoConfig::Ideal(p) => p.damping_n_s_per_m,
+        _ => (damping.lower * damping.upper).sqrt(),
+    };
+    [0.5 * (control.lower + control.upper), b]
 }
 
 /// Evaluates (and tunes) one cell; never fails: a failure is a record with its reason.
@@ -370,6 +423,8 @@ pub fn evaluate_prepared<E: CellEvaluator>(
         wave_power_flux_w_per_m: evaluator.wave_power_flux(&cell.sea),
         evaluations: 0,
         on_bound: None,
+        damping_on_bound: None,
+        control_on_bound: None,
         status: Status::Failed,
         message: String::new(),
     };
@@ -381,39 +436,91 @@ pub fn evaluate_prepared<E: CellEvaluator>(
         }
     };
     let objective = study.objective;
-    let outcome: Result<(Params, CellMetrics, usize, Option<bool>)> =
-        match (&strategy.param, tune_spec(strategy, &cell.sea)) {
-            (_, Some(spec)) => {
-                let mut eval = |x: f64| {
-                    let m = evaluator.evaluate(prepared, cell, &params_of(strategy.kind, x))?;
-                    Ok((m.power(objective)?, m))
+    // (parameters, what was measured, evaluations, on_bound of [the control, the damping]).
+    type Outcome = (Params, CellMetrics, usize, [Option<bool>; 2]);
+    let outcome: Result<Outcome> = match (
+        &strategy.param,
+        tune_spec(strategy, &cell.sea),
+        strategy.joint_damping,
+    ) {
+        (
+            ParamSpec::Tuned {
+                max_evaluations,
+                tolerance,
+                ..
+            },
+            Some(spec),
+            Some((lo, hi)),
+        ) => {
+            let damping = TuneSpec {
+                lower: lo,
+                upper: hi,
+                log: true,
+                ..spec
+            };
+            let joint = JointSpec {
+                axes: [spec, damping],
+                start: joint_start(study, &spec, &damping),
+                max_evaluations: *max_evaluations,
+                tolerance: *tolerance,
+            };
+            let mut eval = |x: f64, b: f64| {
+                let m =
+                    evaluator.evaluate(prepared, cell, &params_of(strategy.kind, x, Some(b)))?;
+                Ok((m.power(objective)?, m))
+            };
+            maximise_joint(&joint, &mut eval).map(|o| {
+                (
+                    params_of(strategy.kind, o.params[0], Some(o.params[1])),
+                    o.best,
+                    o.evaluations,
+                    [Some(o.on_bound[0]), Some(o.on_bound[1])],
+                )
+            })
+        }
+        (_, Some(spec), _) => {
+            let mut eval = |x: f64| {
+                let m = evaluator.evaluate(prepared, cell, &params_of(strategy.kind, x, None))?;
+                Ok((m.power(objective)?, m))
+            };
+            maximise(&spec, &mut eval).map(|o| {
+                let on = Some(o.on_bound);
+                let on_bound = if strategy.kind == StrategyKind::LinearDamping {
+                    [None, on]
+                } else {
+                    [on, None]
                 };
-                maximise(&spec, &mut eval).map(|o| {
-                    (
-                        params_of(strategy.kind, o.param),
-                        o.best,
-                        o.evaluations,
-                        Some(o.on_bound),
-                    )
-                })
-            }
-            (param, None) => {
-                let params = match *param {
-                    ParamSpec::Nothing => Strategy::None,
-                    ParamSpec::Fixed(v) => params_of(strategy.kind, v),
-                    ParamSpec::Rule(rule) => Strategy::LatchThreshold {
-                        threshold_m: None,
-                        rule,
-                    },
-                    ParamSpec::Tuned { .. } => params_of(strategy.kind, f64::NAN),
-                };
-                evaluator
-                    .evaluate(prepared, cell, &params)
-                    .and_then(|m| m.power(objective).map(|_| (params, m, 1, None)))
-            }
-        };
+                (
+                    params_of(strategy.kind, o.param, None),
+                    o.best,
+                    o.evaluations,
+                    on_bound,
+                )
+            })
+        }
+        (param, None, _) => {
+            let params = match *param {
+                ParamSpec::Nothing => Strategy::None,
+                ParamSpec::Fixed(v) => params_of(strategy.kind, v, None),
+                ParamSpec::Rule(rule) => Strategy::LatchThreshold {
+                    threshold_m: None,
+                    rule,
+                    damping_n_s_per_m: None,
+                },
+                ParamSpec::Tuned { .. } => params_of(strategy.kind, f64::NAN, None),
+            };
+            evaluator
+                .evaluate(prepared, cell, &params)
+                .and_then(|m| m.power(objective).map(|_| (params, m, 1, [None, None])))
+        }
+    };
     match outcome {
-        Ok((params, metrics, evaluations, on_bound)) => {
+        Ok((params, metrics, evaluations, [control_on_bound, damping_on_bound])) => {
+            // A switching strategy without its own damping uses the ideal PTO's.
+            let pto_damping = match &study.device.pto {
+                crate::simulation::PtoConfig::Ideal(p) => Some(p.damping_n_s_per_m),
+                _ => None,
+            };
             match params {
                 Strategy::LinearDamping { damping_n_s_per_m } => {
                     rec.damping_n_s_per_m = Some(damping_n_s_per_m)
@@ -421,12 +528,24 @@ pub fn evaluate_prepared<E: CellEvaluator>(
                 Strategy::LatchThreshold { threshold_m, .. } => {
                     rec.latch_threshold_m = threshold_m.or(metrics.threshold_used_m)
                 }
-                Strategy::LatchDuration { duration_s } => rec.latch_duration_s = Some(duration_s),
+                Strategy::LatchDuration { duration_s, .. }
+                | Strategy::DeclutchDuration { duration_s, .. } => {
+                    rec.latch_duration_s = Some(duration_s)
+                }
                 Strategy::None => {}
             }
+            if params.latches() || matches!(params, Strategy::DeclutchDuration { .. }) {
+                rec.damping_n_s_per_m = params.engaged_damping().or(pto_damping);
+            }
+            let on_bound = match (control_on_bound, damping_on_bound) {
+                (None, None) => None,
+                (a, b) => Some(a.unwrap_or(false) || b.unwrap_or(false)),
+            };
             rec.metrics = Some(metrics);
             rec.evaluations = evaluations;
             rec.on_bound = on_bound;
+            rec.damping_on_bound = damping_on_bound;
+            rec.control_on_bound = control_on_bound;
             rec.status = Status::Ok;
             if on_bound == Some(true) {
                 rec.message = "tuned optimum on a bound of the search".to_string();
@@ -442,6 +561,9 @@ pub fn evaluate_prepared<E: CellEvaluator>(
                     "buoy outside the linear model's validity {:.1} % of the time",
                     100.0 * metrics.outside_validity_fraction
                 ));
+            }
+            if let Some(v) = metrics.bound_violation() {
+                note(v);
             }
             if !energy_balance_closes(metrics.energy_residual) {
                 note(format!(

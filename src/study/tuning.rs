@@ -1,6 +1,8 @@
-//! Bounded 1-D tuning of a strategy's parameter for the highest mean power: Brent's method
-//! (argmin's `BrentOpt`), on log(damping) for a damping (better conditioned: the power
-//! curve is nearly symmetric in log µ around its optimum).
+//! Bounded tuning of a strategy's parameters for the highest mean power: in 1-D Brent's
+//! method (argmin's `BrentOpt`), on log(damping) for a damping (better conditioned: the
+//! power curve is nearly symmetric in log µ around its optimum); in 2-D — a latching or
+//! declutching parameter with its damping — Nelder–Mead (argmin's `NelderMead`) on the
+//! unit square of the two bounded axes ([`maximise_joint`]).
 //!
 //! ```
 //! use wecstudy::study::tuning::{maximise, TuneSpec};
@@ -12,11 +14,24 @@
 //!
 //! Every evaluation of one tuning uses the same seed (common random numbers), so the
 //! objective is a smooth function of the parameter and Brent's parabolic steps apply.
+//!
+//! ```
+//! use wecstudy::study::tuning::{maximise_joint, JointSpec, TuneSpec};
+//! // A ridge with its maximum at (0.4, 3e5), the two parameters coupled.
+//! let axis = |lower, upper, log| TuneSpec { lower, upper, log, max_evaluations: 0, tolerance: 0.0 };
+//! let spec = JointSpec { axes: [axis(0.0, 1.0, false), axis(1e4, 1e7, true)], start: [0.5, 2e5],
+//!                        max_evaluations: 60, tolerance: 1e-6 };
+//! let f = |x: f64, b: f64| { let l = (b / 3e5).ln(); Ok((1.0 - (x - 0.4 - 0.1 * l).powi(2) - 0.2 * l * l, ())) };
+//! let out = maximise_joint(&spec, f).unwrap();
+//! assert!((out.params[0] - 0.4).abs() < 1e-2 && (out.params[1] / 3e5 - 1.0).abs() < 0.05);
+//! assert!(out.evaluations <= 60 && out.on_bound == [false, false]);
+//! ```
 
 use std::cell::RefCell;
 
 use argmin::core::{CostFunction, Executor};
 use argmin::solver::brent::BrentOpt;
+use argmin::solver::neldermead::NelderMead;
 
 use crate::{Error, Result};
 
@@ -149,6 +164,236 @@ pub fn maximise<M, F: FnMut(f64) -> Result<(f64, M)>>(
     let on_bound = u - a <= margin || b - u <= margin;
     Ok(TuneOutcome {
         param,
+        power,
+        best,
+        evaluations,
+        on_bound,
+    })
+}
+
+/// A joint 2-D search: each parameter's bounds and scale as in [`TuneSpec`] (its own
+/// `max_evaluations` and `tolerance` unused), a start point, the budget and the tolerance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointSpec {
+    /// The two parameters' bounds and scales.
+    pub axes: [TuneSpec; 2],
+    /// Where the first simplex is centred (clamped into the bounds).
+    pub start: [f64; 2],
+    /// Most evaluations of the objective (≥ 4: the first simplex takes 3).
+    pub max_evaluations: usize,
+    /// Stop when the spread (standard deviation) of the simplex's powers falls below this
+    /// fraction of the power at the start.
+    pub tolerance: f64,
+}
+
+/// What a joint tuning found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointOutcome<M> {
+    /// The best parameters evaluated.
+    pub params: [f64; 2],
+    /// The objective (mean power, W) there.
+    pub power: f64,
+    /// What the evaluation returned there.
+    pub best: M,
+    /// Evaluations made (distinct points: a point clamped onto one already evaluated is free).
+    pub evaluations: usize,
+    /// Per parameter, whether the optimum sits within 1 % of its searched span from a bound.
+    pub on_bound: [bool; 2],
+}
+
+/// The unit square's coordinate of a parameter and back.
+fn to_unit(s: &TuneSpec, x: f64) -> f64 {
+    if s.log {
+        (x.ln() - s.lower.ln()) / (s.upper.ln() - s.lower.ln())
+    } else {
+        (x - s.lower) / (s.upper - s.lower)
+    }
+}
+fn from_unit(s: &TuneSpec, u: f64) -> f64 {
+    if s.log {
+        (s.lower.ln() + u * (s.upper.ln() - s.lower.ln())).exp()
+    } else {
+        s.lower + u * (s.upper - s.lower)
+    }
+}
+
+type Memo<M> = Vec<([f64; 2], f64, M)>;
+
+struct JointObjective<'a, M, F: FnMut(f64, f64) -> Result<(f64, M)>> {
+    f: RefCell<F>,
+    spec: &'a JointSpec,
+    memo: &'a RefCell<Memo<M>>,
+    reference: RefCell<Option<f64>>,
+    error: &'a RefCell<Option<Error>>,
+}
+
+const BUDGET_SPENT: &str = "evaluation budget spent";
+
+impl<M: Clone, F: FnMut(f64, f64) -> Result<(f64, M)>> CostFunction for JointObjective<'_, M, F> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    /// −P(clamped point)/P_start plus the distance outside the unit square: a point outside
+    /// the bounds costs more than its projection, so the simplex comes back.
+    fn cost(&self, u: &Vec<f64>) -> std::result::Result<f64, argmin::core::Error> {
+        let c = [u[0].clamp(0.0, 1.0), u[1].clamp(0.0, 1.0)];
+        let outside = ((u[0] - c[0]).powi(2) + (u[1] - c[1]).powi(2)).sqrt();
+        let known = self
+            .memo
+            .borrow()
+            .iter()
+            .find(|(p, ..)| *p == c)
+            .map(|m| m.1);
+        let power = match known {
+            Some(p) => p,
+            None => {
+                // argmin's Nelder–Mead unwraps the costs of its first simplex: those three
+                // evaluations answer +∞ after a failure instead of an error.
+                let first_simplex = self.memo.borrow().len() < 3;
+                if self.error.borrow().is_some()
+                    || self.memo.borrow().len() >= self.spec.max_evaluations
+                {
+                    if first_simplex {
+                        return Ok(f64::INFINITY);
+                    }
+                    return Err(argmin::core::Error::msg(BUDGET_SPENT));
+                }
+                let x = [
+                    from_unit(&self.spec.axes[0], c[0]),
+                    from_unit(&self.spec.axes[1], c[1]),
+                ];
+                match (self.f.borrow_mut())(x[0], x[1]) {
+                    Ok((p, m)) if p.is_finite() => {
+                        self.memo.borrow_mut().push((c, p, m));
+                        p
+                    }
+                    Ok((p, _)) => {
+                        let e = Error::numerical(format!(
+                            "mean power is {p} at parameters ({:.6e}, {:.6e})",
+                            x[0], x[1]
+                        ));
+                        *self.error.borrow_mut() = Some(e);
+                        return if first_simplex {
+                            Ok(f64::INFINITY)
+                        } else {
+                            Err(argmin::core::Error::msg("objective not finite"))
+                        };
+                    }
+                    Err(e) => {
+                        let e = Error::numerical(format!(
+                            "at parameters ({:.6e}, {:.6e}): {e}",
+                            x[0], x[1]
+                        ));
+                        *self.error.borrow_mut() = Some(e);
+                        return if first_simplex {
+                            Ok(f64::INFINITY)
+                        } else {
+                            Err(argmin::core::Error::msg("evaluation failed"))
+                        };
+                    }
+                }
+            }
+        };
+        let reference = *self
+            .reference
+            .borrow_mut()
+            .get_or_insert(power.abs().max(1.0));
+        Ok(-power / reference + outside)
+    }
+}
+
+/// Maximises `f(x₁, x₂) = (power, metrics)` over `spec`'s box with argmin's Nelder–Mead on
+/// the unit square (each axis linear or logarithmic as its [`TuneSpec`] says; a point
+/// outside is evaluated at its projection and penalised by its distance). It stops when the
+/// simplex's powers agree to `spec.tolerance` or the budget is spent, and returns the best
+/// point evaluated. An error of `f` stops the tuning and is returned.
+pub fn maximise_joint<M: Clone, F: FnMut(f64, f64) -> Result<(f64, M)>>(
+    spec: &JointSpec,
+    f: F,
+) -> Result<JointOutcome<M>> {
+    for (i, a) in spec.axes.iter().enumerate() {
+        if !(a.lower.is_finite() && a.upper.is_finite()) || a.lower >= a.upper {
+            return Err(Error::invalid(
+                "tune",
+                format!(
+                    "parameter {}: bounds [{}, {}] need lower < upper",
+                    i + 1,
+                    a.lower,
+                    a.upper
+                ),
+            ));
+        }
+        if a.log && a.lower <= 0.0 {
+            return Err(Error::invalid(
+                "tune.lower",
+                "must be > 0 for a search on the logarithm",
+            ));
+        }
+    }
+    if spec.max_evaluations < 4 {
+        return Err(Error::invalid(
+            "tune.max_evaluations",
+            "must be at least 4 for a joint tuning",
+        ));
+    }
+    if !(spec.tolerance > 0.0 && spec.tolerance.is_finite()) {
+        return Err(Error::invalid("tune.tolerance", "must be finite and > 0"));
+    }
+    let u0: Vec<f64> = (0..2)
+        .map(|i| {
+            let u = to_unit(&spec.axes[i], spec.start[i]);
+            if u.is_finite() {
+                u.clamp(0.0, 1.0)
+            } else {
+                0.5
+            }
+        })
+        .collect();
+    // The first simplex: the start and a step of a quarter of each span, inwards.
+    let step = |u: f64| if u + 0.25 <= 1.0 { u + 0.25 } else { u - 0.25 };
+    let simplex = vec![
+        u0.clone(),
+        vec![step(u0[0]), u0[1]],
+        vec![u0[0], step(u0[1])],
+    ];
+    let solver = NelderMead::new(simplex)
+        .with_sd_tolerance(spec.tolerance)
+        .map_err(|e| Error::numerical(format!("tuning: {e}")))?;
+    let (memo, error) = (RefCell::new(Vec::new()), RefCell::new(None));
+    let problem = JointObjective {
+        f: RefCell::new(f),
+        spec,
+        memo: &memo,
+        reference: RefCell::new(None),
+        error: &error,
+    };
+    // Every iteration evaluates at least one new point or re-uses a clamped one, so the
+    // budget, not the iteration count, ends a search that does not converge.
+    let run = Executor::new(problem, solver)
+        .configure(|s| s.max_iters(4 * spec.max_evaluations as u64))
+        .run()
+        .map(|_| ());
+    if let Some(e) = error.into_inner() {
+        return Err(e);
+    }
+    if let Err(e) = run
+        && !e.to_string().contains(BUDGET_SPENT)
+    {
+        return Err(Error::numerical(format!("tuning failed: {e}")));
+    }
+    let memo = memo.into_inner();
+    let evaluations = memo.len();
+    let Some((u, power, best)) = memo
+        .into_iter()
+        .max_by(|a, b| a.1.partial_cmp(&b.1).unwrap_or(std::cmp::Ordering::Equal))
+    else {
+        return Err(Error::numerical("tuning made no evaluation"));
+    };
+    let on_bound = [u[0] <= 0.01 || u[0] >= 0.99, u[1] <= 0.01 || u[1] >= 0.99];
+    Ok(JointOutcome {
+        params: [
+            from_unit(&spec.axes[0], u[0]),
+            from_unit(&spec.axes[1], u[1]),
+        ],
         power,
         best,
         evaluations,
