@@ -664,7 +664,45 @@ fn optimal_damping(
     Ok((best.power, best.param))
 }
 
-/// Fig. 4.7: mean mechanical power in regular waves against T (H = 2 m) and H (T = 8 s).
+/// Latching with its threshold (0 … 1.2 H/2) and damping (10⁴ … 10⁷ N·s/m) tuned jointly
+/// for the highest mean power (the study's Nelder–Mead); returns that power, W.
+fn tuned_latching(
+    model: &Model,
+    sea: &SeaState,
+    cfg: &SimulationConfig,
+    evaluations: usize,
+) -> Result<f64> {
+    use crate::study::tuning::{JointSpec, TuneSpec, maximise_joint};
+    let SeaState::Regular { height, .. } = *sea else {
+        return Err(crate::Error::invalid("sea", "fig. 4.7 runs regular waves"));
+    };
+    let axis = |lower, upper, log| TuneSpec {
+        lower,
+        upper,
+        log,
+        max_evaluations: evaluations,
+        tolerance: 1e-3,
+    };
+    let spec = JointSpec {
+        axes: [axis(0.0, 0.6 * height, false), axis(1e4, 1e7, true)],
+        start: [0.3 * height, damping_of(model)],
+        max_evaluations: evaluations.max(4),
+        tolerance: 1e-3,
+    };
+    let best = maximise_joint(&spec, |threshold, damping| {
+        let s = Strategy::LatchThreshold {
+            threshold_m: Some(threshold),
+            rule: ThresholdRule::Thesis,
+            damping_n_s_per_m: Some(damping),
+        };
+        let r = checked(model.simulate(sea, &s, cfg)?, "tuned phase control")?;
+        Ok((r.summary.mean_power_mech_w, ()))
+    })?;
+    Ok(best.power)
+}
+
+/// Fig. 4.7: mean mechanical power in regular waves against T (H = 2 m) and H (T = 8 s):
+/// optimal linear damping, latching by the thesis's rule [2.60], and latching tuned.
 fn fig_4_7(args: &Args, ctx: &Context) -> Result<Made> {
     let model = ctx.model()?;
     let (periods, heights, evals, d): (Vec<f64>, Vec<f64>, usize, f64) = if args.quick {
@@ -679,18 +717,19 @@ fn fig_4_7(args: &Args, ctx: &Context) -> Result<Made> {
     };
     let (h_fixed, t_fixed) = (2.0, 8.0);
     let cfg = run_config(d, d / 2.0, false);
-    let run = |sea: SeaState| -> Result<(f64, f64)> {
+    let run = |sea: SeaState| -> Result<(f64, f64, f64)> {
         let (pd, _) = optimal_damping(model, &sea, &cfg, evals)?;
         let pl = checked(model.simulate(&sea, &latching(), &cfg)?, "phase control")?
             .summary
             .mean_power_mech_w;
-        Ok((pd, pl))
+        let pj = tuned_latching(model, &sea, &cfg, 3 * evals)?;
+        Ok((pd, pl, pj))
     };
-    let by_t: Vec<(f64, f64)> = periods
+    let by_t: Vec<(f64, f64, f64)> = periods
         .iter()
         .map(|t| run(regular(h_fixed, *t)))
         .collect::<Result<_>>()?;
-    let by_h: Vec<(f64, f64)> = heights
+    let by_h: Vec<(f64, f64, f64)> = heights
         .iter()
         .map(|h| run(regular(*h, t_fixed)))
         .collect::<Result<_>>()?;
@@ -700,20 +739,26 @@ fn fig_4_7(args: &Args, ctx: &Context) -> Result<Made> {
             periods: periods.clone(),
             damping_vs_period: by_t.iter().map(|p| p.0).collect(),
             phase_vs_period: by_t.iter().map(|p| p.1).collect(),
+            tuned_vs_period: by_t.iter().map(|p| p.2).collect(),
             period: t_fixed,
             heights: heights.clone(),
             damping_vs_height: by_h.iter().map(|p| p.0).collect(),
             phase_vs_height: by_h.iter().map(|p| p.1).collect(),
+            tuned_vs_height: by_h.iter().map(|p| p.2).collect(),
             waves: format!(
-                "regular waves; latching with the thesis threshold and {:.0} kN·s/m",
+                "regular waves; [2.60] latching at {:.0} kN·s/m",
                 damping_of(model) / 1e3
             ),
         },
         &args.out,
     )?;
-    let ratios: Vec<f64> = by_t.iter().chain(&by_h).map(|(d, l)| l / d).collect();
-    let max = ratios.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let min = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+    let range = |f: fn(&(f64, f64, f64)) -> f64| {
+        let r: Vec<f64> = by_t.iter().chain(&by_h).map(f).collect();
+        let max = r.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (r.iter().copied().fold(f64::INFINITY, f64::min), max)
+    };
+    let (min, max) = range(|p| p.1 / p.0);
+    let (tmin, tmax) = range(|p| p.2 / p.0);
     let (k, _) = periods
         .iter()
         .enumerate()
@@ -727,9 +772,10 @@ fn fig_4_7(args: &Args, ctx: &Context) -> Result<Made> {
     Ok(Made {
         id: "4.7",
         headline: format!(
-            "phase control / optimal linear damping: {min:.2} … {max:.2}; at H = {h_fixed} m, T = {} s: {:.1} vs {:.1} kW",
+            "phase control / optimal linear damping: [2.60] {min:.2} … {max:.2}, tuned {tmin:.2} … {tmax:.2}; at H = {h_fixed} m, T = {} s: {:.1} ([2.60]), {:.1} (tuned) vs {:.1} kW",
             periods[k],
             by_t[k].1 / 1e3,
+            by_t[k].2 / 1e3,
             by_t[k].0 / 1e3
         ),
         files,

@@ -321,16 +321,22 @@ pub struct PowerCurves {
     pub periods: Vec<f64>,
     /// Optimal linear damping, power against period [W].
     pub damping_vs_period: Vec<f64>,
-    /// Phase control, power against period [W].
+    /// Phase control with the thesis's threshold [2.60] and the PTO's damping, power
+    /// against period [W].
     pub phase_vs_period: Vec<f64>,
+    /// Phase control with threshold and damping tuned jointly, power against period [W].
+    pub tuned_vs_period: Vec<f64>,
     /// Wave period of the height sweep [s].
     pub period: f64,
     /// Heights [m].
     pub heights: Vec<f64>,
     /// Optimal linear damping, power against height [W].
     pub damping_vs_height: Vec<f64>,
-    /// Phase control, power against height [W].
+    /// Phase control with the thesis's threshold [2.60] and the PTO's damping, power
+    /// against height [W].
     pub phase_vs_height: Vec<f64>,
+    /// Phase control with threshold and damping tuned jointly, power against height [W].
+    pub tuned_vs_height: Vec<f64>,
     /// `regular waves` or `irregular seas (H = Hs, T = Te)`.
     pub waves: String,
 }
@@ -353,11 +359,19 @@ pub fn fig_4_7(d: &PowerCurves, dir: &Path) -> Result<Vec<PathBuf>> {
                 )
                 .series(
                     Series::line_markers(
-                        "phase control (latching)",
+                        "latching, threshold [2.60]",
                         d.periods.clone(),
                         kw(&d.phase_vs_period),
                     )
                     .colour(1),
+                )
+                .series(
+                    Series::line_markers(
+                        "latching, threshold and damping tuned",
+                        d.periods.clone(),
+                        kw(&d.tuned_vs_period),
+                    )
+                    .colour(2),
                 ),
         )
         .panel(
@@ -374,11 +388,19 @@ pub fn fig_4_7(d: &PowerCurves, dir: &Path) -> Result<Vec<PathBuf>> {
                 )
                 .series(
                     Series::line_markers(
-                        "phase control (latching)",
+                        "latching, threshold [2.60]",
                         d.heights.clone(),
                         kw(&d.phase_vs_height),
                     )
                     .colour(1),
+                )
+                .series(
+                    Series::line_markers(
+                        "latching, threshold and damping tuned",
+                        d.heights.clone(),
+                        kw(&d.tuned_vs_height),
+                    )
+                    .colour(2),
                 ),
         )
         .save(dir, "fig4_7_power_curves")
