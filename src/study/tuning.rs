@@ -261,36 +261,26 @@ impl<M: Clone, F: FnMut(f64, f64) -> Result<(f64, M)>> CostFunction for JointObj
                     from_unit(&self.spec.axes[0], c[0]),
                     from_unit(&self.spec.axes[1], c[1]),
                 ];
-                match (self.f.borrow_mut())(x[0], x[1]) {
+                let failure = match (self.f.borrow_mut())(x[0], x[1]) {
                     Ok((p, m)) if p.is_finite() => {
                         self.memo.borrow_mut().push((c, p, m));
-                        p
+                        None
                     }
-                    Ok((p, _)) => {
-                        let e = Error::numerical(format!(
-                            "mean power is {p} at parameters ({:.6e}, {:.6e})",
-                            x[0], x[1]
-                        ));
-                        *self.error.borrow_mut() = Some(e);
-                        return if first_simplex {
-                            Ok(f64::INFINITY)
-                        } else {
-                            Err(argmin::core::Error::msg("objective not finite"))
-                        };
-                    }
-                    Err(e) => {
-                        let e = Error::numerical(format!(
-                            "at parameters ({:.6e}, {:.6e}): {e}",
-                            x[0], x[1]
-                        ));
-                        *self.error.borrow_mut() = Some(e);
-                        return if first_simplex {
-                            Ok(f64::INFINITY)
-                        } else {
-                            Err(argmin::core::Error::msg("evaluation failed"))
-                        };
-                    }
+                    Ok((p, _)) => Some(format!("mean power is {p}")),
+                    Err(e) => Some(e.to_string()),
+                };
+                if let Some(why) = failure {
+                    *self.error.borrow_mut() = Some(Error::numerical(format!(
+                        "at parameters ({:.6e}, {:.6e}): {why}",
+                        x[0], x[1]
+                    )));
+                    return if first_simplex {
+                        Ok(f64::INFINITY)
+                    } else {
+                        Err(argmin::core::Error::msg("evaluation failed"))
+                    };
                 }
+                self.memo.borrow().last().map_or(f64::NAN, |m| m.1)
             }
         };
         let reference = *self
