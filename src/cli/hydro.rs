@@ -8,12 +8,13 @@
 
 use std::fmt::Write as _;
 
-use crate::hydro::{Dof, HydroData, LoadOptions};
+use crate::hydro::{Dof, Format, HydroData, LoadOptions};
 
 /// Arguments of `wecstudy hydro`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// `builtin`, a WAMIT `.out`, a WAMIT `.1`/`.3`/`.hst` file or stem, or a Capytaine `.nc`.
+    /// `builtin`, a WAMIT `.out`, a WAMIT `.1`/`.3`/`.hst` file or stem, a Capytaine `.nc`,
+    /// a NEMOH run folder (or its `Nemoh.cal`), or an AQWA `.AH1`.
     pub source: String,
     /// Water density, kg/m³ (WAMIT files do not record it; default 1025).
     #[arg(long)]
@@ -55,9 +56,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         summary(
             &h,
             args.mass,
-            args.rho.is_none()
-                && !args.source.ends_with(".nc")
-                && !args.source.starts_with("builtin")
+            args.rho.is_none() && !Format::detect(&args.source)?.records_rho()
         )?
     );
     Ok(())
@@ -69,10 +68,8 @@ pub fn summary(h: &HydroData, mass: Option<f64>, rho_defaulted: bool) -> anyhow:
     let mut s = String::new();
     let (lo, hi) = h.omega_range();
     // WAMIT's numeric files carry no depth; the other sources state it.
-    let numeric_wamit = !h.source.starts_with("builtin")
-        && !h.source.ends_with(".nc")
-        && !h.source.ends_with(".out")
-        && h.depth.is_none();
+    let numeric_wamit =
+        h.depth.is_none() && Format::detect(&h.source).ok() == Some(Format::WamitNumeric);
     let dofs: Vec<String> = h
         .dofs
         .iter()

@@ -11,12 +11,15 @@
 //! # Ok(()) }
 //! ```
 //!
-//! Readers: [`wamit`] (the `.out` report or the numeric `.1/.3/.hst` files) and
-//! [`capytaine`] (NetCDF datasets). Checks run on load are in [`checks`].
+//! Readers: [`wamit`] (the `.out` report or the numeric `.1/.3/.hst` files),
+//! [`capytaine`] (NetCDF datasets), [`nemoh`] (NEMOH 2/3 run folders) and
+//! [`aqwa`] (`.AH1` databases). Checks run on load are in [`checks`].
 
+pub mod aqwa;
 pub mod builtin;
 pub mod capytaine;
 pub mod checks;
+pub mod nemoh;
 pub mod wamit;
 
 pub use wamit::{DEFAULT_G, DEFAULT_RHO};
@@ -247,16 +250,49 @@ pub(crate) fn bracket(xs: &[f64], w: f64, what: &str, source: &str) -> Result<(u
     Ok((i, t))
 }
 
-impl HydroData {
-    /// Loads a dataset: `builtin` (or `builtin:<name>`), a WAMIT `.out` report, a
-    /// WAMIT stem or one of its numeric files (`.1`, `.2`, `.3`, `.hst`: the
-    /// `.1`, `.3` — else `.2` — and `.hst` beside it are read), or a Capytaine
-    /// `.nc`. The checks of [`checks::run`] are run; a fatal failure is an error.
-    pub fn load(source: &str, opts: &LoadOptions) -> Result<HydroData> {
-        opts.validate()?;
+/// A value a file of dimensional data states (ρ or g of NEMOH, AQWA): the user's
+/// `user`, when given, must agree with it, since the data were computed with it.
+pub(crate) fn file_value(
+    user: Option<f64>,
+    in_file: f64,
+    field: &str,
+    file: &str,
+    line: usize,
+) -> Result<f64> {
+    match user {
+        Some(u) if (u - in_file).abs() > 1e-6 * in_file.abs() => Err(Error::invalid(
+            field,
+            format!(
+                "{u} conflicts with {in_file} at {file}:{line}: the data are dimensional with the file's value"
+            ),
+        )),
+        _ => Ok(in_file),
+    }
+}
+
+/// The kinds of source [`HydroData::load`] reads: WAMIT and Capytaine files by
+/// their extension, the others (and files under other names) by their content.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// `builtin` or `builtin:<name>`.
+    Builtin,
+    /// A WAMIT `.out` report.
+    WamitOut,
+    /// WAMIT numeric files (`.1`, `.2`, `.3`, `.hst`, or their stem).
+    WamitNumeric,
+    /// A Capytaine NetCDF dataset.
+    Capytaine,
+    /// A NEMOH run folder or its `Nemoh.cal`.
+    Nemoh,
+    /// An AQWA `.AH1` database.
+    Aqwa,
+}
+
+impl Format {
+    /// What `source` is; an error naming what was expected when it is none of them.
+    pub fn detect(source: &str) -> Result<Format> {
         if source == "builtin" || source.starts_with("builtin:") {
-            let name = source.strip_prefix("builtin:").unwrap_or(builtin::DEFAULT);
-            return builtin::load(name);
+            return Ok(Format::Builtin);
         }
         let path = std::path::Path::new(source);
         let ext = path
@@ -264,31 +300,64 @@ impl HydroData {
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
         match ext.as_deref() {
-            Some("out") => wamit::read_out(source, opts),
-            Some("nc") => capytaine::read(source, opts),
-            Some("1" | "2" | "3" | "hst") => wamit::read_numeric(source, opts),
+            Some("out") => Ok(Format::WamitOut),
+            Some("nc") => Ok(Format::Capytaine),
+            Some("1" | "2" | "3" | "hst") => Ok(Format::WamitNumeric),
+            _ if path.is_dir() => Ok(Format::Nemoh),
             _ if !path.exists() && std::path::Path::new(&format!("{source}.1")).is_file() => {
-                wamit::read_numeric(source, opts)
+                Ok(Format::WamitNumeric)
             }
             _ if !path.exists() => Err(Error::file(
                 source,
                 "no such file (nor a WAMIT stem with a .1 beside it)",
             )),
             _ => {
-                // Sniff: a NetCDF signature or a WAMIT report under another name.
-                let mut head = [0u8; 4];
+                // Sniff: a NetCDF signature, an AQWA header or a Nemoh.cal.
+                let mut head = [0u8; 1024];
                 let n = std::fs::File::open(path)
                     .and_then(|mut f| std::io::Read::read(&mut f, &mut head))
                     .map_err(|e| Error::file(source, format!("cannot read: {e}")))?;
+                let text = String::from_utf8_lossy(&head[..n]);
                 if head[..n].starts_with(b"CDF") || head[..n].starts_with(b"\x89HDF") {
-                    capytaine::read(source, opts)
+                    Ok(Format::Capytaine)
+                } else if aqwa::looks_like_ah1(&text) {
+                    Ok(Format::Aqwa)
+                } else if nemoh::looks_like_cal(&text) {
+                    Ok(Format::Nemoh)
                 } else {
                     Err(Error::file(
                         source,
-                        "unknown kind of hydrodynamic data: expected `builtin`, a WAMIT .out, .1/.3/.hst (or their stem), or a Capytaine .nc",
+                        "unknown kind of hydrodynamic data: expected `builtin`, a WAMIT .out, .1/.3/.hst (or their stem), a Capytaine .nc, a NEMOH run folder or Nemoh.cal (first line `--- Environment ---`), or an AQWA .AH1 (a `*` header naming AQWA-LINE)",
                     ))
                 }
             }
+        }
+    }
+
+    /// Whether the source states ρ (WAMIT's files do not: it is a default or the user's).
+    pub fn records_rho(self) -> bool {
+        !matches!(self, Format::WamitOut | Format::WamitNumeric)
+    }
+}
+
+impl HydroData {
+    /// Loads a dataset: `builtin` (or `builtin:<name>`), a WAMIT `.out` report, a
+    /// WAMIT stem or one of its numeric files (`.1`, `.2`, `.3`, `.hst`: the
+    /// `.1`, `.3` — else `.2` — and `.hst` beside it are read), a Capytaine
+    /// `.nc`, a NEMOH run folder (or its `Nemoh.cal`), or an AQWA `.AH1`. Files
+    /// other than WAMIT's and Capytaine's are recognised by their content, not
+    /// their name. The checks of [`checks::run`] are run; a fatal failure is an error.
+    pub fn load(source: &str, opts: &LoadOptions) -> Result<HydroData> {
+        opts.validate()?;
+        match Format::detect(source)? {
+            Format::Builtin => {
+                builtin::load(source.strip_prefix("builtin:").unwrap_or(builtin::DEFAULT))
+            }
+            Format::WamitOut => wamit::read_out(source, opts),
+            Format::WamitNumeric => wamit::read_numeric(source, opts),
+            Format::Capytaine => capytaine::read(source, opts),
+            Format::Nemoh => nemoh::read(source, opts),
+            Format::Aqwa => aqwa::read(source, opts),
         }
     }
 

@@ -65,7 +65,7 @@ struct Raw {
 
 /// Parses a number as WAMIT prints it (`1.0E+00`, also Fortran `1.0D+00`);
 /// rejects NaN and infinities.
-fn num(tok: &str, file: &str, line: usize, what: &str) -> Result<f64> {
+pub(super) fn num(tok: &str, file: &str, line: usize, what: &str) -> Result<f64> {
     let v: f64 = tok.replace(['D', 'd'], "E").parse().map_err(|_| {
         Error::parse(
             file,
