@@ -16,7 +16,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Summarise a hydrodynamic dataset (WAMIT .out or .1/.3/.hst, Capytaine .nc, or `builtin`) and run its checks.
+    /// Summarise a hydrodynamic dataset (WAMIT .out or .1/.3/.hst, Capytaine .nc, NEMOH run folder, AQWA .AH1, or `builtin`) and run its checks.
     Hydro(cli::hydro::Args),
     /// Fit the radiation kernel with a passive state-space model and report its quality.
     Fit(cli::fit::Args),

@@ -33,7 +33,7 @@ pub const BUILTIN_HULL_RADIUS_M: f64 = 4.0;
 #[serde(deny_unknown_fields, default)]
 pub struct DeviceConfig {
     /// Hydrodynamic database: `"builtin"` (default), `builtin:<name>`, a WAMIT `.out`
-    /// or stem, or a Capytaine `.nc` (see `HydroData::load`).
+    /// or stem, a Capytaine `.nc`, a NEMOH run folder or an AQWA `.AH1` (see `HydroData::load`).
     pub hydro: String,
     /// Modelled degrees of freedom by name (`"surge"`, `"heave"`, `"pitch"`); heave is required.
     pub dofs: Vec<String>,

@@ -768,13 +768,13 @@ fn resolve_hydro(
     } else {
         p.to_path_buf()
     };
-    // A WAMIT stem names `<stem>.1` / `<stem>.out` beside it.
+    // A WAMIT stem names `<stem>.1` / `<stem>.out` beside it; a NEMOH run is a folder.
     let candidates = [
         p.clone(),
         PathBuf::from(format!("{}.1", p.display())),
         PathBuf::from(format!("{}.out", p.display())),
     ];
-    match candidates.iter().find(|c| c.is_file()) {
+    match candidates.iter().find(|c| c.is_file() || c.is_dir()) {
         Some(c) => match std::fs::File::open(c) {
             Ok(_) => {
                 device.hydro = p.display().to_string();
@@ -790,7 +790,7 @@ fn resolve_hydro(
             file,
             line,
             format!(
-                "`device.hydro`: {} does not exist (nor .1/.out beside it); use \"builtin\" or a WAMIT/Capytaine file",
+                "`device.hydro`: {} does not exist (nor .1/.out beside it); use \"builtin\", a WAMIT, Capytaine or AQWA file, or a NEMOH run folder",
                 p.display()
             ),
         )),
