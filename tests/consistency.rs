@@ -140,6 +140,18 @@ fn cylinder(d: &Path) -> Vec<Set> {
     ]
 }
 
+/// What is compared for every body: heave and surge.
+const QUANTITIES: [Q; 8] = [
+    Q::A(Dof::Heave),
+    Q::B(Dof::Heave),
+    Q::AbsF(Dof::Heave),
+    Q::ArgF(Dof::Heave),
+    Q::A(Dof::Surge),
+    Q::B(Dof::Surge),
+    Q::AbsF(Dof::Surge),
+    Q::ArgF(Dof::Surge),
+];
+
 #[derive(Clone, Copy, Debug)]
 enum Q {
     A(Dof),
@@ -389,20 +401,10 @@ fn test_consistency_of_the_sphere_across_wamit_nemoh_aqwa_and_capytaine() {
     let Some(d) = common::shared_data() else {
         return;
     };
-    let quantities = [
-        Q::A(Dof::Heave),
-        Q::B(Dof::Heave),
-        Q::AbsF(Dof::Heave),
-        Q::ArgF(Dof::Heave),
-        Q::A(Dof::Surge),
-        Q::B(Dof::Surge),
-        Q::AbsF(Dof::Surge),
-        Q::ArgF(Dof::Surge),
-    ];
     let rows = compare_body(
         "sphere",
         &sphere(&d),
-        &quantities,
+        &QUANTITIES,
         (0.3, 2.0),
         &[4.0, 5.0, 6.0, 8.0],
         1.0,
@@ -415,20 +417,10 @@ fn test_consistency_of_the_cylinder_across_wamit_nemoh_aqwa_and_capytaine() {
     let Some(d) = common::shared_data() else {
         return;
     };
-    let quantities = [
-        Q::A(Dof::Heave),
-        Q::B(Dof::Heave),
-        Q::AbsF(Dof::Heave),
-        Q::ArgF(Dof::Heave),
-        Q::A(Dof::Surge),
-        Q::B(Dof::Surge),
-        Q::AbsF(Dof::Surge),
-        Q::ArgF(Dof::Surge),
-    ];
     let rows = compare_body(
         "cylinder",
         &cylinder(&d),
-        &quantities,
+        &QUANTITIES,
         (0.1, 7.5),
         &[1.5, 2.0, 2.5, 3.0],
         0.1,

@@ -132,6 +132,26 @@ fn nemoh_3_folder_with_lower_case_results_reads_like_nemoh_2() {
     let (a, b) = (v2.displaced_volume.unwrap(), v3.displaced_volume.unwrap());
     assert!((a - b).abs() < 1e-5 * a, "{a} vs {b}");
     assert_eq!(v2.omega.len(), v3.omega.len());
+    // CA.dat / CM.dat repeat B and A of RadiationCoefficients.tec.
+    let repeats: Vec<_> = v3
+        .checks
+        .iter()
+        .filter(|c| c.name.contains("repeats"))
+        .collect();
+    assert_eq!(repeats.len(), 2);
+    assert!(repeats.iter().all(|c| c.passed), "{repeats:?}");
+    // A CA.dat row cut short is an error at its line.
+    let dir = nemoh_copy(&d, "nemoh/v3.0.2/cylinder", "nemoh_ca");
+    let ca = dir.join("results/CA.dat");
+    mutate(&ca, |t| {
+        let mut l: Vec<String> = t.lines().map(str::to_string).collect();
+        let cut = l[4].rfind(' ').unwrap();
+        l[4].truncate(cut);
+        l.join("\n")
+    });
+    let e = error_of(&dir);
+    assert_at(&e, &ca, 5);
+    assert!(e.contains("missing DOF"), "{e}");
 }
 
 #[test]

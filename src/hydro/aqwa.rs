@@ -38,7 +38,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 use super::wamit::num;
-use super::{Dof, HydroData, LoadOptions, checks, file_value};
+use super::{Dof, HydroData, LoadOptions, check_depth, checks, file_value, find_heading};
 use crate::{Error, Result};
 
 /// A keyword section: its name, line and numeric rows (line, values).
@@ -310,14 +310,7 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
     }
     let rho = file_value(opts.rho, rho_f, "rho", file, g_line)?;
     let g = file_value(opts.g, g_f, "g", file, g_line)?;
-    if let Some(d) = opts.depth
-        && (d - depth_f).abs() > 1e-6 * depth_f
-    {
-        return Err(Error::invalid(
-            "depth",
-            format!("{d} m conflicts with the depth {depth_f} m at {file}:{g_line}"),
-        ));
-    }
+    check_depth(opts.depth, Some(depth_f), file, g_line)?;
 
     let cog = section(&secs, "COG", file)?;
     let c = row(cog, 0, 4, "`1 x y z`", file)?;
@@ -357,19 +350,7 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
     let a0 = limit("ADDEDMASS_LF")?;
     let a_hf = limit("ADDEDMASS_HF")?;
 
-    let same = |h: f64| {
-        let d = (h - opts.heading_deg).rem_euclid(360.0);
-        d.min(360.0 - d) < 1e-6
-    };
-    let hi = headings.iter().position(|&h| same(h)).ok_or_else(|| {
-        Error::invalid(
-            "heading",
-            format!(
-                "{}° is not in {file} (headings there: {headings:?}°)",
-                opts.heading_deg
-            ),
-        )
-    })?;
+    let hi = find_heading(headings, opts.heading_deg, file)?;
     let force = section(&secs, "FORCERAO", file)?;
     let mut excitation = vec![None; nf];
     for p in 0..force.rows.len() / 2 {

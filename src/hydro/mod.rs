@@ -270,6 +270,46 @@ pub(crate) fn file_value(
     }
 }
 
+/// The position of the heading `want` (degrees, modulo 360°) in a file's `headings`
+/// (degrees), or an error listing those there.
+pub(crate) fn find_heading(headings: &[f64], want: f64, file: &str) -> Result<usize> {
+    let same = |h: f64| {
+        let d = (h - want).rem_euclid(360.0);
+        d.min(360.0 - d) < 1e-6
+    };
+    headings.iter().position(|&h| same(h)).ok_or_else(|| {
+        Error::invalid(
+            "heading",
+            format!("{want}° is not in {file} (headings there: {headings:?}°)"),
+        )
+    })
+}
+
+/// Errors unless the user's depth `user` (m, infinite for deep water), when given,
+/// is the file's `in_file` (`None`: deep water), stated at `file`:`line`.
+pub(crate) fn check_depth(
+    user: Option<f64>,
+    in_file: Option<f64>,
+    file: &str,
+    line: usize,
+) -> Result<()> {
+    let Some(u) = user else { return Ok(()) };
+    let same = match in_file {
+        Some(f) => (u - f).abs() <= 1e-6 * f,
+        None => u.is_infinite(),
+    };
+    if same {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        "depth",
+        format!(
+            "{u} m conflicts with the depth at {file}:{line} ({}): the data are for that depth",
+            in_file.map_or("deep water".to_string(), |f| format!("{f} m"))
+        ),
+    ))
+}
+
 /// The kinds of source [`HydroData::load`] reads: WAMIT and Capytaine files by
 /// their extension, the others (and files under other names) by their content.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

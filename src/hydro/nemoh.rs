@@ -32,8 +32,9 @@
 //! (the complex value conjugated) into ours; A and B are real and unchanged.
 //! Rotations are about the point given in `Nemoh.cal`. NEMOH gives no A(0) nor
 //! A∞: A∞ is estimated ([`super::checks::estimate_added_mass_inf`]).
-//! `CA.dat`/`CM.dat` (NEMOH 3's damping and added mass per frequency, fewer
-//! digits) are not read: they repeat `RadiationCoefficients.tec`.
+//! `CA.dat`/`CM.dat` (NEMOH 3's damping and added mass per frequency, six digits),
+//! when present, must repeat `RadiationCoefficients.tec`: a check on load says
+//! whether they do (a malformed one is an error).
 
 use std::path::{Path, PathBuf};
 
@@ -41,7 +42,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 use super::wamit::num;
-use super::{Dof, HydroData, LoadOptions, checks, file_value};
+use super::{Dof, HydroData, LoadOptions, check_depth, checks, file_value, find_heading};
 use crate::{Error, Result};
 
 /// One degree of freedom (or generalised force) line of `Nemoh.cal`.
@@ -60,6 +61,7 @@ struct Cal {
     g: (f64, usize),
     /// `None` for deep water (NEMOH's depth 0).
     depth: Option<f64>,
+    depth_line: usize,
     dofs: Vec<CalDof>,
     /// Number of frequencies and the first and last as ω (rad/s), and the line.
     freqs: (usize, f64, f64, usize),
@@ -230,6 +232,7 @@ fn parse_cal(file: &str, text: &str) -> Result<Cal> {
         0.0 => None,
         d => Some(positive(d, l, "the water depth")?),
     };
+    let depth_line = l;
     cur.next(2, "the wave measurement point XEFF YEFF")?;
     cur.header("Description of floating bodies")?;
     let (v, l) = cur.next(1, "the number of bodies")?;
@@ -311,6 +314,7 @@ fn parse_cal(file: &str, text: &str) -> Result<Cal> {
         rho,
         g,
         depth,
+        depth_line,
         dofs,
         freqs: (n as usize, w0.min(w1), w0.max(w1), l),
     })
@@ -674,6 +678,17 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         }
     }
 
+    // NEMOH 3 repeats A and B in CM.dat and CA.dat: a check that both say the same.
+    let mut notes = vec![];
+    for (name, what, tec) in [("CM.dat", "A", &a), ("CA.dat", "B", &b)] {
+        let p = results.join(name);
+        if p.is_file() {
+            let f = p.display().to_string();
+            let blocks = parse_per_frequency(&f, &read_text(&p)?, n)?;
+            notes.push(repeat_check(name, what, &blocks, &omega_file, tec, &f)?);
+        }
+    }
+
     // Excitation at the requested heading: ExcitationForce.tec, else diffraction + FK.
     let exc_path = results.join("ExcitationForce.tec");
     let parts: Vec<PathBuf> = if exc_path.is_file() {
@@ -710,19 +725,7 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
             .iter()
             .map(|z| beta_of(z, &f))
             .collect::<Result<_>>()?;
-        let same = |h: f64| {
-            let d = (h - opts.heading_deg).rem_euclid(360.0);
-            d.min(360.0 - d) < 1e-6
-        };
-        let zi = betas.iter().position(|&h| same(h)).ok_or_else(|| {
-            Error::invalid(
-                "heading",
-                format!(
-                    "{}° is not in {f} (headings there: {betas:?}°)",
-                    opts.heading_deg
-                ),
-            )
-        })?;
+        let zi = find_heading(&betas, opts.heading_deg, &f)?;
         heading = betas[zi];
         let z = &tec.zones[zi];
         same_frequencies(&zone_omega(z, tec.unit, &f)?, &omega_file, z, &f, &rad_file)?;
@@ -750,22 +753,7 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
 
     let rho = file_value(opts.rho, cal.rho.0, "rho", &cal_file, cal.rho.1)?;
     let g = file_value(opts.g, cal.g.0, "g", &cal_file, cal.g.1)?;
-    if let Some(d) = opts.depth {
-        let same = match cal.depth {
-            Some(f) => (d - f).abs() <= 1e-6 * f,
-            None => d.is_infinite(),
-        };
-        if !same {
-            return Err(Error::invalid(
-                "depth",
-                format!(
-                    "{d} m conflicts with the depth in {cal_file} ({}): the results are for that depth",
-                    cal.depth
-                        .map_or("deep water".to_string(), |f| format!("{f} m"))
-                ),
-            ));
-        }
-    }
+    check_depth(opts.depth, cal.depth, &cal_file, cal.depth_line)?;
 
     // Sort the DOFs into WAMIT order and the frequencies ascending.
     let mut order: Vec<usize> = (0..n).collect();
@@ -790,6 +778,7 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     let hydrostatic = DMatrix::from_fn(n, n, |r, c| kh[(dofs[r].wamit() - 1, dofs[c].wamit() - 1)]);
 
     let (ainf, detail) = checks::estimate_added_mass_inf(&omega, &added)?;
+    notes.insert(0, checks::ainf_estimated_check(detail));
     let name = dir
         .canonicalize()
         .ok()
@@ -813,10 +802,129 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         hydrostatic,
         displaced_volume: volume,
         mass_matrix: None,
-        checks: vec![checks::ainf_estimated_check(detail)],
+        checks: notes,
     };
     checks::run(&mut h)?;
     Ok(h)
+}
+
+/// NEMOH 3's `CA.dat` / `CM.dat`: a `Nb de frequency : N` line, then per frequency
+/// a line with ω (rad/s) and n rows of n values, row r the radiating DOF r.
+fn parse_per_frequency(file: &str, text: &str, n: usize) -> Result<Vec<(f64, DMatrix<f64>)>> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let count = match lines.next() {
+        Some((_, l)) if l.to_ascii_lowercase().contains("frequenc") => {
+            let t = l.rsplit(':').next().unwrap_or("").trim();
+            t.parse::<usize>().map_err(|_| {
+                Error::parse(file, 1, format!("`{t}` is not a number of frequencies"))
+            })?
+        }
+        _ => {
+            return Err(Error::parse(
+                file,
+                1,
+                "expected `Nb de frequency : N` (not a NEMOH 3 CA.dat/CM.dat?)",
+            ));
+        }
+    };
+    let mut out = Vec::with_capacity(count);
+    for _ in 0..count {
+        let (k, l) = lines.next().ok_or_else(|| {
+            Error::file(
+                file,
+                format!(
+                    "ends after {} of {count} frequencies (truncated?)",
+                    out.len()
+                ),
+            )
+        })?;
+        let w = num(l.trim(), file, k + 1, "a frequency in rad/s")?;
+        let mut m = DMatrix::zeros(n, n);
+        for r in 0..n {
+            let (k, l) = lines.next().ok_or_else(|| {
+                Error::file(
+                    file,
+                    format!("ends inside the matrix at ω = {w} (truncated?)"),
+                )
+            })?;
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .map(|t| num(t, file, k + 1, "a coefficient"))
+                .collect::<Result<_>>()?;
+            if v.len() != n {
+                return Err(Error::parse(
+                    file,
+                    k + 1,
+                    format!(
+                        "expected {n} values (one per DOF), found {}: a missing DOF?",
+                        v.len()
+                    ),
+                ));
+            }
+            for (c, x) in v.into_iter().enumerate() {
+                m[(r, c)] = x;
+            }
+        }
+        out.push((w, m));
+    }
+    Ok(out)
+}
+
+/// The check that `CA.dat`/`CM.dat` (row = radiating DOF, 6 digits) repeat the
+/// `.tec` values `tec` (element (i, j): force i, motion j) at the same frequencies.
+fn repeat_check(
+    name: &str,
+    what: &str,
+    blocks: &[(f64, DMatrix<f64>)],
+    omega: &[f64],
+    tec: &[DMatrix<f64>],
+    file: &str,
+) -> Result<super::Check> {
+    if blocks.len() != omega.len() {
+        return Err(Error::file(
+            file,
+            format!(
+                "{} frequencies, but {} in RadiationCoefficients.tec: files of different runs",
+                blocks.len(),
+                omega.len()
+            ),
+        ));
+    }
+    let n = tec.first().map_or(0, |m| m.nrows());
+    let peak = tec
+        .iter()
+        .flat_map(|m| (0..n).map(move |k| m[(k, k)].abs()))
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let mut worst = (0.0f64, 0.0f64);
+    for ((w, m), (t, w_tec)) in blocks.iter().zip(tec.iter().zip(omega)) {
+        // CA.dat prints ω with 4 decimals.
+        if (w - w_tec).abs() > 1e-4 + 1e-4 * w_tec {
+            return Err(Error::file(
+                file,
+                format!(
+                    "ω = {w} where RadiationCoefficients.tec has {w_tec}: files of different runs"
+                ),
+            ));
+        }
+        let d = (m.transpose() - t).abs().max() / peak;
+        if d > worst.0 {
+            worst = (d, *w_tec);
+        }
+    }
+    // 6 significant digits: a rounding of 5e-7 of each value, far below 1e-5 of the peak.
+    Ok(super::Check {
+        name: format!("{name} repeats {what} of RadiationCoefficients.tec"),
+        passed: worst.0 <= 1e-5,
+        fatal: false,
+        detail: format!(
+            "largest difference {:.1e} of the largest diagonal {what} (at ω = {:.3} rad/s; tolerance 1e-5, the file's 6 digits)",
+            worst.0, worst.1
+        ),
+    })
 }
 
 /// `KH.dat`: six lines of six numbers (N/m, N, N·m per m or rad).
