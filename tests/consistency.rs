@@ -140,8 +140,10 @@ fn cylinder(d: &Path) -> Vec<Set> {
     ]
 }
 
-/// What is compared for every body: heave and surge.
-const QUANTITIES: [Q; 8] = [
+/// What is compared for every body: heave, surge and pitch (the files' pitch is
+/// about the same point for each body: (0, 0, −2) m for the sphere, the origin for
+/// the cylinder, as WAMIT's XBODY, NEMOH's rotation point and AQWA's COG say).
+const QUANTITIES: [Q; 12] = [
     Q::A(Dof::Heave),
     Q::B(Dof::Heave),
     Q::AbsF(Dof::Heave),
@@ -150,6 +152,10 @@ const QUANTITIES: [Q; 8] = [
     Q::B(Dof::Surge),
     Q::AbsF(Dof::Surge),
     Q::ArgF(Dof::Surge),
+    Q::A(Dof::Pitch),
+    Q::B(Dof::Pitch),
+    Q::AbsF(Dof::Pitch),
+    Q::ArgF(Dof::Pitch),
 ];
 
 #[derive(Clone, Copy, Debug)]
