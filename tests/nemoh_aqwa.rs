@@ -282,10 +282,8 @@ fn malformed_nemoh_runs_give_errors_naming_the_file_and_line() {
         t.lines().take(2112).collect::<Vec<_>>().join("\n")
     });
     let e = error_of(&dir);
-    assert!(
-        e.starts_with(&rad.display().to_string()) && e.contains("5 zone(s)"),
-        "{e}"
-    );
+    assert_at(&e, &rad, 2112);
+    assert!(e.contains("5 zone(s)") && e.contains("missing DOF"), "{e}");
 
     // Nemoh.cal: truncated, a word where ρ should be, two bodies.
     let dir = nemoh_copy(&d, "nemoh/v2.3/sphere", "nemoh_cal");

@@ -620,10 +620,16 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         ));
     }
     if rad.zones.len() != n {
-        return Err(Error::file(
+        let end = rad
+            .zones
+            .last()
+            .and_then(|z| z.rows.last())
+            .map_or(1, |r| r.0);
+        return Err(Error::parse(
             &rad_file,
+            end,
             format!(
-                "{} zone(s), expected one per degree of freedom of {cal_file} ({n}): a missing DOF?",
+                "the file ends after {} zone(s), expected one per degree of freedom of {cal_file} ({n}): a missing DOF?",
                 rad.zones.len()
             ),
         ));
