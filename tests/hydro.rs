@@ -864,7 +864,7 @@ fn negative_damping_and_asymmetry_are_reported_not_hidden() {
         "{}",
         a.detail
     );
-    // The clean synthetic data passes both.
+    // The clean synthetic data passes both (its made-up F̂ and B obey no Haskind relation).
     let clean = HydroData::load(
         &write(&common::temp_dir("hydro-clean"), &synthetic()),
         &LoadOptions::default(),
@@ -874,7 +874,8 @@ fn negative_damping_and_asymmetry_are_reported_not_hidden() {
         clean
             .checks
             .iter()
-            .filter(|c| c.name != "frequencies for the radiation fit")
+            .filter(|c| c.name != "frequencies for the radiation fit"
+                && c.name != "Haskind relation, heave")
             .all(|c| c.passed),
         "{:?}",
         clean.checks

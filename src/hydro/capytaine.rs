@@ -1,5 +1,6 @@
-//! Capytaine NetCDF datasets (NetCDF-3, classic or 64-bit offset, read with the
-//! pure-Rust `netcdf3` crate).
+//! Capytaine NetCDF datasets, NetCDF-3 (classic or 64-bit offset) and NetCDF-4 (HDF5, plain
+//! or compressed, with variable-length string coordinates), both read by the pure-Rust
+//! `netcdf-reader` crate.
 //!
 //! ```no_run
 //! use wecstudy::hydro::{capytaine, LoadOptions};
@@ -11,9 +12,10 @@
 //!
 //! Read: `omega`, `added_mass` and `radiation_damping` (omega × radiating_dof ×
 //! influenced_dof), `excitation_force` or else `diffraction_force` +
-//! `Froude_Krylov_force` (complex values split on a `complex` dimension, re/im,
-//! wherever it is), `wave_direction` (rad), `hydrostatic_stiffness`,
-//! `inertia_matrix` (optional), `rho`, `g`, `water_depth`. Capytaine's
+//! `Froude_Krylov_force` (complex values split on a `complex` dimension whose
+//! coordinate names `re` and `im`, wherever the dimension is), `wave_direction` (rad),
+//! `hydrostatic_stiffness`, `inertia_matrix` (optional), `rho`, `g`, `water_depth`
+//! (ρ and g must be finite and > 0, the depth > 0 or infinite). Capytaine's
 //! convention is e^{−iωt}: its complex amplitudes are conjugated into ours
 //! (e^{+iωt}). ω = 0 and ω = ∞ entries, when present, give A(0) and A∞;
 //! otherwise A∞ is estimated ([`super::checks::estimate_added_mass_inf`]).
@@ -21,7 +23,7 @@
 //! failed) are dropped and reported in the checks; a NaN among real values is an error.
 
 use nalgebra::{DMatrix, DVector};
-use netcdf3::{DataVector, FileReader};
+use netcdf_reader::{NcFile, NcFormat, NcType};
 use num_complex::Complex64;
 
 use super::{Check, Dof, HydroData, LoadOptions, checks};
@@ -53,74 +55,160 @@ impl Var {
     }
 }
 
-fn to_f64(v: DataVector) -> Vec<f64> {
-    match v {
-        DataVector::I8(x) => x.into_iter().map(f64::from).collect(),
-        DataVector::U8(x) => x.into_iter().map(f64::from).collect(),
-        DataVector::I16(x) => x.into_iter().map(f64::from).collect(),
-        DataVector::I32(x) => x.into_iter().map(f64::from).collect(),
-        DataVector::F32(x) => x.into_iter().map(f64::from).collect(),
-        DataVector::F64(x) => x,
+/// An open dataset and the path it came from (for errors).
+struct Dataset<'a> {
+    nc: NcFile,
+    file: &'a str,
+}
+
+impl Dataset<'_> {
+    fn has(&self, name: &str) -> bool {
+        self.nc.variable(name).is_ok()
+    }
+
+    fn var(&self, name: &str) -> Result<Option<Var>> {
+        let Ok(v) = self.nc.variable(name) else {
+            return Ok(None);
+        };
+        let dims: Vec<(String, usize)> = v
+            .dimensions()
+            .iter()
+            .map(|d| {
+                (
+                    d.name.clone(),
+                    usize::try_from(d.size).unwrap_or(usize::MAX),
+                )
+            })
+            .collect();
+        let data: Vec<f64> = self
+            .nc
+            .read_variable_as_f64(name)
+            .map_err(|e| self.unreadable(&format!("variable `{name}`"), &e))?
+            .iter()
+            .copied()
+            .collect();
+        let expected = dims.iter().try_fold(1usize, |a, (_, n)| a.checked_mul(*n));
+        if expected != Some(data.len()) {
+            return Err(Error::file(
+                self.file,
+                format!(
+                    "variable `{name}` holds {} values for dimensions {dims:?}: the file is damaged",
+                    data.len()
+                ),
+            ));
+        }
+        Ok(Some(Var {
+            name: name.to_string(),
+            dims,
+            data,
+        }))
+    }
+
+    fn require(&self, name: &str) -> Result<Var> {
+        self.var(name)?.ok_or_else(|| {
+            Error::file(
+                self.file,
+                format!("no variable `{name}`: not a Capytaine hydrodynamics dataset?"),
+            )
+        })
+    }
+
+    /// The strings of a text coordinate: NetCDF-3 `(n, stringK)` chars or NetCDF-4 strings.
+    fn strings(&self, name: &str) -> Result<Vec<String>> {
+        if !self.has(name) {
+            return Err(Error::file(self.file, format!("no coordinate `{name}`")));
+        }
+        let s = self
+            .nc
+            .read_variable_as_strings(name)
+            .map_err(|e| self.unreadable(&format!("text coordinate `{name}`"), &e))?;
+        Ok(s.iter()
+            .map(|c| c.trim_end_matches('\0').trim().to_string())
+            .collect())
+    }
+
+    /// A scalar (0-d) variable, checked positive (`infinite_ok`: +∞ is allowed).
+    fn positive_scalar(&self, name: &str, infinite_ok: bool) -> Result<Option<f64>> {
+        let Some(v) = self.var(name)? else {
+            return Ok(None);
+        };
+        let x = v
+            .data
+            .first()
+            .copied()
+            .ok_or_else(|| Error::file(self.file, format!("`{name}` has no value")))?;
+        let ok = x > 0.0 && (x.is_finite() || (infinite_ok && x == f64::INFINITY));
+        if !ok {
+            return Err(Error::file(
+                self.file,
+                format!(
+                    "`{name}` = {x}: must be {}",
+                    if infinite_ok {
+                        "> 0 (or infinite)"
+                    } else {
+                        "a finite number > 0"
+                    }
+                ),
+            ));
+        }
+        Ok(Some(x))
+    }
+
+    fn unreadable(&self, what: &str, e: &netcdf_reader::Error) -> Error {
+        Error::file(
+            self.file,
+            format!("cannot read {what}: {e} (truncated or damaged file?)"),
+        )
     }
 }
 
-fn read_var(r: &mut FileReader, file: &str, name: &str) -> Result<Option<Var>> {
-    let Some(v) = r.data_set().get_var(name) else {
-        return Ok(None);
+/// Opens a NetCDF-3 or NetCDF-4 file, with errors that say what the file is not.
+fn open(path: &str) -> Result<Dataset<'_>> {
+    let bytes = std::fs::read(path).map_err(|e| Error::file(path, format!("cannot read: {e}")))?;
+    if !(bytes.starts_with(b"CDF") || bytes.starts_with(b"\x89HDF")) {
+        return Err(Error::file(
+            path,
+            "not a NetCDF file (no `CDF` or HDF5 signature)",
+        ));
+    }
+    let kind = if bytes.starts_with(b"CDF") {
+        "NetCDF-3"
+    } else {
+        "NetCDF-4 (HDF5)"
     };
-    let dims = v
-        .get_dims()
-        .iter()
-        .map(|d| (d.name().to_string(), d.size()))
-        .collect();
-    let data = r
-        .read_var(name)
-        .map_err(|e| Error::file(file, format!("cannot read variable `{name}`: {e}")))?;
-    Ok(Some(Var {
-        name: name.to_string(),
-        dims,
-        data: to_f64(data),
-    }))
-}
-
-fn require(r: &mut FileReader, file: &str, name: &str) -> Result<Var> {
-    read_var(r, file, name)?.ok_or_else(|| {
+    let nc = NcFile::from_vec(bytes).map_err(|e| {
         Error::file(
-            file,
-            format!("no variable `{name}`: not a Capytaine hydrodynamics dataset?"),
+            path,
+            format!("not a readable {kind} file: {e} (truncated or damaged?)"),
         )
-    })
-}
-
-/// The strings of a char variable `(n, stringK)`.
-fn read_strings(r: &mut FileReader, file: &str, name: &str) -> Result<Vec<String>> {
-    let Some(v) = r.data_set().get_var(name) else {
-        return Err(Error::file(file, format!("no coordinate `{name}`")));
+    })?;
+    let damaged = |e: netcdf_reader::Error| {
+        Error::file(
+            path,
+            format!("not a readable {kind} file: {e} (truncated or damaged?)"),
+        )
     };
-    let dims: Vec<usize> = v.get_dims().iter().map(|d| d.size()).collect();
-    let data = r
-        .read_var(name)
-        .map_err(|e| Error::file(file, format!("cannot read `{name}`: {e}")))?;
-    let bytes: Vec<u8> = match data {
-        DataVector::U8(b) => b,
-        DataVector::I8(b) => b.into_iter().map(|x| x as u8).collect(),
-        _ => {
-            return Err(Error::file(
-                file,
-                format!("`{name}` is not a text coordinate"),
-            ));
+    // Variables are read on demand: read every one of them here, so that a file cut short is
+    // refused as such even where the part lost holds a variable this reader does not use.
+    let vars: Vec<(String, bool)> = nc
+        .variables()
+        .map_err(damaged)?
+        .iter()
+        .map(|v| (v.name().to_string(), *v.dtype() == NcType::Char))
+        .collect();
+    if matches!(
+        nc.format(),
+        NcFormat::Classic | NcFormat::Offset64 | NcFormat::Cdf5
+    ) {
+        for (name, text) in &vars {
+            if *text {
+                nc.read_variable_as_strings(name).map_err(damaged)?;
+            } else {
+                nc.read_variable_as_f64(name).map_err(damaged)?;
+            }
         }
-    };
-    let width = dims.last().copied().unwrap_or(1).max(1);
-    Ok(bytes
-        .chunks(width)
-        .map(|c| {
-            String::from_utf8_lossy(c)
-                .trim_end_matches('\0')
-                .trim()
-                .to_string()
-        })
-        .collect())
+    }
+    Ok(Dataset { nc, file: path })
 }
 
 fn dof_of(name: &str, file: &str) -> Result<Dof> {
@@ -134,41 +222,17 @@ fn dof_of(name: &str, file: &str) -> Result<Dof> {
     })
 }
 
-fn scalar(r: &mut FileReader, file: &str, name: &str) -> Result<Option<f64>> {
-    Ok(read_var(r, file, name)?.and_then(|v| v.data.first().copied()))
-}
-
 /// Reads a Capytaine NetCDF dataset (see the module docs). `opts.rho` and
 /// `opts.g`, when given, must agree with the file's (the data are dimensional);
 /// `opts.depth` overrides the file's depth only where the file has none.
 pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     opts.validate()?;
     let file = path;
-    let head = {
-        use std::io::Read;
-        let mut f = std::fs::File::open(path)
-            .map_err(|e| Error::file(file, format!("cannot open: {e}")))?;
-        let mut b = [0u8; 4];
-        let n = f
-            .read(&mut b)
-            .map_err(|e| Error::file(file, format!("cannot read: {e}")))?;
-        b[..n].to_vec()
-    };
-    if head.starts_with(b"\x89HDF") {
-        return Err(Error::file(
-            file,
-            "a NetCDF-4 (HDF5) file: only NetCDF-3 is read; re-save it with xarray: ds.to_netcdf(path, format=\"NETCDF3_64BIT\")",
-        ));
-    }
-    if !head.starts_with(b"CDF") {
-        return Err(Error::file(file, "not a NetCDF file (no `CDF` signature)"));
-    }
-    let mut r = FileReader::open(path)
-        .map_err(|e| Error::file(file, format!("not a readable NetCDF-3 file: {e}")))?;
+    let ds = open(path)?;
 
-    let omega = require(&mut r, file, "omega")?.data;
-    let radiating = read_strings(&mut r, file, "radiating_dof")?;
-    let influenced = read_strings(&mut r, file, "influenced_dof")?;
+    let omega = ds.require("omega")?.data;
+    let radiating = ds.strings("radiating_dof")?;
+    let influenced = ds.strings("influenced_dof")?;
     let rad_dofs: Vec<Dof> = radiating
         .iter()
         .map(|s| dof_of(s, file))
@@ -205,8 +269,8 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         .map(|&d| pos(&inf_dofs, d, "influenced_dof"))
         .collect::<Result<_>>()?;
 
-    let am = require(&mut r, file, "added_mass")?;
-    let bm = require(&mut r, file, "radiation_damping")?;
+    let am = ds.require("added_mass")?;
+    let bm = ds.require("radiation_damping")?;
     for v in [&am, &bm] {
         if !v.has_dims(&["omega", "radiating_dof", "influenced_dof"]) {
             return Err(Error::file(
@@ -218,16 +282,16 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
             ));
         }
     }
-    let (exc, fk) = match read_var(&mut r, file, "excitation_force")? {
+    let (exc, fk) = match ds.var("excitation_force")? {
         Some(e) => (e, None),
         None => {
-            let d = read_var(&mut r, file, "diffraction_force")?.ok_or_else(|| {
+            let d = ds.var("diffraction_force")?.ok_or_else(|| {
                 Error::file(
                     file,
                     "neither `excitation_force` nor `diffraction_force` + `Froude_Krylov_force`",
                 )
             })?;
-            (d, Some(require(&mut r, file, "Froude_Krylov_force")?))
+            (d, Some(ds.require("Froude_Krylov_force")?))
         }
     };
     if !exc.has_dims(&["omega", "wave_direction", "influenced_dof", "complex"]) {
@@ -239,7 +303,29 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
             ),
         ));
     }
-    let dirs = require(&mut r, file, "wave_direction")?.data;
+    // Positions of the real and imaginary parts on the `complex` dimension.
+    let re_im = if ds.has("complex") {
+        let names = ds.strings("complex")?;
+        let at = |p: &str| names.iter().position(|n| n == p);
+        at("re").zip(at("im")).ok_or_else(|| {
+            Error::file(
+                file,
+                format!("coordinate `complex` is {names:?}, expected [\"re\", \"im\"]"),
+            )
+        })?
+    } else {
+        (0, 1)
+    };
+    if exc.dims.iter().any(|(d, n)| d == "complex" && *n != 2) {
+        return Err(Error::file(
+            file,
+            format!(
+                "`{}` has dimensions {:?}: `complex` must have 2 entries (re, im)",
+                exc.name, exc.dims
+            ),
+        ));
+    }
+    let dirs = ds.require("wave_direction")?.data;
     let want = opts.heading_deg.to_radians();
     let di = dirs
         .iter()
@@ -258,14 +344,14 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
             )
         })?;
 
-    let c_var = read_var(&mut r, file, "hydrostatic_stiffness")?.ok_or_else(|| {
+    let c_var = ds.var("hydrostatic_stiffness")?.ok_or_else(|| {
         Error::file(file, "no `hydrostatic_stiffness`: compute it in Capytaine (body.compute_hydrostatics()) before saving")
     })?;
-    let mass_var = read_var(&mut r, file, "inertia_matrix")?;
+    let mass_var = ds.var("inertia_matrix")?;
 
-    let rho_f = scalar(&mut r, file, "rho")?;
-    let g_f = scalar(&mut r, file, "g")?;
-    let depth_f = scalar(&mut r, file, "water_depth")?;
+    let rho_f = ds.positive_scalar("rho", false)?;
+    let g_f = ds.positive_scalar("g", false)?;
+    let depth_f = ds.positive_scalar("water_depth", true)?;
     let agree = |user: Option<f64>, f: Option<f64>, field: &str, default: f64| -> Result<f64> {
         match (user, f) {
             (Some(u), Some(v)) if (u - v).abs() > 1e-6 * v.abs() => Err(Error::invalid(
@@ -282,8 +368,7 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     let rho = agree(opts.rho, rho_f, "rho", super::wamit::DEFAULT_RHO)?;
     let g = agree(opts.g, g_f, "g", super::wamit::DEFAULT_G)?;
     let depth = match depth_f {
-        Some(d) if d.is_finite() => Some(d),
-        Some(_) => None,
+        Some(d) => Some(d).filter(|d| d.is_finite()),
         None => opts.depth.filter(|d| d.is_finite()),
     };
 
@@ -303,8 +388,8 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
             ("wave_direction", di),
             ("influenced_dof", ii[i]),
         ];
-        let re = v.at(&[c[0], c[1], c[2], ("complex", 0)]);
-        let im = v.at(&[c[0], c[1], c[2], ("complex", 1)]);
+        let re = v.at(&[c[0], c[1], c[2], ("complex", re_im.0)]);
+        let im = v.at(&[c[0], c[1], c[2], ("complex", re_im.1)]);
         Complex64::new(re, im)
     };
 

@@ -18,9 +18,25 @@
 //! | B diagonal non-negative | no | no Bₖₖ(ω) < 0 (BEM noise below zero is reported, with its size) |
 //! | frequencies for the radiation fit | no | ≥ 20 frequencies, and every Bₖₖ at the highest ω ≤ 5 % of its peak |
 //! | C33 positive | no | heave present and C33 > 0 |
+//! | Haskind relation, heave | no | max_ω \|B₃₃ − B₃₃ᴴ\| ≤ [`HASKIND_TOL`] of max B₃₃ over the ω with B₃₃ ≥ 0, B₃₃ᴴ = k\|F̂₃\|²/(4ρg c_g) |
+//!
+//! # The Haskind check
+//! The Haskind relations tie the radiation damping to the far field of the exciting force: for
+//! mode j, B_jj(ω) = k/(8π ρ g c_g) ∫₀^{2π} |F̂_j(β)|² dβ (Newman 1962; Falnes, *Ocean waves and
+//! oscillating systems*, ch. 5), with k the wave number and c_g the group velocity of the depth
+//! the data were computed in (deep water: k = ω²/g, c_g = g/2ω). For heave of an axisymmetric
+//! body |F̂₃| does not depend on the heading β, so the integral is 2π|F̂₃|² and
+//! B₃₃ᴴ = k|F̂₃|²/(4ρ g c_g) (deep water: ω³|F̂₃|²/(2ρg³)). The same relation is the statement
+//! that the largest power a heaving axisymmetric body absorbs, |F̂₃|²/(8B₃₃), is the wave power
+//! flux J = ½ρg c_g |a|² times the width 1/k. A BEM code computes F̂₃ (diffraction) and B₃₃
+//! (radiation) from different potentials, so their agreement measures the mesh and the solver,
+//! and a wrong g, depth, or scale of either shows (ρ does not: both sides scale with it). The check
+//! assumes the body is axisymmetric (the detail says so): for another hull a failure is
+//! expected and means only that the one heading read is not representative.
 
 use nalgebra::{DMatrix, DVector};
 
+use super::dispersion::{group_velocity, wave_number};
 use super::{Check, HydroData};
 use crate::{Error, Result};
 
@@ -30,6 +46,16 @@ pub const SYMMETRY_TOL: f64 = 0.01;
 pub const MIN_FREQUENCIES: usize = 20;
 /// Bₖₖ at the highest frequency, as a fraction of its peak, below which B counts as decayed.
 pub const DECAY_FRACTION: f64 = 0.05;
+/// Largest |B₃₃ − B₃₃ᴴ| tolerated in the Haskind check, as a fraction of the peak B₃₃.
+///
+/// Why 3 %: on the shared datasets, each a different solver or mesh, the worst deviation is
+/// 0.17 % (WAMIT hemisphere, 50 m), 0.23 % (WAMIT cylinder, 3 m), 1.24 % (Capytaine cylinder),
+/// 1.29 % (the built-in buoy) and 1.51 % (Capytaine hemisphere): mesh discretisation error, so
+/// twice the largest leaves room for another body's mesh. Data read with the wrong depth
+/// (the WAMIT hemisphere's numeric files taken as deep water) deviate by 4.6 %, a wrong g or
+/// a scaled B or F̂ by more. Frequencies where B₃₃ < 0 (already reported as not physical)
+/// are not compared.
+pub const HASKIND_TOL: f64 = 0.03;
 
 fn check(name: &str, passed: bool, fatal: bool, detail: String) -> Check {
     Check {
@@ -270,6 +296,10 @@ pub fn run(h: &mut HydroData) -> Result<()> {
         ));
     }
 
+    if let Some(k) = h.dof_index(super::Dof::Heave) {
+        out.push(haskind_heave(h, k));
+    }
+
     let fatal: Vec<String> = out
         .iter()
         .filter(|c| c.fatal && !c.passed)
@@ -283,4 +313,68 @@ pub fn run(h: &mut HydroData) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// The heave damping the Haskind relation gives from the excitation force, kg/s, at each data
+/// frequency: B₃₃ᴴ = k|F̂₃|²/(4ρ g c_g) (module docs; an axisymmetric body).
+pub fn haskind_heave_damping(h: &HydroData, k: usize) -> Vec<f64> {
+    h.omega
+        .iter()
+        .zip(&h.excitation)
+        .map(|(&w, x)| {
+            let kw = wave_number(w, h.g, h.depth);
+            let cg = group_velocity(w, h.g, h.depth);
+            kw * x[k].norm_sqr() / (4.0 * h.rho * h.g * cg)
+        })
+        .collect()
+}
+
+/// The Haskind check of heave (module docs): the worst deviation and where it is.
+fn haskind_heave(h: &HydroData, k: usize) -> Check {
+    let hk = haskind_heave_damping(h, k);
+    let peak = h.damping.iter().map(|m| m[(k, k)]).fold(0.0, f64::max);
+    let name = "Haskind relation, heave";
+    if peak.is_nan() || peak <= 0.0 {
+        return check(
+            name,
+            false,
+            false,
+            "B33 is nowhere positive: the relation cannot be checked".into(),
+        );
+    }
+    let (mut worst, mut at, mut skipped) = (0.0f64, 0usize, 0usize);
+    for (i, (m, bh)) in h.damping.iter().zip(&hk).enumerate() {
+        if m[(k, k)] < 0.0 {
+            skipped += 1; // not physical: reported by "B diagonal non-negative"
+            continue;
+        }
+        let e = (m[(k, k)] - bh).abs() / peak;
+        if e > worst || !e.is_finite() {
+            worst = e;
+            at = i;
+        }
+    }
+    let b = h.damping[at][(k, k)];
+    check(
+        name,
+        worst <= HASKIND_TOL,
+        false,
+        format!(
+            "B33 vs k|F3|²/(4ρg c_g) (axisymmetric body, {} water): worst |ΔB| = {:.2} % of peak B33 at ω = {:.3} rad/s (B33 {:.4e}, Haskind {:.4e} kg/s; tolerance {:.0} %){}",
+            match h.depth {
+                Some(d) => format!("{d} m"),
+                None => "deep".to_string(),
+            },
+            100.0 * worst,
+            h.omega[at],
+            b,
+            hk[at],
+            100.0 * HASKIND_TOL,
+            if skipped > 0 {
+                format!("; {skipped} frequency(ies) with B33 < 0 not compared")
+            } else {
+                String::new()
+            }
+        ),
+    )
 }

@@ -17,6 +17,7 @@
 pub mod builtin;
 pub mod capytaine;
 pub mod checks;
+pub mod dispersion;
 pub mod wamit;
 
 pub use wamit::{DEFAULT_G, DEFAULT_RHO};

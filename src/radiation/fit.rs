@@ -574,17 +574,22 @@ fn vector_fit(
         for (c, nrm) in norms.iter().enumerate() {
             m.column_mut(c).scale_mut(1.0 / nrm);
         }
-        let Ok(sol) = m.svd(true, true).solve(&rhs, 1e-13) else {
+        if m.iter().chain(rhs.iter()).any(|v| !v.is_finite()) {
+            break;
+        }
+        let Some(Ok(sol)) = m
+            .try_svd(true, true, f64::EPSILON, ITERATION_LIMIT)
+            .map(|svd| svd.solve(&rhs, 1e-13))
+        else {
             break;
         };
         let ct: Vec<f64> = (0..n).map(|k| sol[n + k] / norms[n + k]).collect();
         // Zeros of σ(s): eigenvalues of A − b c̃ᵀ.
         let ss = to_state_space(&blocks);
         let h = &ss.a - &ss.b * DVector::from_vec(ct).transpose();
-        let eigs: Vec<Complex64> = h.complex_eigenvalues().iter().copied().collect();
-        if eigs.iter().any(|e| !e.re.is_finite() || !e.im.is_finite()) {
+        let Some(eigs) = eigenvalues(h) else {
             break;
-        }
+        };
         let nb = blocks_from_poles(&eigs, zeta, wfloor);
         if nb.iter().map(Block::states).sum::<usize>() != n {
             break;
@@ -752,8 +757,29 @@ fn poly_mul(a: &[f64], b: &[f64]) -> Vec<f64> {
     out
 }
 
-/// Positive real roots x = ω² of the numerator of Re K̂(iω).
-fn re_numerator_roots(blocks: &[Block]) -> Vec<f64> {
+/// Iterations allowed to nalgebra's SVD and Schur decompositions (none by default: on
+/// non-finite or degenerate input they would never return). Both converge in a few sweeps
+/// per singular value or eigenvalue on the ≤ 80-column matrices of a fit.
+const ITERATION_LIMIT: usize = 10_000;
+
+/// The eigenvalues of `m`, `None` when the decomposition does not converge or they are not finite.
+fn eigenvalues(m: DMatrix<f64>) -> Option<Vec<Complex64>> {
+    if m.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let e: Vec<Complex64> = m
+        .try_schur(f64::EPSILON, ITERATION_LIMIT)?
+        .complex_eigenvalues()
+        .iter()
+        .copied()
+        .collect();
+    e.iter()
+        .all(|z| z.re.is_finite() && z.im.is_finite())
+        .then_some(e)
+}
+
+/// Positive real roots x = ω² of the numerator of Re K̂(iω); `None` when they cannot be found.
+fn re_numerator_roots(blocks: &[Block]) -> Option<Vec<f64>> {
     let parts: Vec<(Vec<f64>, Vec<f64>)> = blocks.iter().map(Block::re_rational).collect();
     let mut num = vec![0.0];
     for (k, (nk, _)) in parts.iter().enumerate() {
@@ -771,15 +797,18 @@ fn re_numerator_roots(blocks: &[Block]) -> Vec<f64> {
         }
     }
     let scale = num.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    if !scale.is_finite() {
+        return None;
+    }
     if scale == 0.0 {
-        return Vec::new();
+        return Some(Vec::new());
     }
     while num.len() > 1 && num[num.len() - 1].abs() <= 1e-13 * scale {
         num.pop();
     }
     let deg = num.len() - 1;
     if deg == 0 {
-        return Vec::new();
+        return Some(Vec::new());
     }
     let lead = num[deg];
     let comp = DMatrix::from_fn(deg, deg, |r, c| {
@@ -791,11 +820,13 @@ fn re_numerator_roots(blocks: &[Block]) -> Vec<f64> {
             0.0
         }
     });
-    comp.complex_eigenvalues()
-        .iter()
-        .filter(|z| z.re > 0.0 && z.im.abs() <= 1e-6 * z.norm())
-        .map(|z| z.re)
-        .collect()
+    Some(
+        eigenvalues(comp)?
+            .iter()
+            .filter(|z| z.re > 0.0 && z.im.abs() <= 1e-6 * z.norm())
+            .map(|z| z.re)
+            .collect(),
+    )
 }
 
 fn min_re(blocks: &[Block], grid: &[f64]) -> f64 {
@@ -817,7 +848,10 @@ fn passive_residues(
     let tol = 1e-7 * bmax;
     for _ in 0..8 {
         let mut bad = Vec::new();
-        for x in re_numerator_roots(blocks) {
+        let Some(roots) = re_numerator_roots(blocks) else {
+            break; // not certified
+        };
+        for x in roots {
             let w = x.sqrt();
             let probe = [
                 w,
@@ -1001,7 +1035,15 @@ fn fit_candidate(
     })
 }
 
+/// The lowest R² (of A − A∞, B and K(t)) a fit may have: below it [`fit`] returns an error
+/// instead of a model. Why 0.8: the thesis's 2-state heave fits, the poorest anyone asks for,
+/// reach 0.89 (WAMIT cylinder), 0.97 (WAMIT hemisphere) and 0.97 (built-in buoy) in their
+/// worst R²; a fit of data that are not a radiation kernel stays near 0 (R² −0.002 on a
+/// hemisphere whose B₃₃ had its sign flipped).
+pub const MIN_R2: f64 = 0.8;
+
 /// Fits pair (i, j) of `hydro`: at `opts.order`, or the smallest order meeting `opts.r2_target`.
+/// An error when the fit stays below [`MIN_R2`].
 pub fn fit_pair(hydro: &HydroData, i: usize, j: usize, opts: &FitOptions) -> Result<PairFit> {
     fit_pair_bounded(hydro, i, j, opts, None)
 }
@@ -1075,12 +1117,45 @@ fn fit_pair_bounded(
     };
     let passive = opts.passivity && i == j;
     let tk = kernel_window(&d, opts);
+    let f = select_order(i, j, &d, &sd, ws, fs, passive, opts, &tk)?;
+    let worst = f.r2_a.min(f.r2_b).min(f.r2_k);
+    if worst.is_nan() || worst < MIN_R2 {
+        let dof = |k: usize| hydro.dofs.get(k).map_or("?", |d| d.name());
+        return Err(Error::file(
+            &hydro.source,
+            format!(
+                "the radiation fit of ({}, {}) reaches R² {:.4} (A − A∞), {:.4} (B), {:.4} (K(t)) with {} states, below the floor {MIN_R2}: the state-space model would not represent these data (check them with `wecstudy hydro`, or allow more states)",
+                dof(i),
+                dof(j),
+                f.r2_a,
+                f.r2_b,
+                f.r2_k,
+                f.order
+            ),
+        ));
+    }
+    Ok(f)
+}
+
+/// The fit at `opts.order`, or the smallest order reaching `opts.r2_target` (else the best).
+#[allow(clippy::too_many_arguments)]
+fn select_order(
+    i: usize,
+    j: usize,
+    d: &PairData,
+    sd: &Scaled,
+    ws: f64,
+    fs: f64,
+    passive: bool,
+    opts: &FitOptions,
+    tk: &(Vec<f64>, Vec<f64>),
+) -> Result<PairFit> {
     if let Some(o) = opts.order {
-        return fit_order(i, j, &d, &sd, ws, fs, o, passive, opts, &tk);
+        return fit_order(i, j, d, sd, ws, fs, o, passive, opts, tk);
     }
     let mut best: Option<PairFit> = None;
     for o in opts.min_order..=opts.max_order {
-        let Ok(f) = fit_order(i, j, &d, &sd, ws, fs, o, passive, opts, &tk) else {
+        let Ok(f) = fit_order(i, j, d, sd, ws, fs, o, passive, opts, tk) else {
             continue;
         };
         let worst = f.r2_a.min(f.r2_b).min(f.r2_k);
@@ -1155,7 +1230,8 @@ pub fn fit(hydro: &HydroData, opts: &FitOptions) -> Result<RadiationFit> {
     })
 }
 
-/// Smallest eigenvalue of the symmetric Re K̂(iω) over the union of the pairs' grids.
+/// Smallest eigenvalue of the symmetric Re K̂(iω) over the union of the pairs' grids (NaN when
+/// an eigen-decomposition does not converge).
 fn matrix_margin(n: usize, pairs: &[PairFit]) -> f64 {
     let mut grid: Vec<f64> = pairs.iter().flat_map(|p| p.grid.iter().copied()).collect();
     grid.sort_by(f64::total_cmp);
@@ -1168,8 +1244,11 @@ fn matrix_margin(n: usize, pairs: &[PairFit]) -> f64 {
             m[(p.i, p.j)] = v;
             m[(p.j, p.i)] = v;
         }
-        let e = m.symmetric_eigenvalues().min();
-        worst = worst.min(e);
+        // NaN (not computed) when the decomposition does not converge.
+        let Some(e) = nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, ITERATION_LIMIT) else {
+            return f64::NAN;
+        };
+        worst = worst.min(e.eigenvalues.min());
     }
     worst
 }

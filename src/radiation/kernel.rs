@@ -24,13 +24,22 @@
 //!   data transform and of the fitted state-space model agree. [`Tail::Truncate`] stops at ω_N
 //!   (and rings at ω_N if B(ω_N) is not small).
 //! - **Negative damping** on a diagonal element (BEM noise) is clipped to zero when
-//!   `clean` is set; off-diagonal elements may be negative and are left alone.
+//!   `clean` is set; off-diagonal elements may be negative and are left alone. Negative
+//!   values beyond noise, down to more than [`NEGATIVE_DAMPING_NOISE`] of the positive peak
+//!   (or no positive value at all), are not noise: the data are refused, since a body that
+//!   radiates has B_kk(ω) ≥ 0 (the power it radiates is ½B_kk|v|²).
 //! - **Irregular-frequency spikes**: an interior point whose B or A departs from the median of
 //!   itself and its two neighbours by more than `spike_threshold` × (the element's range) is
 //!   replaced, in both A and B, by the average of its neighbours.
 
 use crate::hydro::HydroData;
 use crate::{Error, Result};
+
+/// The most negative diagonal damping taken as BEM noise (and clipped), as a fraction of the
+/// element's positive peak. The largest noise in the shared datasets is −2 % of the peak
+/// (WAMIT hemisphere heave at its highest frequency, beyond its mesh's resolution); a sign
+/// error or a failed solve gives −100 %.
+pub const NEGATIVE_DAMPING_NOISE: f64 = 0.05;
 
 /// How the damping is continued beyond the last data frequency.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -147,6 +156,7 @@ pub fn pair_data(hydro: &HydroData, i: usize, j: usize, opts: &KernelOptions) ->
         }
         spikes = idx;
         if i == j {
+            refuse_negative_damping(hydro, i, &b)?;
             for x in b.iter_mut().filter(|x| **x < 0.0) {
                 *x = 0.0;
                 clipped += 1;
@@ -160,6 +170,30 @@ pub fn pair_data(hydro: &HydroData, i: usize, j: usize, opts: &KernelOptions) ->
         spikes,
         clipped,
     })
+}
+
+/// An error naming the source when the diagonal damping `b` of mode `k` is negative beyond
+/// noise (module docs).
+fn refuse_negative_damping(hydro: &HydroData, k: usize, b: &[f64]) -> Result<()> {
+    let peak = b.iter().copied().fold(0.0, f64::max);
+    let (low, at) =
+        b.iter().enumerate().fold(
+            (0.0f64, 0usize),
+            |acc, (i, &x)| if x < acc.0 { (x, i) } else { acc },
+        );
+    if low < 0.0 && (peak <= 0.0 || -low > NEGATIVE_DAMPING_NOISE * peak) {
+        let dof = hydro.dofs.get(k).map_or("?", |d| d.name());
+        let negative = b.iter().filter(|x| **x < 0.0).count();
+        return Err(Error::file(
+            &hydro.source,
+            format!(
+                "B({dof}, {dof}) is negative at {negative} of {} frequencies, down to {low:.4e} at ω = {:.4} rad/s against a positive peak of {peak:.4e}: a radiating body has B ≥ 0, so these data are not physical (a sign convention or a failed solve?) and no radiation model is fitted to them",
+                b.len(),
+                hydro.omega[at]
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// ∫ₐᵇ f(ω) cos(ωt) dω for f linear from fa to fb, exactly.

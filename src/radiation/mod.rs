@@ -27,7 +27,7 @@ pub mod model;
 
 pub use convolution::Convolution;
 pub use fit::{
-    FitOptions, PairFit, PairSelection, RadiationFit, StateSpace, fit, fit_pair, r_squared,
+    FitOptions, MIN_R2, PairFit, PairSelection, RadiationFit, StateSpace, fit, fit_pair, r_squared,
 };
 pub use kernel::{KernelOptions, PairData, Tail, impulse_response, pair_data};
 pub use model::RadiationModel;
