@@ -32,8 +32,8 @@ pub struct Args {
     /// Fixed number of states per pair (the thesis used 2); default: chosen automatically.
     #[arg(long)]
     pub order: Option<usize>,
-    /// R² that A − A∞, B and K(t) must reach for the automatic order.
-    #[arg(long, default_value_t = 0.99)]
+    /// R² that A − A∞, B and K(t) must reach for the automatic order (a simulation's default too).
+    #[arg(long, default_value_t = crate::radiation::fit::DEFAULT_R2_TARGET)]
     pub r2: f64,
     /// Largest order the automatic selection tries.
     #[arg(long, default_value_t = 20)]

@@ -6,7 +6,7 @@
 //! use wecstudy::radiation::{FitOptions, fit};
 //! # fn main() -> wecstudy::Result<()> {
 //! let hydro = HydroData::builtin()?;
-//! let rf = fit(&hydro, &FitOptions::default())?;      // order chosen for R² ≥ 0.99
+//! let rf = fit(&hydro, &FitOptions::default())?;      // order chosen for R² ≥ 0.9999
 //! for p in &rf.pairs {
 //!     println!("({},{}) order {} R²(B) {:.4} margin {:.2e}", p.i, p.j, p.order, p.r2_b, p.passivity_margin);
 //! }
@@ -42,8 +42,10 @@
 //! A coupling listed without its diagonal pairs, or with `passivity` off, is fitted unbounded.
 //!
 //! Order selection: the smallest order (number of states, from `min_order`) whose R² on B,
-//! A − A∞ and K(t) all reach `r2_target`, up to `max_order` (then the best one is kept); or
-//! the fixed `order` (the thesis used 2).
+//! A − A∞ and K(t) all reach `r2_target`; when the R² levels off below it, the search stops
+//! after [`PATIENCE`] orders without a significant gain ([`SIGNIFICANT_GAIN`]) or at
+//! `max_order`, and keeps the last order that brought one; or the fixed `order` (the thesis
+//! used 2).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -275,6 +277,24 @@ pub enum PairSelection {
     Listed(Vec<(usize, usize)>),
 }
 
+/// The R² that B, A − A∞ and K(t) must reach for the automatic order, for `wecstudy fit` and
+/// for a simulation alike (`device.radiation.r2_target`).
+///
+/// Why so strict: on the built-in buoy R² = 0.99 stops at 4 states, whose fitted B and A
+/// move the regular-wave damper power by up to 1.7 % from the BEM frequency-domain value;
+/// 0.9999 gives 7 states and 0.04 % (measured at T = 3–14 s, B_opt and 0.3 B_opt).
+pub const DEFAULT_R2_TARGET: f64 = 0.9999;
+
+/// The automatic selection stops after this many orders in a row that bring no significant
+/// gain (see [`SIGNIFICANT_GAIN`]): data whose R² levels off below the target (the WAMIT
+/// hemisphere's A − A∞ stays at 0.9988 from 5 to 20 states) are not fitted at every order.
+/// Why 3: the WAMIT cylinder's R² stalls at 0.986 for 3 to 5 states and jumps to 0.9999 at 6.
+pub const PATIENCE: usize = 3;
+
+/// A higher order counts as better when it removes at least this fraction of the remaining
+/// misfit 1 − R² (of the worst of A, B, K) of the best order so far.
+pub const SIGNIFICANT_GAIN: f64 = 0.25;
+
 /// Options of [`fit`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct FitOptions {
@@ -311,7 +331,7 @@ impl Default for FitOptions {
             order: None,
             min_order: 2,
             max_order: 20,
-            r2_target: 0.99,
+            r2_target: DEFAULT_R2_TARGET,
             pairs: PairSelection::Diagonal,
             passivity: true,
             min_damping_ratio: 0.05,
@@ -594,7 +614,18 @@ fn vector_fit(
         if nb.iter().map(Block::states).sum::<usize>() != n {
             break;
         }
+        // Converged: no pole moved by more than 1e-9 of its modulus.
+        let old: Vec<Complex64> = blocks.iter().flat_map(Block::poles).collect();
+        let new: Vec<Complex64> = nb.iter().flat_map(Block::poles).collect();
+        let settled = old.len() == new.len()
+            && old
+                .iter()
+                .zip(&new)
+                .all(|(a, b)| (a - b).norm() <= 1e-9 * b.norm());
         blocks = nb;
+        if settled {
+            break;
+        }
     }
     blocks
 }
@@ -1154,6 +1185,7 @@ fn select_order(
         return fit_order(i, j, d, sd, ws, fs, o, passive, opts, tk);
     }
     let mut best: Option<PairFit> = None;
+    let mut stale = 0;
     for o in opts.min_order..=opts.max_order {
         let Ok(f) = fit_order(i, j, d, sd, ws, fs, o, passive, opts, tk) else {
             continue;
@@ -1162,11 +1194,18 @@ fn select_order(
         if worst >= opts.r2_target {
             return Ok(f);
         }
-        if best
-            .as_ref()
-            .is_none_or(|b| worst > b.r2_a.min(b.r2_b).min(b.r2_k))
-        {
+        let gain = best.as_ref().map_or(f64::INFINITY, |b| {
+            let misfit = 1.0 - b.r2_a.min(b.r2_b).min(b.r2_k);
+            (misfit - (1.0 - worst)) / misfit
+        });
+        if gain >= SIGNIFICANT_GAIN {
             best = Some(f);
+            stale = 0;
+        } else {
+            stale += 1;
+            if stale >= PATIENCE {
+                break;
+            }
         }
     }
     best.ok_or_else(|| {

@@ -291,11 +291,8 @@ pub struct RadiationConfig {
     pub method: RadiationMethod,
     /// `"auto"` (default) or a fixed number of states per pair.
     pub order: FitOrder,
-    /// The R² that B, A − A∞ and K(t) must reach for the automatic order (default 0.9999).
-    ///
-    /// Why so strict: on the built-in buoy R² = 0.99 stops at 4 states, whose fitted B and A
-    /// move the regular-wave damper power by up to 1.7 % from the BEM frequency-domain
-    /// value; 0.9999 gives 7 states and 0.04 % (measured at T = 3–14 s, B_opt and 0.3 B_opt).
+    /// The R² that B, A − A∞ and K(t) must reach for the automatic order (default
+    /// [`crate::radiation::fit::DEFAULT_R2_TARGET`], 0.9999, as `wecstudy fit`).
     pub r2_target: f64,
     /// Velocity sampling interval of the direct convolution, s (default 0.02).
     pub convolution_dt_s: f64,
@@ -309,7 +306,7 @@ impl Default for RadiationConfig {
         RadiationConfig {
             method: RadiationMethod::StateSpace,
             order: FitOrder::Auto,
-            r2_target: 0.9999,
+            r2_target: crate::radiation::fit::DEFAULT_R2_TARGET,
             convolution_dt_s: 0.02,
             convolution_memory_s: 60.0,
         }
