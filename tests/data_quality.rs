@@ -269,3 +269,46 @@ fn a_fit_below_the_r2_floor_is_an_error_not_a_model() {
     .unwrap();
     assert!(f.pairs[0].r2_b >= MIN_R2);
 }
+
+#[test]
+fn default_drag_areas_are_the_waterplane_of_the_users_body_not_the_builtin_hull() {
+    use wecstudy::simulation::config::DeviceConfig;
+    let Some(d) = common::shared_data() else {
+        return;
+    };
+    let src = d
+        .join("wamit/sphere_r5_h50/sphere.out")
+        .display()
+        .to_string();
+    let h = HydroData::load(&src, &Default::default()).unwrap();
+    let dev = DeviceConfig {
+        hydro: src.clone(),
+        ..DeviceConfig::default()
+    };
+    // A hemisphere of radius 5 m: waterplane π·25 m² (C33/(ρg) reproduces it to the mesh).
+    let (s, from) = dev.drag.area(Dof::Heave, &h).unwrap();
+    assert!(
+        (s / (std::f64::consts::PI * 25.0) - 1.0).abs() < 0.01,
+        "{s}"
+    );
+    assert!(from.contains("C33"), "{from}");
+    let line = dev
+        .drag
+        .describe(&h.select_dofs(&[Dof::Heave]).unwrap())
+        .unwrap();
+    assert!(
+        line.contains("heave C_D 0.2") && line.contains("C33"),
+        "{line}"
+    );
+    // The built-in hull's own areas are not used for another body.
+    let builtin = HydroData::builtin().unwrap();
+    let (sb, _) = dev.drag.area(Dof::Heave, &builtin).unwrap();
+    assert!((sb - std::f64::consts::PI * 16.0).abs() < 1e-9);
+    assert!((s - sb).abs() > 20.0);
+    // Surge: the hemisphere's submerged half-disc π·25/2, said to be an assumption.
+    let (ss, from) = dev.drag.area(Dof::Surge, &h).unwrap();
+    assert!(
+        (ss / s - 0.5).abs() < 1e-12 && from.contains("hemisphere"),
+        "{from}"
+    );
+}

@@ -98,8 +98,8 @@ impl Body {
         }
         let drag = dofs
             .iter()
-            .map(|&d| 0.5 * hydro.rho * device.drag.cd_area(d))
-            .collect();
+            .map(|&d| Ok(0.5 * hydro.rho * device.drag.cd_area(d, hydro)?))
+            .collect::<Result<Vec<f64>>>()?;
         Body::from_parts(
             dofs,
             mass,

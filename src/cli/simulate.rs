@@ -257,6 +257,9 @@ fn report(
             );
         }
     }
+    if let Ok(d) = model.device.drag.describe(&model.hydro) {
+        let _ = writeln!(o, "drag        {d}");
+    }
     let _ = writeln!(o, "sea         {sea_txt}");
     let mut strat = strategy.name().to_string();
     if let Some(t) = s.threshold_m {

@@ -72,6 +72,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // Everything that can be wrong in the file is found here, before any simulation.
     let study = Study::load(&args.study, &te_over_tp)?;
     let evaluator = crate::study::evaluator::SimulationEvaluator::new(&study)?;
+    let model = evaluator.model();
+    println!("drag: {}", model.device.drag.describe(&model.hydro)?);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()

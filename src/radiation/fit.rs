@@ -1168,7 +1168,8 @@ fn fit_pair_bounded(
     Ok(f)
 }
 
-/// The fit at `opts.order`, or the smallest order reaching `opts.r2_target` (else the best).
+/// The fit at `opts.order`, or the smallest order reaching `opts.r2_target` (else the last
+/// order that brought a significant gain; module docs).
 #[allow(clippy::too_many_arguments)]
 fn select_order(
     i: usize,

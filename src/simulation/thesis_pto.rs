@@ -209,8 +209,8 @@ impl ThesisDevice {
         let drag = hydro
             .dofs
             .iter()
-            .map(|d| 0.5 * rho * dev.drag.cd_area(*d))
-            .collect();
+            .map(|d| Ok(0.5 * rho * dev.drag.cd_area(*d, &hydro)?))
+            .collect::<Result<Vec<f64>>>()?;
         let statics = BuoyStatics {
             rho,
             g,
