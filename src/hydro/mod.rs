@@ -19,6 +19,7 @@ pub mod aqwa;
 pub mod builtin;
 pub mod capytaine;
 pub mod checks;
+pub mod dispersion;
 pub mod nemoh;
 pub mod wamit;
 
