@@ -3,28 +3,36 @@
 //!
 //! ```no_run
 //! use wecstudy::study::journal::Journal;
-//! # fn demo() -> wecstudy::Result<()> {
-//! let (finished, mut journal) = Journal::open("results/x/journal.tsv".as_ref(), "<study hash>", true)?;
+//! # fn demo(study: &wecstudy::study::Study) -> wecstudy::Result<()> {
+//! let (finished, mut journal) = Journal::open("results/x/journal.tsv".as_ref(), &study.inputs, true)?;
 //! println!("{} cells already done", finished.len());
 //! # Ok(()) }
 //! ```
 //!
-//! Format: a header `wecstudy-journal 1 <study sha256>`, then tab-separated fields ending in
-//! `END`. Numbers are written with Rust's shortest round-trip formatting, so a resumed
-//! record is bit-identical to the one computed. A torn last line (killed mid-write) is
-//! ignored; a journal of a different study file (another hash) is refused.
-
+//! Format: a header `wecstudy-journal 2`, one `input <sha256> <path>` line per input file
+//! (the study file and its BEM data, [`crate::study::provenance`]), then one record a line:
+//! tab-separated fields, `END`, and a checksum (the first 16 hex digits of the SHA-256 of the
+//! line before it). Numbers are written with Rust's shortest round-trip formatting, so a
+//! resumed record is bit-identical to the one computed. A torn last line (killed mid-write)
+//! is dropped; any other line that does not check (edited, damaged, a non-finite number, a
+//! cell twice) is an error naming its line, and so is a journal of other input files (the
+//! error names the file that changed).
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::study::grid::CellKey;
+use crate::study::provenance::{Input, check_same, sha256_hex};
 use crate::study::schema::GridKind;
 use crate::study::sweep::{CellMetrics, CellRecord, Status};
 use crate::{Error, Result};
 
-const MAGIC: &str = "wecstudy-journal 1";
+const MAGIC: &str = "wecstudy-journal";
+const VERSION: &str = "2";
+/// Fields of a record, `END` included (the checksum follows).
 const FIELDS: usize = 32;
+/// Hex digits of the per-line checksum.
+const CHECK: usize = 16;
 
 /// An open journal, appending.
 #[derive(Debug)]
@@ -63,8 +71,14 @@ fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
     v.map(|x| x.to_string()).unwrap_or_default()
 }
 
-/// One record as a journal line (without the newline).
+/// One record as a journal line (without the newline), checksum included.
 pub fn encode(r: &CellRecord) -> String {
+    let body = fields(r);
+    let sum = &sha256_hex(body.as_bytes())[..CHECK];
+    format!("{body}\t{sum}")
+}
+
+fn fields(r: &CellRecord) -> String {
     let m = r.metrics;
     let f: Vec<String> = vec![
         r.key.grid.to_string(),
@@ -107,14 +121,19 @@ pub fn encode(r: &CellRecord) -> String {
     f.join("\t")
 }
 
-/// Parses a journal line; `None` for a torn or foreign line.
+/// Parses a journal line; `None` for a torn, damaged or foreign line (wrong checksum, a
+/// missing field, a number that is not finite).
 pub fn decode(line: &str) -> Option<CellRecord> {
-    let f: Vec<&str> = line.split('\t').collect();
+    let (body, sum) = line.rsplit_once('\t')?;
+    if sum.len() != CHECK || sha256_hex(body.as_bytes())[..CHECK] != *sum {
+        return None;
+    }
+    let f: Vec<&str> = body.split('\t').collect();
     if f.len() != FIELDS || f[FIELDS - 1] != "END" {
         return None;
     }
     let u = |s: &str| s.parse::<usize>().ok();
-    let x = |s: &str| s.parse::<f64>().ok();
+    let x = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite());
     let ox = |s: &str| -> Option<Option<f64>> {
         if s.is_empty() {
             Some(None)
@@ -180,12 +199,12 @@ pub fn decode(line: &str) -> Option<CellRecord> {
 }
 
 impl Journal {
-    /// Opens the journal at `path` for the study with hash `hash`. With `resume`, returns the
-    /// records already in it (an error if it belongs to another study file); without, starts
-    /// it afresh.
+    /// Opens the journal at `path` for a study reading `inputs`. With `resume`, returns the
+    /// records already in it (an error if its inputs differ, naming the file that changed, or
+    /// if a line does not check); without, starts it afresh.
     pub fn open(
         path: &Path,
-        hash: &str,
+        inputs: &[Input],
         resume: bool,
     ) -> Result<(BTreeMap<CellKey, CellRecord>, Journal)> {
         let name = path.display().to_string();
@@ -193,42 +212,69 @@ impl Journal {
             std::fs::create_dir_all(dir)
                 .map_err(|e| Error::file(dir.display(), format!("cannot create: {e}")))?;
         }
-        let header = format!("{MAGIC} {hash}");
+        let mut header = format!("{MAGIC} {VERSION}\n");
+        for i in inputs {
+            header.push_str(&format!("input\t{}\t{}\n", i.sha256, esc(&i.path)));
+        }
         let mut done = BTreeMap::new();
-        let mut keep = String::new();
+        let mut keep = header.clone();
         if resume && path.exists() {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| Error::file(&name, format!("cannot read: {e}")))?;
-            let mut lines = text.lines();
+            let mut lines = text.lines().enumerate().peekable();
             match lines.next() {
-                Some(h) if h == header => {}
-                Some(h) if h.starts_with(MAGIC) => {
+                Some((_, h)) if h == format!("{MAGIC} {VERSION}") => {}
+                Some((_, h)) if h.starts_with(MAGIC) => {
                     return Err(Error::parse(
                         &name,
                         1,
-                        "this journal is of another version of the study file (hash differs): remove it or run without --resume",
+                        format!(
+                            "a journal of another version (`{h}`, this is {VERSION}): remove it or run without --resume"
+                        ),
                     ));
                 }
                 _ => return Err(Error::parse(&name, 1, "not a wecstudy journal")),
             }
-            keep.push_str(&header);
-            keep.push('\n');
-            // A record is kept only when its line ended with a newline (fully written).
-            let complete = if text.ends_with('\n') {
-                text.lines().count()
-            } else {
-                text.lines().count().saturating_sub(1)
-            };
-            for line in text.lines().take(complete).skip(1) {
-                if let Some(r) = decode(line) {
-                    keep.push_str(line);
-                    keep.push('\n');
-                    done.insert(r.key, r);
+            let mut recorded = Vec::new();
+            while let Some((_, l)) = lines.next_if(|(_, l)| l.starts_with("input\t")) {
+                let mut it = l.splitn(3, '\t').skip(1);
+                if let (Some(h), Some(p)) = (it.next(), it.next()) {
+                    recorded.push(Input {
+                        sha256: h.to_string(),
+                        path: unesc(p),
+                    });
                 }
             }
-        } else {
-            keep.push_str(&header);
-            keep.push('\n');
+            check_same(&recorded, inputs, &format!("the journal {name}"))?;
+            // A record is kept only when its line ended with a newline (fully written).
+            let n = text.lines().count();
+            let complete = if text.ends_with('\n') { n } else { n - 1 };
+            let mut first_line: BTreeMap<CellKey, usize> = BTreeMap::new();
+            for (k, line) in lines.take_while(|(k, _)| *k < complete) {
+                let Some(r) = decode(line) else {
+                    return Err(Error::parse(
+                        &name,
+                        k + 1,
+                        "a record that does not check (wrong checksum, a missing field or a \
+                         number that is not finite): the journal was edited or damaged; delete \
+                         this line (its cell is then recomputed) or run without --resume",
+                    ));
+                };
+                if let Some(first) = first_line.insert(r.key, k + 1) {
+                    return Err(Error::parse(
+                        &name,
+                        k + 1,
+                        format!(
+                            "cell {:?} is recorded a second time (first on line {first}): the \
+                             journal was edited or two runs wrote it; run without --resume",
+                            r.key
+                        ),
+                    ));
+                }
+                keep.push_str(line);
+                keep.push('\n');
+                done.insert(r.key, r);
+            }
         }
         // Rewrite the clean part (drops a torn tail), then append.
         crate::output::write_atomic(path, keep.as_bytes())?;
