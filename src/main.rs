@@ -36,18 +36,19 @@ enum Command {
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
+    let ok = |r: anyhow::Result<()>| r.map(|()| std::process::ExitCode::SUCCESS);
     let result = match &cli.command {
-        Command::Hydro(a) => cli::hydro::run(a),
-        Command::Fit(a) => cli::fit::run(a),
-        Command::Simulate(a) => cli::simulate::run(a),
+        Command::Hydro(a) => ok(cli::hydro::run(a)),
+        Command::Fit(a) => ok(cli::fit::run(a)),
+        Command::Simulate(a) => ok(cli::simulate::run(a)),
         Command::Sweep(a) => cli::sweep::run(a),
         Command::Merge(a) => cli::merge::run(a),
-        Command::Figures(a) => cli::figures::run(a),
-        Command::Plot(a) => cli::plot::run(a),
-        Command::Bench(a) => cli::bench::run(a),
+        Command::Figures(a) => ok(cli::figures::run(a)),
+        Command::Plot(a) => ok(cli::plot::run(a)),
+        Command::Bench(a) => ok(cli::bench::run(a)),
     };
     match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
             std::process::ExitCode::FAILURE

@@ -6,8 +6,9 @@
 //! wecstudy merge studies/north_sea.toml
 //! ```
 //!
-//! Every shard must be present, complete and written from the same study file (same
-//! SHA-256); otherwise nothing is written.
+//! Every shard must be present, complete and run on the same input files (the SHA-256 of
+//! the study file and of its BEM data); otherwise nothing is written. The exit status is the
+//! sweep's: 3 when some cells failed, 4 when some were flagged (docs/study-file.md).
 
 use std::path::PathBuf;
 
@@ -21,9 +22,12 @@ pub struct Args {
     pub study: PathBuf,
 }
 
-/// Runs `wecstudy merge`.
-pub fn run(args: &Args) -> anyhow::Result<()> {
+/// Runs `wecstudy merge`; the exit status is the sweep's ([`crate::cli::sweep::exit_status`]).
+pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let study = Study::load(&args.study, &crate::cli::sweep::te_over_tp)?;
+    // The study folder's lock, taken before the shards are read: no shard can still be
+    // writing, and no other merge or sweep writes the folder meanwhile.
+    let unit = output::unit::Unit::begin(&study.output_dir, None, false)?;
     let records = output::read_shards(&study)?;
     let mut meta = output::study_metadata(
         &study,
@@ -31,7 +35,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         crate::cli::sweep::git_commit().as_deref(),
     );
     meta.push(("wecstudy.merged_shards".into(), "yes".into()));
-    let files = output::write_study(&study, &records, &meta)?;
+    output::write_outputs(unit.staging(), &study, &records, &meta, true)?;
+    let files = unit.commit()?;
     crate::cli::sweep::report(&study, &records, &files, 0.0, 0, true);
-    Ok(())
+    crate::cli::sweep::exit_status(&records).map(std::process::ExitCode::from)
 }

@@ -24,7 +24,7 @@ use crate::study::{CellEvaluator, Status, Study};
 pub struct Args {
     /// The study file (TOML, see docs/study-file.md).
     pub study: PathBuf,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default, and at most: the cores this process may use).
     #[arg(long)]
     pub threads: Option<usize>,
     /// Run only part K of N of the cells (1-based), into `<output>/shard-K-of-N/`.
@@ -63,8 +63,74 @@ pub fn now_utc() -> String {
     output::iso_utc(secs)
 }
 
+/// Exit status when the results were written but some cells failed (their `status` is
+/// `failed`, `message` says why): the other cells are usable. See docs/study-file.md.
+pub const EXIT_FAILED_CELLS: u8 = 3;
+/// Exit status when every cell succeeded but a physics check flagged some (an energy balance
+/// that does not close to [`ENERGY_RESIDUAL_LIMIT`]): the results are written, to be checked.
+pub const EXIT_FLAGGED_CELLS: u8 = 4;
+
+/// The exit status of a sweep or merge that wrote `records`: 0 when every cell is ok and
+/// unflagged, [`EXIT_FAILED_CELLS`] when some failed, [`EXIT_FLAGGED_CELLS`] when some were
+/// flagged; an error (exit 1) when every cell failed (nothing to use).
+pub fn exit_status(records: &[crate::study::CellRecord]) -> anyhow::Result<u8> {
+    let failed: Vec<_> = records
+        .iter()
+        .filter(|r| r.status == Status::Failed)
+        .collect();
+    if !records.is_empty() && failed.len() == records.len() {
+        anyhow::bail!(
+            "every cell failed ({}), e.g. {} H={} T={} {}: {}",
+            records.len(),
+            failed[0].grid,
+            failed[0].hs_m,
+            failed[0].te_s,
+            failed[0].strategy,
+            failed[0].message
+        );
+    }
+    let flagged = records
+        .iter()
+        .filter(|r| {
+            r.metrics
+                .is_some_and(|m| !energy_balance_closes(m.energy_residual))
+        })
+        .count();
+    Ok(if !failed.is_empty() {
+        eprintln!(
+            "wecstudy: {} of {} cells failed (exit status {EXIT_FAILED_CELLS}: the other cells' results are written)",
+            failed.len(),
+            records.len()
+        );
+        EXIT_FAILED_CELLS
+    } else if flagged > 0 {
+        eprintln!(
+            "wecstudy: {flagged} cells flagged by the energy-balance check (exit status {EXIT_FLAGGED_CELLS})"
+        );
+        EXIT_FLAGGED_CELLS
+    } else {
+        0
+    })
+}
+
+/// The worker count for `--threads`: at most the cores this process may use (more only
+/// slow a CPU-bound sweep down), with a message when capped; all of them by default.
+pub fn worker_threads(asked: Option<usize>) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match asked {
+        None | Some(0) => cores,
+        Some(n) if n > cores => {
+            eprintln!(
+                "wecstudy: --threads {n} is more than the {cores} cores this process may use; using {cores}"
+            );
+            cores
+        }
+        Some(n) => n,
+    }
+}
+
 /// Runs `wecstudy sweep`.
-pub fn run(args: &Args) -> anyhow::Result<()> {
+pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let shard = match &args.shard {
         Some(s) => Shard::parse(s)?,
         None => Shard::ALL,
@@ -72,8 +138,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // Everything that can be wrong in the file is found here, before any simulation.
     let study = Study::load(&args.study, &te_over_tp)?;
     let evaluator = crate::study::evaluator::SimulationEvaluator::new(&study)?;
+    let w_max = evaluator.model().hydro.omega_range().1;
+    crate::waves::excitation::grid(study.simulation.duration_s, w_max).map_err(|e| {
+        crate::Error::invalid(
+            "simulation.duration_s",
+            format!("{} (in {}): use a shorter record", e, study.file),
+        )
+    })?;
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
+        .num_threads(worker_threads(args.threads))
         .build()
         .context("building the thread pool")?;
     let threads = pool.current_num_threads();
@@ -82,11 +155,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         pool.install(|| sweep(&study, &evaluator, shard, args.resume, !args.quiet))?;
     let secs = t0.elapsed().as_secs_f64();
     report(&study, &records, &files, secs, threads, shard == Shard::ALL);
-    Ok(())
+    exit_status(&records).map(std::process::ExitCode::from)
 }
 
-/// Sweeps `shard` of `study` with `evaluator` on the current rayon pool and writes the outputs;
-/// returns the records and the files written.
+/// Sweeps `shard` of `study` with `evaluator` on the current rayon pool and writes the outputs
+/// as one set ([`output::unit`]: staged, swapped in whole, under the folder's lock); returns
+/// the records and the files written.
 pub fn sweep<E: CellEvaluator>(
     study: &Study,
     evaluator: &E,
@@ -96,14 +170,18 @@ pub fn sweep<E: CellEvaluator>(
 ) -> anyhow::Result<(Vec<crate::study::CellRecord>, Vec<PathBuf>)> {
     let started = now_utc();
     let whole = shard == Shard::ALL;
-    let dir = if whole {
-        study.output_dir.clone()
+    let unit = if whole {
+        output::unit::Unit::begin(&study.output_dir, None, resume)?
     } else {
-        output::shard_dir(study, shard)
+        output::unit::Unit::begin(
+            &output::shard_dir(study, shard),
+            Some(&study.output_dir),
+            resume,
+        )?
     };
     let opts = SweepOptions {
         shard,
-        journal: Some(dir.join("journal.tsv")),
+        journal: Some(unit.staging().join("journal.tsv")),
         resume,
         progress,
         max_new_cells: None,
@@ -111,7 +189,8 @@ pub fn sweep<E: CellEvaluator>(
     let records = run_sweep(study, evaluator, &opts)?;
     let mut meta = output::study_metadata(study, &started, git_commit().as_deref());
     meta.push(("wecstudy.shard".into(), format!("{}/{}", shard.k, shard.n)));
-    let files = output::write_outputs(&dir, study, &records, &meta, whole)?;
+    output::write_outputs(unit.staging(), study, &records, &meta, whole)?;
+    let files = unit.commit()?;
     Ok((records, files))
 }
 

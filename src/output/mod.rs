@@ -1,6 +1,7 @@
 //! Output of a sweep: `cells.parquet`, the matrices and AEP as Parquet (polars), a CSV per
 //! power matrix and a Markdown summary. Every file is written to a temporary name beside
-//! the target and renamed, so a reader never sees a half-written file.
+//! the target and renamed, so a reader never sees a half-written file; and a study's files
+//! are written as a set into a staging folder swapped in whole ([`unit`]).
 //!
 //! ```no_run
 //! use wecstudy::output;
@@ -21,6 +22,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use polars::prelude::*;
+
+pub mod unit;
 
 use crate::study::Study;
 use crate::study::grid::CellKey;
@@ -140,6 +143,10 @@ pub fn study_metadata(
         ("wecstudy.study_name".into(), study.name.clone()),
         ("wecstudy.study_file".into(), study.file.clone()),
         ("wecstudy.study_sha256".into(), study.hash.clone()),
+        (
+            "wecstudy.inputs".into(),
+            crate::study::provenance::Input::format_list(&study.inputs),
+        ),
         ("wecstudy.started_utc".into(), started.into()),
         ("wecstudy.objective".into(), study.objective.name().into()),
         ("wecstudy.rtol".into(), study.simulation.rtol.to_string()),
@@ -641,13 +648,16 @@ pub fn summary_markdown(study: &Study, records: &[CellRecord], m: &Matrices) -> 
     s
 }
 
-/// Writes everything of a study into `study.output_dir`; returns the files written.
+/// Writes everything of a study as the new set of `study.output_dir` (staged, swapped in
+/// whole under the folder's lock, [`unit`]); returns the files written.
 pub fn write_study(
     study: &Study,
     records: &[CellRecord],
     meta: &[(String, String)],
 ) -> Result<Vec<PathBuf>> {
-    write_outputs(&study.output_dir, study, records, meta, true)
+    let unit = unit::Unit::begin(&study.output_dir, None, false)?;
+    write_outputs(unit.staging(), study, records, meta, true)?;
+    unit.commit()
 }
 
 /// Writes the outputs into `dir`: `cells.parquet` always; the matrices, AEP, CSV and summary
@@ -736,7 +746,8 @@ pub fn shard_dir(study: &Study, shard: crate::study::grid::Shard) -> PathBuf {
 }
 
 /// Reads every `shard-K-of-N/cells.parquet` of the study, checks that all N shards are there,
-/// each of this study file (same SHA-256), and joins them.
+/// each run on the same input files as `study` (the SHA-256 of the study file and of its BEM
+/// data: an error names a file that differs), and joins them.
 pub fn read_shards(study: &Study) -> Result<Vec<CellRecord>> {
     let dir = &study.output_dir;
     let entries = std::fs::read_dir(dir)
@@ -786,12 +797,17 @@ pub fn read_shards(study: &Study) -> Result<Vec<CellRecord>> {
             ));
         }
         let (recs, kv) = read_cells(&p)?;
-        if metadata_value(&kv, "wecstudy.study_sha256") != Some(study.hash.as_str()) {
+        let Some(inputs) = metadata_value(&kv, "wecstudy.inputs") else {
             return Err(Error::file(
                 p.display(),
-                "written from another version of the study file (hash differs)",
+                "has no `wecstudy.inputs` metadata (the SHA-256 of its input files): rerun the shard",
             ));
-        }
+        };
+        crate::study::provenance::check_same(
+            &crate::study::provenance::Input::parse_list(inputs),
+            &study.inputs,
+            &format!("shard {k} of {n} ({})", p.display()),
+        )?;
         let expected = crate::study::grid::Shard { k, n }
             .select(study.cells())
             .len();
