@@ -312,10 +312,19 @@ fn synthetic() -> Files {
     Files { one, three, hst }
 }
 
+/// Writes the files, each ending with a line end as WAMIT's do (the tests' edits join lines
+/// with `\n`; a file that stops inside a line is refused as cut short).
 fn write(dir: &Path, f: &Files) -> String {
-    std::fs::write(dir.join("test.1"), &f.one).unwrap();
-    std::fs::write(dir.join("test.3"), &f.three).unwrap();
-    std::fs::write(dir.join("test.hst"), &f.hst).unwrap();
+    let ended = |t: &str| {
+        if t.ends_with('\n') {
+            t.to_string()
+        } else {
+            format!("{t}\n")
+        }
+    };
+    std::fs::write(dir.join("test.1"), ended(&f.one)).unwrap();
+    std::fs::write(dir.join("test.3"), ended(&f.three)).unwrap();
+    std::fs::write(dir.join("test.hst"), ended(&f.hst)).unwrap();
     dir.join("test").display().to_string()
 }
 

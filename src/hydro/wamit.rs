@@ -304,7 +304,58 @@ fn parse_numeric_named(
         depth: None,
         volume: None,
     };
+    for (f, text) in [one, three, hst] {
+        ends_with_line_end(f, text)?;
+    }
+    let mut modes: Vec<usize> = raw
+        .rad
+        .iter()
+        .flat_map(|b| b.a.keys().map(|k| k.0))
+        .collect();
+    modes.sort_unstable();
+    modes.dedup();
+    hst_complete(hst.0, &raw.hst, &modes)?;
     assemble(name, source, raw, opts)
+}
+
+/// WAMIT ends every line of its numeric files with a line end: a file that stops inside a
+/// line was cut short (a copy interrupted, a disk full), and its last number may be cut too —
+/// `7.8487` of `7.848768E+01` still reads as a number.
+fn ends_with_line_end(file: &str, text: &str) -> Result<()> {
+    if text.is_empty() || text.ends_with('\n') {
+        return Ok(());
+    }
+    Err(Error::parse(
+        file,
+        text.lines().count(),
+        "the file ends inside this line (no line end): it was cut short, and the line's last \
+         number may be cut too; copy the file again",
+    ))
+}
+
+/// WAMIT writes a `.hst` row for every pair of the body's modes (zeros included): a missing
+/// one means a truncated or edited file, not a zero stiffness.
+fn hst_complete(file: &str, hst: &BTreeMap<(usize, usize), f64>, modes: &[usize]) -> Result<()> {
+    let missing: Vec<String> = modes
+        .iter()
+        .flat_map(|&i| modes.iter().map(move |&j| (i, j)))
+        .filter(|k| !hst.contains_key(k))
+        .map(|(i, j)| format!("C({i},{j})"))
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    Err(Error::file(
+        file,
+        format!(
+            "{} of the {} rows for the modes {modes:?} of the .1 file are missing ({}{}): \
+             truncated or edited file",
+            missing.len(),
+            modes.len() * modes.len(),
+            missing[..missing.len().min(6)].join(", "),
+            if missing.len() > 6 { ", …" } else { "" }
+        ),
+    ))
 }
 
 /// Reads the numeric files of a WAMIT run given its stem (`dir/sphere`) or any of
@@ -395,6 +446,7 @@ pub fn parse_out(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Resu
     let mut exc_diff: Vec<ExcBlock> = Vec::new();
     let mut exc_hask: Vec<ExcBlock> = Vec::new();
     let mut seen_wamit = false;
+    let mut periods_seen = std::collections::BTreeSet::new();
     let flush = |raw: &mut Raw, d: &mut Vec<ExcBlock>, h: &mut Vec<ExcBlock>| {
         if d.is_empty() {
             raw.exc.append(h);
@@ -516,7 +568,7 @@ pub fn parse_out(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Resu
                     v
                 }
             };
-            if raw.rad.iter().any(|b| b.per == p) {
+            if !periods_seen.insert(p.to_bits()) {
                 return Err(Error::parse(
                     file,
                     line,
@@ -787,6 +839,39 @@ fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<Hy
         ));
     };
 
+    // The excitation blocks of the heading by period, for a lookup in O(log N) per period
+    // (a scan per period made reading 100 000 periods take seconds).
+    let exc_at: BTreeMap<u64, &ExcBlock> = raw
+        .exc
+        .iter()
+        .filter(|e| e.heading == heading)
+        .map(|e| (e.per.to_bits(), e))
+        .collect();
+    let find_exc = |per: f64| -> Option<&ExcBlock> {
+        if let Some(e) = exc_at.get(&per.to_bits()) {
+            return Some(e);
+        }
+        // Periods printed with other digits in the two files: the nearest within 1e-9.
+        let key = |x: f64| x.to_bits();
+        let lo = exc_at.range(..key(per)).next_back().map(|(_, e)| *e);
+        let hi = exc_at.range(key(per)..).next().map(|(_, e)| *e);
+        [lo, hi]
+            .into_iter()
+            .flatten()
+            .find(|e| (e.per - per).abs() <= 1e-9 * per)
+    };
+    let finite_exc = exc_at.values().filter(|e| e.per > 0.0).count();
+    if finite_exc != freqs.len() {
+        return Err(Error::file(
+            &raw.exc_file,
+            format!(
+                "{finite_exc} periods at heading {heading}°, but {} has {}: one of the files is \
+                 truncated or they are of different runs",
+                raw.rad_file,
+                freqs.len()
+            ),
+        ));
+    }
     let mut omega = Vec::with_capacity(freqs.len());
     let mut am = Vec::with_capacity(freqs.len());
     let mut bm = Vec::with_capacity(freqs.len());
@@ -795,11 +880,7 @@ fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<Hy
         omega.push(w);
         am.push(mat(blk, &blk.a, "A", 1.0)?);
         bm.push(mat(blk, &blk.b, "B", w)?);
-        let eb = raw
-            .exc
-            .iter()
-            .find(|e| e.heading == heading && (e.per - blk.per).abs() <= 1e-9 * blk.per)
-            .ok_or_else(|| {
+        let eb = find_exc(blk.per).ok_or_else(|| {
                 Error::file(
                     &raw.exc_file,
                     format!(
