@@ -105,7 +105,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             toml::Value::String(Strategy::default().name().into()),
         );
     }
-    let rf = match toml::from_str::<RunFile>(&text) {
+    let mut rf = match toml::from_str::<RunFile>(&text) {
         // Errors in the file as written carry their line.
         Err(e) if args.strategy.is_none() && args.params.is_empty() => {
             anyhow::bail!("{}", toml_error(&file, &text, &e))
@@ -119,6 +119,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     };
     rf.device.validate()?;
     rf.simulation.validate()?;
+    // The same resolution as `sweep`: relative to the study file's folder.
+    rf.device.hydro = crate::study::resolve_hydro_source(&rf.device.hydro, &file)
+        .map_err(|e| anyhow::anyhow!("{file}: `device.hydro`: {e}"))?;
     let strategy = rf.control.unwrap_or_default();
     let sea = match (args.hs, args.te, args.height, args.period) {
         (Some(hs), Some(te), _, _) => {
@@ -134,6 +137,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let model = Model::load(&rf.device)?;
     let resp = model.simulate(&sea, &strategy, &rf.simulation)?;
     print!("{}", report(&model, &sea, &strategy, &rf.simulation, &resp));
+    if !resp.outcome.status.is_success() {
+        // No time series of a run that did not finish: a partial file would read as a result.
+        anyhow::bail!(
+            "the integration did not finish: {}{}",
+            resp.outcome.status,
+            args.out
+                .as_ref()
+                .map(|o| format!(" (nothing written to {})", o.display()))
+                .unwrap_or_default()
+        );
+    }
     if let Some(out) = &args.out {
         let series = resp
             .series
@@ -141,9 +155,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .context("no series kept (simulation.keep_series = false)")?;
         write_series(series, out)?;
         println!("time series: {} rows → {}", series.len(), out.display());
-    }
-    if !resp.outcome.status.is_success() {
-        anyhow::bail!("the integration did not finish: {}", resp.outcome.status);
     }
     Ok(())
 }
@@ -318,13 +329,17 @@ fn report(
         "energy      W_exc {:.4e} J = ΔE {:.3e} + W_rad {:.4e} + W_drag {:.4e} + W_pto {:.4e}; residual {:.2e} of W_pto",
         e.excitation, e.stored_change, e.radiation, e.drag, e.pto, s.energy_residual
     );
-    if !energy_balance_closes(s.energy_residual) {
+    let finished = r.outcome.status.is_success();
+    if finished && !energy_balance_closes(s.energy_residual) {
         let _ = writeln!(
             o,
             "warning     the energy balance closes only to {:.1e} (> {:.0e}): this is the \
              integration error; tighten simulation.rtol (now {:e})",
             s.energy_residual, ENERGY_RESIDUAL_LIMIT, cfg.rtol
         );
+    }
+    if !finished {
+        let _ = writeln!(o, "warning     {}", failure_advice(model, sea, s));
     }
     let _ = writeln!(
         o,
@@ -338,6 +353,38 @@ fn report(
         s.wall_time_s * 1e3
     );
     o
+}
+
+/// What to do about a run that did not finish. An explicit integrator's step is bounded by
+/// stability at about the fastest time scale of the system; when the PTO's damping makes that
+/// (m + A∞)/B far shorter than the wave period the run is stiff, and a tighter rtol only makes
+/// the steps smaller still.
+fn failure_advice(model: &Model, sea: &SeaState, s: &crate::simulation::Summary) -> String {
+    let k = model.body.heave;
+    let inertia = model.body.inertia[(k, k)];
+    let b = s.pto_damping_n_s_per_m;
+    let period = match sea {
+        SeaState::Regular { period, .. } => *period,
+        SeaState::Irregular { te, .. } => *te,
+        _ => s.natural_period_s,
+    };
+    let tau = inertia / b;
+    if b > 0.0 && tau < 1e-3 * period {
+        format!(
+            "the run is stiff: the PTO damping {b:.3e} N·s/m relaxes the buoy in (m + A∞)/B = \
+             {tau:.2e} s, {:.0e} times shorter than the {period} s wave period, and an explicit \
+             integrator's step is bounded by that time scale whatever the tolerance (a tighter \
+             rtol does not help); such a damping holds the buoy practically still: use a damping \
+             below {:.1e} N·s/m (τ ≥ T/1000), or latching to hold it",
+            period / tau,
+            1e3 * inertia / period
+        )
+    } else {
+        "the integration did not finish (see `numerics` above): a step size that collapses or a \
+         step budget that runs out at an ordinary damping points to an event that chatters or a \
+         model out of its domain; check the parameters before the tolerances"
+            .to_string()
+    }
 }
 
 /// Writes the series to `path` as Parquet through a temporary file renamed at the end.

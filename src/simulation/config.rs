@@ -407,6 +407,11 @@ impl IdealPtoConfig {
     }
 }
 
+/// The most wave components a run may ask for: each costs memory and time at every point of
+/// the excitation's precomputation, and 100 000 over a 2.8 rad/s band already make a record
+/// that repeats only after 2π·N/Δω ≈ 2.6 days.
+pub const MAX_WAVE_COMPONENTS: usize = 100_000;
+
 /// The numerics and output of one run: the `[simulation]` table of a study file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -513,6 +518,16 @@ impl SimulationConfig {
             return Err(Error::invalid(
                 "simulation.wave_components",
                 "must be at least 1",
+            ));
+        }
+        if let Some(n) = self.wave_components.filter(|&n| n > MAX_WAVE_COMPONENTS) {
+            return Err(Error::invalid(
+                "simulation.wave_components",
+                format!(
+                    "{n} is above the limit of {MAX_WAVE_COMPONENTS}: a record that does not \
+                     repeat within the duration needs ⌈Δω·duration/2π⌉ (about 1300 for 1200 s; \
+                     leave it unset for that)"
+                ),
             ));
         }
         Ok(())

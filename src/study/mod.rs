@@ -18,13 +18,13 @@ pub mod grid;
 pub mod journal;
 pub mod matrix;
 pub mod occurrence;
+pub mod provenance;
 pub mod schema;
 pub mod sweep;
 pub mod tuning;
 
 use std::path::{Path, PathBuf};
 
-use sha2::{Digest, Sha256};
 use toml::Spanned;
 
 use crate::simulation::config::{DeviceConfig, SimulationConfig};
@@ -124,6 +124,9 @@ pub struct Study {
     pub text: String,
     /// SHA-256 of the text, hex.
     pub hash: String,
+    /// Every file the study reads with its SHA-256: the study file first, then the BEM
+    /// data's files ([`provenance`]).
+    pub inputs: Vec<provenance::Input>,
     /// Name (results go to `output_dir/name`).
     pub name: String,
     /// Description.
@@ -351,6 +354,16 @@ impl Study {
             let span = g.span();
             let g = g.get_ref();
             let key = |k: &str| format!("grid[{i}].{k}");
+            if !is_file_name(&g.name) {
+                return cx.err(
+                    span,
+                    &key("name"),
+                    format!(
+                        "`{}`: must be non-empty letters, digits, `_` or `-` (it names files)",
+                        g.name
+                    ),
+                );
+            }
             if grids.iter().any(|o| o.name == g.name) {
                 return cx.err(
                     span,
@@ -704,14 +717,19 @@ impl Study {
             )));
         }
 
-        let hash = Sha256::digest(text.as_bytes())
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect();
+        let hash = provenance::sha256_hex(text.as_bytes());
+        let mut inputs = vec![provenance::Input {
+            path: file.to_string(),
+            sha256: hash.clone(),
+        }];
+        for f in provenance::hydro_files(&device.hydro) {
+            inputs.push(provenance::Input::of_file(&f)?);
+        }
         Ok(Study {
             file: file.to_string(),
             text: text.to_string(),
             hash,
+            inputs,
             output_dir: PathBuf::from(&raw.study.output_dir).join(&name),
             name,
             description: raw.study.description.clone(),
@@ -741,6 +759,15 @@ impl Study {
     }
 }
 
+/// Whether `name` can name a file of the results: letters, digits, `_` or `-`, non-empty
+/// (no separator, no `..`).
+fn is_file_name(name: &str) -> bool {
+    !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
 /// Checks that a file hydrodynamic source can be read, before any simulation, and makes a
 /// relative path relative to the study file's folder. Built-in sources pass unchanged.
 fn resolve_hydro(
@@ -749,10 +776,6 @@ fn resolve_hydro(
     file: &str,
     device_line: usize,
 ) -> Result<DeviceConfig> {
-    let src = device.hydro.trim().to_string();
-    if src == "builtin" || src.starts_with("builtin:") {
-        return Ok(device);
-    }
     // The line of `hydro = …` inside [device].
     let line = text
         .lines()
@@ -761,13 +784,38 @@ fn resolve_hydro(
         .find(|(_, l)| l.trim_start().starts_with("hydro") && l.contains('='))
         .map(|(i, _)| i + 1)
         .unwrap_or(device_line);
-    let base = Path::new(file).parent().unwrap_or(Path::new(""));
-    let p = Path::new(&src);
+    device.hydro = resolve_hydro_source(&device.hydro, file)
+        .map_err(|e| Error::parse(file, line, format!("`device.hydro`: {e}")))?;
+    Ok(device)
+}
+
+/// Where `device.hydro = src` of the study file `study_file` points: a relative path is
+/// relative to the study file's folder (`docs/study-file.md`); built-in sources pass
+/// unchanged. Checks the file can be opened; the error says what is wrong with it. The one
+/// resolution of `sweep`, `merge` and `simulate`.
+pub fn resolve_hydro_source(src: &str, study_file: &str) -> std::result::Result<String, String> {
+    const EXPECTED: &str = "use \"builtin\", a WAMIT .out, .1/.3/.hst (or their stem), a \
+                            Capytaine .nc, or a NEMOH run folder (with Nemoh.cal)";
+    let src = src.trim();
+    if src == "builtin" || src.starts_with("builtin:") {
+        return Ok(src.to_string());
+    }
+    let base = Path::new(study_file).parent().unwrap_or(Path::new(""));
+    let p = Path::new(src);
     let p = if p.is_relative() {
         base.join(p)
     } else {
         p.to_path_buf()
     };
+    if p.is_dir() {
+        if p.join("Nemoh.cal").is_file() {
+            return Ok(p.display().to_string());
+        }
+        return Err(format!(
+            "{} is a directory, not a hydrodynamic data file; {EXPECTED}",
+            p.display()
+        ));
+    }
     // A WAMIT stem names `<stem>.1` / `<stem>.out` beside it.
     let candidates = [
         p.clone(),
@@ -776,23 +824,12 @@ fn resolve_hydro(
     ];
     match candidates.iter().find(|c| c.is_file()) {
         Some(c) => match std::fs::File::open(c) {
-            Ok(_) => {
-                device.hydro = p.display().to_string();
-                Ok(device)
-            }
-            Err(e) => Err(Error::parse(
-                file,
-                line,
-                format!("`device.hydro`: cannot read {}: {e}", c.display()),
-            )),
+            Ok(_) => Ok(p.display().to_string()),
+            Err(e) => Err(format!("cannot read {}: {e}", c.display())),
         },
-        None => Err(Error::parse(
-            file,
-            line,
-            format!(
-                "`device.hydro`: {} does not exist (nor .1/.out beside it); use \"builtin\" or a WAMIT/Capytaine file",
-                p.display()
-            ),
+        None => Err(format!(
+            "{} does not exist (nor .1/.out beside it); {EXPECTED}",
+            p.display()
         )),
     }
 }

@@ -114,6 +114,13 @@ pub fn deep_water_flux(rho: f64, g: f64, sea: &SeaStateSpec) -> f64 {
     }
 }
 
+/// A cell whose buoy is fully submerged or out of the water for more than this fraction of
+/// the averaged time is failed: the linear model (model.md section 3, thesis chapter 5) holds
+/// only while the waterline is on the hull, so its power is not a result of the model. Brief
+/// excursions at the crests of the largest waves of a record are kept (and noted in the
+/// cell's message).
+pub const OUTSIDE_VALIDITY_LIMIT: f64 = 0.05;
+
 /// Whether a cell's evaluation succeeded.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
@@ -227,7 +234,7 @@ pub fn run_sweep<E: CellEvaluator>(
     let cells = opts.shard.select(study.cells());
     let (done, journal) = match &opts.journal {
         Some(path) => {
-            let (done, j) = Journal::open(path, &study.hash, opts.resume)?;
+            let (done, j) = Journal::open(path, &study.inputs, opts.resume)?;
             (done, Some(Mutex::new(j)))
         }
         None => (BTreeMap::new(), None),
@@ -441,6 +448,27 @@ pub fn evaluate_prepared<E: CellEvaluator>(
                 note(format!(
                     "buoy outside the linear model's validity {:.1} % of the time",
                     100.0 * metrics.outside_validity_fraction
+                ));
+            }
+            let finite = [
+                Some(metrics.mean_power_mech_w),
+                metrics.mean_power_elec_w,
+                Some(metrics.max_stroke_m),
+                Some(metrics.energy_residual),
+            ]
+            .into_iter()
+            .flatten()
+            .all(f64::is_finite);
+            if !finite {
+                rec.status = Status::Failed;
+                note("a measured value is not finite (NaN or infinite)".to_string());
+            }
+            if metrics.outside_validity_fraction > OUTSIDE_VALIDITY_LIMIT {
+                rec.status = Status::Failed;
+                note(format!(
+                    "failed: above the limit of {:.0} % outside the linear model (fully \
+                     submerged or out of the water): its power is not a result of this model",
+                    100.0 * OUTSIDE_VALIDITY_LIMIT
                 ));
             }
             if !energy_balance_closes(metrics.energy_residual) {

@@ -38,6 +38,23 @@ const BLOCK: usize = 512;
 /// Refuses grids larger than this many points (memory: 2(1+n_dofs) f64 each).
 const MAX_POINTS: usize = 50_000_000;
 
+/// The precomputation grid of a record of `t_end` seconds whose fastest component is `w_max`:
+/// (Δt, points); an error when it would exceed the memory limit. A study checks its duration
+/// against the data's highest frequency with it at load, before any cell.
+pub fn grid(t_end: f64, w_max: f64) -> Result<(f64, usize)> {
+    let dt = (384.0 * REL_TOL).powf(0.25) / w_max;
+    let n_points = (t_end / dt).ceil() as usize + 3;
+    if n_points > MAX_POINTS {
+        return Err(Error::invalid(
+            "t_end",
+            format!(
+                "{t_end} s at Δt = {dt:.2e} s (ω_max = {w_max:.2} rad/s) needs {n_points} grid points; too many (limit {MAX_POINTS})"
+            ),
+        ));
+    }
+    Ok((dt, n_points))
+}
+
 /// η(t) and τexc(t) per DOF of a [`HydroData`], ready for the integrator.
 #[derive(Debug, Clone)]
 pub struct WaveExcitation {
@@ -96,16 +113,7 @@ impl WaveExcitation {
             }
         }
         let w_max = components.omega.iter().cloned().fold(0.0, f64::max);
-        let dt = (384.0 * REL_TOL).powf(0.25) / w_max;
-        let n_points = (t_end / dt).ceil() as usize + 3;
-        if n_points > MAX_POINTS {
-            return Err(Error::invalid(
-                "t_end",
-                format!(
-                    "{t_end} s at Δt = {dt:.2e} s (ω_max = {w_max:.2} rad/s) needs {n_points} grid points; too many"
-                ),
-            ));
-        }
+        let (dt, n_points) = grid(t_end, w_max)?;
         let mut data = vec![0.0; n_points * stride];
         data.par_chunks_mut(BLOCK * stride)
             .enumerate()
