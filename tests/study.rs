@@ -365,7 +365,11 @@ fn resumed_sweep_equals_an_uninterrupted_one() {
     let resumed = run_sweep(&study, &ev, &rest).unwrap();
     assert_eq!(resumed, full);
     let lines = std::fs::read_to_string(&journal).unwrap().lines().count();
-    assert_eq!(lines, 1 + full.len(), "header + one line per cell");
+    assert_eq!(
+        lines,
+        1 + study.inputs.len() + full.len(),
+        "header, one line per input file, one per cell"
+    );
 }
 
 #[test]
@@ -380,7 +384,7 @@ fn a_journal_of_another_study_file_is_refused() {
     };
     run_sweep(&study, &Analytic { fail_above: 99.0 }, &opts).unwrap();
     let mut other = study.clone();
-    other.hash = "0".repeat(64);
+    other.inputs[0].sha256 = "0".repeat(64);
     let err = run_sweep(
         &other,
         &Analytic { fail_above: 99.0 },
@@ -392,7 +396,7 @@ fn a_journal_of_another_study_file_is_refused() {
     .unwrap_err();
     assert!(
         err.to_string()
-            .contains("another version of the study file"),
+            .starts_with("analytic.toml: changed since the journal"),
         "{err}"
     );
 }
