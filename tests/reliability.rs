@@ -614,3 +614,17 @@ fn wamit_numeric_files_are_read_in_linear_time() {
     let (t1, t2) = (time(16_000), time(64_000));
     assert!(t2 / t1 < 10.0, "16 000 periods {t1:.3} s, 64 000 {t2:.3} s");
 }
+
+#[test]
+fn a_range_too_long_to_count_is_an_error_not_an_overflow() {
+    // Found by tests/fuzz.rs: `te_s` stop edited to 13.0e30 overflowed the value count.
+    let dir = common::temp_dir("rel-range");
+    let text = study_text(&dir, "builtin", "linear_damping", "iec").replace(
+        "te_s = [6.0, 8.0]",
+        "te_s = { start = 4.0, stop = 13.0e30, step = 1.0 }",
+    );
+    let e = Study::parse(&text, "r.toml", &ratio)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("r.toml:") && e.contains("too many"), "{e}");
+}

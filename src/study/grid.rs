@@ -4,6 +4,7 @@
 //! ```
 //! use wecstudy::study::grid::expand_range;
 //! assert_eq!(expand_range(0.5, 2.0, 0.5).unwrap(), vec![0.5, 1.0, 1.5, 2.0]);
+//! assert!(expand_range(4.0, 13.0e30, 1.0).is_err()); // too many values, not an overflow
 //! ```
 
 use crate::study::schema::GridKind;
@@ -18,10 +19,15 @@ pub fn expand_range(start: f64, stop: f64, step: f64) -> Result<Vec<f64>> {
             format!("start {start}, stop {stop}, step {step}: need step > 0 and stop ≥ start"),
         ));
     }
-    let n = ((stop - start) / step * (1.0 + 1e-9) + 1e-9).floor() as usize + 1;
-    if n > 100_000 {
-        return Err(Error::invalid("range", format!("{n} values is too many")));
+    // Counted in f64 first: a huge span would saturate the cast.
+    let steps = ((stop - start) / step * (1.0 + 1e-9) + 1e-9).floor();
+    if steps >= 100_000.0 {
+        return Err(Error::invalid(
+            "range",
+            format!("{} values is too many (at most 100 000)", steps + 1.0),
+        ));
     }
+    let n = steps as usize + 1;
     // Round to 12 significant digits so 0.1-type steps give the values people wrote.
     Ok((0..n).map(|i| round_sig(start + i as f64 * step)).collect())
 }

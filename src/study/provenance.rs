@@ -127,7 +127,8 @@ pub fn check_same(recorded: &[Input], now: &[Input], by: &str) -> Result<()> {
                     &n.path,
                     format!(
                         "changed since {by} was written (SHA-256 then {}…, now {}…): results of \
-                         different inputs cannot be mixed; run without --resume, or restore the file",
+                         different inputs cannot be mixed: restore the file, or recompute (a sweep \
+                         without --resume, or the shard again)",
                         &r.sha256[..12],
                         &n.sha256[..12]
                     ),

@@ -48,6 +48,8 @@ ClusterName=wecstudy
 SlurmctldHost=$HOST
 SlurmUser=root
 AuthType=auth/munge
+MpiDefault=none
+MailProg=/bin/true
 StateSaveLocation=/var/spool/slurmctld
 SlurmdSpoolDir=/var/spool/slurmd
 SlurmctldPidFile=/run/slurmctld.pid
@@ -66,9 +68,9 @@ KillWait=5
 NodeName=$HOST CPUs=2 State=UNKNOWN
 PartitionName=main Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
 CONF
-cat > /etc/slurm/cgroup.conf <<CONF
-CgroupPlugin=disabled
-CONF
+# No cgroup.conf: with proctrack/linuxproc and task/none slurmd needs none (22.05 has no
+# `CgroupPlugin=disabled`), and a container may not let it mount cgroups.
+rm -f /etc/slurm/cgroup.conf
 
 say "start munged, slurmctld, slurmd"
 runuser -u munge -- /usr/sbin/munged --foreground & PIDS+=($!)
@@ -131,23 +133,30 @@ scontrol show job "${ARRAY}_1" | grep -o 'JobState=[A-Z_]*\|Restarts=[0-9]*' | h
 # task is requeued it is re-evaluated.
 scontrol show job "$MERGE" | grep -o 'JobState=[A-Z_]*\|Reason=[A-Za-z_]*' | tr '\n' ' '; echo
 
-say "wait for the merge"
+say "wait for the array, then for the merge"
+# Measured with Slurm 22.05: a cancelled task leaves the merge's afterok unsatisfiable
+# (Reason=DependencyNeverSatisfied, Dependency=afterok:<array>_*(failed)) even after the task
+# is requeued and completes, and `scontrol update Dependency=afterok:<array>` does not re-arm
+# it. So once every task has written its cells, the dependency is cleared by hand.
+while [ -n "$(squeue -h -j "$ARRAY" 2>/dev/null)" ]; do sleep 2; done
+for t in $(seq 1 "$SHARDS"); do
+  [ -f "$WORK/slurm/results/$NAME/shard-$t-of-$SHARDS/cells.parquet" ] || fail "shard $t did not finish"
+  grep -h "cells" "$WORK"/slurm/shard-$t-*.log | head -1
+done
+reason=$(scontrol show job "$MERGE" 2>/dev/null | grep -o 'Reason=[A-Za-z_]*' | cut -d= -f2 || true)
+echo "merge job $MERGE: Reason=$reason $(scontrol show job "$MERGE" | grep -o 'Dependency=[^ ]*' || true)"
+if [ "$reason" = DependencyNeverSatisfied ]; then
+  echo "every shard finished: clearing the merge's dependency"
+  scontrol update JobId="$MERGE" Dependency=
+fi
+st=
 for _ in $(seq 3600); do
-  st=$(scontrol show job "$MERGE" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | cut -d= -f2)
-  reason=$(scontrol show job "$MERGE" 2>/dev/null | grep -o 'Reason=[A-Za-z_]*' | cut -d= -f2)
-  case "$st" in COMPLETED|FAILED|CANCELLED|TIMEOUT) break;; esac
-  if [ "$reason" = DependencyNeverSatisfied ]; then
-    echo "merge: DependencyNeverSatisfied after the requeue; releasing it once the array is done"
-  fi
+  st=$(scontrol show job "$MERGE" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | cut -d= -f2 || true)
+  case "$st" in COMPLETED|FAILED|CANCELLED|TIMEOUT|"") break;; esac
   sleep 1
 done
-squeue -a || true
-echo "jobs:"
-for t in $(seq 1 "$SHARDS"); do
-  scontrol show job "${ARRAY}_$t" | grep -o 'JobId=[0-9]* ArrayJobId=[0-9]* ArrayTaskId=[0-9]*\|JobState=[A-Z_]*\|Restarts=[0-9]*\|ExitCode=[0-9:]*' | tr '\n' ' '; echo
-done
-scontrol show job "$MERGE" | grep -o 'JobId=[0-9]*\|JobState=[A-Z_]*\|ExitCode=[0-9:]*\|Dependency=[^ ]*' | tr '\n' ' '; echo
-[ "$st" = COMPLETED ] || { cat "$WORK"/slurm/merge-*.log || true; fail "merge job ended $st"; }
+scontrol show job "$MERGE" 2>/dev/null | grep -o 'JobId=[0-9]*\|JobState=[A-Z_]*\|ExitCode=[0-9:]*' | tr '\n' ' ' || true; echo
+[ "${st:-COMPLETED}" = COMPLETED ] || { cat "$WORK"/slurm/merge-*.log || true; fail "merge job ended $st"; }
 cat "$WORK"/slurm/merge-*.log
 
 say "the requeued task resumed from its journal"
