@@ -8,11 +8,14 @@ use wecstudy::pto::thesis::oscillator::{Mode, PtoState};
 use wecstudy::pto::thesis::wire::{WireGeometry, plastic_impact, quad};
 use wecstudy::pto::thesis::{BuoyStatics, ThesisPto, ThesisPtoConfig, WireModel};
 
+// The built-in hull's (hemisphere r = 4 m under 2 m of submerged cylinder, rotation centre at
+// its centre of gravity 2.5 m down): (2/3)π r³ + π r² · 2 m.
 const STATICS: BuoyStatics = BuoyStatics {
     rho: 1025.0,
     g: 9.81,
-    displaced_volume: 134.041,
+    displaced_volume: 234.572,
     mass: 25_000.0,
+    reference_depth: 2.5,
 };
 
 fn default_pto() -> ThesisPto {
@@ -138,7 +141,7 @@ fn an_unbalanceable_charge_is_an_error_naming_the_field() {
         .to_string();
     assert!(e.contains("pto.v0_upper_m3"), "{e}");
     let heavy = BuoyStatics {
-        mass: 200_000.0,
+        mass: 300_000.0, // more than the built-in hull's displaced 240 t
         ..STATICS
     };
     let e = ThesisPto::new(&ThesisPtoConfig::default(), &heavy, None, None, 0, None)
@@ -171,27 +174,33 @@ fn config_rejects_unknown_fields_and_defaults_the_rest() {
 
 #[test]
 fn default_device_is_consistent() {
+    // A∞,33 = 76.9 t and C33 = ρgπr² of the built-in hull (r = 4 m).
     let pto = default_pto();
     let c = pto.consistency(
         25_000.0,
-        69_000.0,
+        76_900.0,
         1025.0 * 9.81 * std::f64::consts::PI * 16.0,
         5.0,
     );
     assert!(c.ok, "{:?}", c.problems);
     assert!(c.gas_stiffness_n_per_m < 0.5 * c.c33_n_per_m);
     assert!(c.natural_period_with_pto_s < c.natural_period_alone_s); // the gas spring stiffens heave
-    let big_flywheel = ThesisPtoConfig {
-        j_fw_kgm2: 50.0,
+    // the flywheel keeps spinning for longer than half the shortest wave period
+    assert!(c.free_decay_time_s >= 2.5, "{}", c.free_decay_time_s);
+    // The previous default, 3 kg·m² on the bare curve: a free flywheel stops within 40 ms.
+    let small_flywheel = ThesisPtoConfig {
+        j_fw_kgm2: 3.0,
+        free_decay_s: None,
         ..Default::default()
     };
-    let pto = ThesisPto::new(&big_flywheel, &STATICS, None, None, 0, None).unwrap();
-    let c = pto.consistency(25_000.0, 69_000.0, 505_000.0, 5.0);
+    let pto = ThesisPto::new(&small_flywheel, &STATICS, None, None, 0, None).unwrap();
+    let c = pto.consistency(25_000.0, 76_900.0, 505_000.0, 5.0);
     assert!(
-        !c.ok && c.problems[0].contains("reflected flywheel inertia"),
+        !c.ok && c.problems[0].contains("stores nothing"),
         "{:?}",
         c.problems
     );
+    assert!(c.free_decay_time_s < 0.05, "{}", c.free_decay_time_s);
 }
 
 #[test]
@@ -219,6 +228,7 @@ fn converter(direction: Direction) -> Converter {
         },
         generator: PowerCurve::new(300e3, 100.0, 3.0, 0.92).unwrap(),
         pfrac: 0.8,
+        free_decay_s: None,
     }
 }
 
@@ -261,6 +271,45 @@ fn clutch_engages_when_caught_up_and_releases_when_overrun() {
         down.clutch_torque(xi, a_free_down - 1e-6) > 0.0
             && down.clutch_torque(xi, a_free_down + 1e-6) < 0.0
     );
+}
+
+#[test]
+fn the_speed_proportional_controller_decays_a_free_flywheel_exponentially_and_caps_at_rated_power()
+{
+    // The default generator (500 kW rated at 80 rad/s, P ∝ ω²) under the default controller
+    // (τ = 4 s): the torque asked is J ξ̇ / τ, within the curve.
+    let pto = default_pto();
+    let c = pto.converters[0];
+    let tau = c.free_decay_s.unwrap();
+    let j = c.drivetrain.j_fw;
+    // Below the speed where J ξ̇²/τ reaches the rated power: J ξ̇̈ = −J ξ̇/τ, ξ̇(t) = ξ̇₀ e^{−t/τ}.
+    let xi0 = 60.0;
+    assert!(j * xi0 * xi0 / tau < c.generator.rated_power_w);
+    let (mut xi, dt) = (xi0, 1e-3);
+    for _ in 0..8000 {
+        let f = |v: f64| c.free_acceleration(v);
+        let k1 = f(xi);
+        let k2 = f(xi + 0.5 * dt * k1);
+        let k3 = f(xi + 0.5 * dt * k2);
+        let k4 = f(xi + dt * k3);
+        xi += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    let exact = xi0 * (-8.0 / tau).exp();
+    assert!((xi - exact).abs() < 1e-9 * exact, "{xi} vs {exact}");
+    // Shaft power is torque times speed, never above rated, and the controller's share
+    // P_frac(ξ̇) stays within [0, Pfrac].
+    for k in 1..=60 {
+        let w = 5.0 * k as f64;
+        let p = c.shaft_power(w);
+        assert!((p - c.generator_torque(w) * w).abs() < 1e-9 * p.max(1.0));
+        assert!(p <= c.generator.rated_power_w * (1.0 + 1e-12));
+        let share = c.pfrac_at(w);
+        assert!((0.0..=c.pfrac + 1e-12).contains(&share), "ω = {w}: {share}");
+        // well above the controller's crossover the curve's rated power is what is drawn
+        if j * w * w / tau > 2.0 * c.generator.rated_power_w {
+            assert!((p - c.pfrac * c.generator.rated_power_w).abs() < 1e-6 * p);
+        }
+    }
 }
 
 #[test]
@@ -1003,55 +1052,97 @@ fn the_linear_damping_baseline_reports_no_electrical_power() {
     assert!(latch.summary.mean_power_elec_w.is_some_and(|p| p > 0.0));
 }
 
-/// Surge + heave + pitch with the thesis PTO in the design wave, 600 s: the wire slackens
-/// while latched several times. The latch holds the span at velocity level, so the held
-/// oscillator and the wire's length drift apart by the integration error (3.5e-5 m); a slack
-/// gap started from that drift was already closed and never fired its retightening (the
-/// oscillator fell 7 m through the wire and the balance closed only to 0.14 of W_pto). Now
-/// the gap is measured from the length at slackening and a latch that makes the tension
-/// negative slackens at once. What is left is integration error of a violent run (oscillator
-/// at up to 19 m/s, 11 MN retightening impacts): 1.1e-4 at the defaults (flagged by the
-/// run), 2.8e-5 at rtol 1e-6.
+/// Surge + heave + pitch with the thesis PTO in the design wave (H 2.26 m, T 8 s), 600 s:
+/// the run converges. On the previous hull (pretension 2.2 m of heave stiffness against a
+/// 2.15 m amplitude) the wire slackened at every top latch and the mean power was 62, 50, 69,
+/// 110 and 137 kW at rtol 1e-5 … 1e-9; with the default hull's latch holding, the wire stays
+/// taut and the power is the same to < 1 % from rtol 1e-5 to 1e-8.
 #[test]
-fn a_wire_slackening_while_latched_retightens_and_the_pitching_run_balances_energy() {
+fn the_pitching_design_wave_converges_with_the_tolerance_and_balances_energy() {
     use wecstudy::simulation::Model;
     let dev: DeviceConfig = toml::from_str(
-        "dofs = [\"surge\", \"heave\", \"pitch\"]\nmass_kg = 25000.0\n\
-         pitch_inertia_kg_m2 = 1.0e5\n[pto]\nkind = \"thesis\"\n",
+        "dofs = [\"surge\", \"heave\", \"pitch\"]\nmass_kg = 25000.0\n[pto]\nkind = \"thesis\"\n",
     )
     .unwrap();
     let model = Model::load(&dev).unwrap();
-    let residual = |rtol: f64| {
+    let run = |rtol: f64| {
         let sim = SimulationConfig {
             duration_s: 600.0,
+            transient_s: 200.0,
             rtol,
             atol: rtol / 10.0,
             keep_series: false,
             ..Default::default()
         };
         let r = model.simulate(&regular(), &latching(), &sim).unwrap();
-        let s = &r.summary;
+        let s = r.summary;
         eprintln!(
-            "pitching thesis PTO at rtol {rtol:e}: {:.1} kW, residual {:.2e}, slack {:.1} %",
-            s.mean_power_mech_w / 1e3,
+            "pitching thesis PTO at rtol {rtol:e}: {:.3} kW electrical, residual {:.2e}, slack {:.2} %",
+            s.mean_power_elec_w.unwrap() / 1e3,
             s.energy_residual,
             100.0 * s.slack_fraction.unwrap_or(0.0)
         );
         assert_eq!(s.status, "finished");
-        assert!(s.slack_fraction.unwrap() > 0.0, "the wire must slacken");
-        s.energy_residual
+        assert!(
+            s.energy_residual < 1e-4,
+            "rtol {rtol:e}: {:e}",
+            s.energy_residual
+        );
+        s
     };
-    let (at_default, tight) = (residual(1e-5), residual(1e-6));
-    // No energy lost outside the books (the bug: 0.14) ...
-    assert!(at_default < 1e-3, "{at_default:e}");
-    // ... and what remains is integration error: below the validation's 1e-4 at rtol 1e-6.
-    assert!(tight < 1e-4, "{tight:e}");
+    let (coarse, fine) = (run(1e-5), run(1e-8));
+    let (p0, p1) = (
+        coarse.mean_power_elec_w.unwrap(),
+        fine.mean_power_elec_w.unwrap(),
+    );
+    assert!((p0 - p1).abs() < 0.01 * p1, "{p0} W vs {p1} W");
+    assert_eq!(
+        coarse.slack_fraction,
+        Some(0.0),
+        "the latch must hold the wire"
+    );
 }
 
-/// A wire can only pull. In a steep sea (Hs 6 m, Te 6 s) the latch often holds the
+/// Surge + heave + pitch in an extreme sea (Hs 8 m, Te 7 s), 400 s: the wire slackens, also
+/// while latched. The latch holds the span at velocity level, so the held oscillator and the
+/// wire's length drift apart by the integration error (3.5e-5 m); a slack gap started from
+/// that drift was already closed and never fired its retightening (the oscillator fell 7 m
+/// through the wire and the balance closed only to 0.14 of W_pto). Now the gap is measured
+/// from the length at slackening and a latch that makes the tension negative slackens at once.
+#[test]
+fn a_wire_slackening_in_an_extreme_pitching_sea_retightens_and_balances_energy() {
+    use wecstudy::simulation::Model;
+    let dev: DeviceConfig = toml::from_str(
+        "dofs = [\"surge\", \"heave\", \"pitch\"]\nmass_kg = 25000.0\n[pto]\nkind = \"thesis\"\n",
+    )
+    .unwrap();
+    let model = Model::load(&dev).unwrap();
+    let sim = SimulationConfig {
+        duration_s: 400.0,
+        keep_series: false,
+        ..Default::default()
+    };
+    let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 8.0, 7.0);
+    let r = model.simulate(&sea, &latching(), &sim).unwrap();
+    let s = &r.summary;
+    eprintln!(
+        "extreme pitching sea: {:.1} kW, residual {:.2e}, slack {:.1} %, {} impacts",
+        s.mean_power_mech_w / 1e3,
+        s.energy_residual,
+        100.0 * s.slack_fraction.unwrap_or(0.0),
+        s.retightenings.unwrap_or(0)
+    );
+    assert_eq!(s.status, "finished");
+    assert!(s.slack_fraction.unwrap() > 0.0, "the wire must slacken");
+    assert!(s.retightenings.unwrap() > 0, "and retighten");
+    assert!(s.energy_residual < 1e-4, "{:e}", s.energy_residual);
+}
+
+/// A wire can only pull. In an extreme sea (Hs 8 m, Te 7 s) the latch sometimes holds the
 /// oscillator while the buoy falls: the wire must go slack then. (Before the fix a latch
 /// event could leave the wire taut in compression, down to −1.6 MN for 97 s of a 900 s
-/// record, and the mean power came out 221 kW instead of 307 kW.)
+/// record at Hs 6 m, Te 6 s on the previous, shallower hull, whose wire slackened there; the
+/// default hull's pretension holds that sea.)
 #[test]
 fn the_wire_never_pushes() {
     use wecstudy::simulation::Model;
@@ -1059,7 +1150,7 @@ fn the_wire_never_pushes() {
         toml::from_str("dofs = [\"heave\"]\nmass_kg = 25000.0\n[pto]\nkind = \"thesis\"\n")
             .unwrap();
     let model = Model::load(&dev).unwrap();
-    let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 6.0, 6.0);
+    let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 8.0, 7.0);
     let sim = SimulationConfig {
         duration_s: 400.0,
         output_dt_s: 0.01,

@@ -296,9 +296,18 @@ fn report(
     if let (Some(tension), Some(slack)) = (s.max_wire_tension_n, s.slack_fraction) {
         let _ = writeln!(
             o,
-            "wire        max tension {:.1} kN, slack {:.1} % of the window",
+            "wire        max tension {:.1} kN, least taut {:.1} kN, slack {:.1} % of the window, {} retightening impacts",
             tension / 1e3,
-            100.0 * slack
+            s.min_taut_tension_n.unwrap_or(f64::NAN) / 1e3,
+            100.0 * slack,
+            s.retightenings.unwrap_or(0)
+        );
+    }
+    if let Some(share) = s.freewheel_share {
+        let _ = writeln!(
+            o,
+            "flywheels   {:.1} % of the generator energy drawn while the clutch is free",
+            100.0 * share
         );
     }
     let _ = writeln!(

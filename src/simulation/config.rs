@@ -46,12 +46,16 @@ pub struct DeviceConfig {
     pub rho: Option<f64>,
     /// Gravity override, m/s² (default: the database's, normally 9.81).
     pub g: Option<f64>,
-    /// Depth of the hull's bottom below the still waterline at equilibrium, m (default 4:
-    /// the built-in hemisphere's radius). Used only to report time out of the water.
+    /// Depth of the hull's bottom below the still waterline at equilibrium, m (default 6:
+    /// the built-in hull's). Used only to report time out of the water.
     pub draft_m: f64,
-    /// Height of the hull's top above the still waterline, m (default 5: a 9 m hull
-    /// with a 4 m draft). Used only to report time fully submerged.
+    /// Height of the hull's top above the still waterline, m (default 3: a 9 m hull
+    /// with a 6 m draft). Used only to report time fully submerged.
     pub freeboard_m: f64,
+    /// Depth of the hydrodynamic data's reference point (its rotation centre) below the
+    /// still waterline, m (default 2.5: the built-in data's centre of gravity). The thesis
+    /// PTO's wire attachment is measured from it.
+    pub reference_depth_m: f64,
     /// Quadratic drag [2.46].
     pub drag: DragConfig,
     /// Radiation force model [2.40–2.41].
@@ -69,8 +73,9 @@ impl Default for DeviceConfig {
             pitch_inertia_kg_m2: None,
             rho: None,
             g: None,
-            draft_m: BUILTIN_HULL_RADIUS_M,
-            freeboard_m: 5.0,
+            draft_m: crate::hydro::builtin::DRAFT,
+            freeboard_m: 9.0 - crate::hydro::builtin::DRAFT,
+            reference_depth_m: crate::hydro::builtin::REFERENCE_DEPTH,
             drag: DragConfig::default(),
             radiation: RadiationConfig::default(),
             pto: PtoConfig::default(),
@@ -129,6 +134,12 @@ impl DeviceConfig {
         }
         positive("device.draft_m", self.draft_m)?;
         positive("device.freeboard_m", self.freeboard_m)?;
+        if !(self.reference_depth_m.is_finite() && self.reference_depth_m >= 0.0) {
+            return Err(Error::invalid(
+                "device.reference_depth_m",
+                format!("must be finite and ≥ 0, got {}", self.reference_depth_m),
+            ));
+        }
         self.drag.validate(&dofs)?;
         self.radiation.validate()?;
         self.pto.validate()

@@ -251,6 +251,9 @@ pub fn run_ideal(
         natural_period_s: info.natural_period,
         max_wire_tension_n: None,
         slack_fraction: None,
+        retightenings: None,
+        min_taut_tension_n: None,
+        freewheel_share: None,
     };
     let series = config
         .keep_series

@@ -74,6 +74,13 @@ pub struct Summary {
     pub max_wire_tension_n: Option<f64>,
     /// Fraction of the window with a slack wire (thesis PTO only).
     pub slack_fraction: Option<f64>,
+    /// Retightening impacts of a slack wire in the window (thesis PTO only).
+    pub retightenings: Option<usize>,
+    /// Least tension of the taut wire over the window's samples, N (thesis PTO only).
+    pub min_taut_tension_n: Option<f64>,
+    /// Share of the window's generator energy drawn from free-spinning flywheels (thesis
+    /// PTO with its converters, section 2.4).
+    pub freewheel_share: Option<f64>,
 }
 
 /// The energy terms of a run from t = 0 to its end, J. With zero initial stored

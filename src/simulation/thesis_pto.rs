@@ -73,7 +73,7 @@ pub const GAP_EPS_M: f64 = 1e-9;
 pub const GAP_TOL_M: f64 = 1e-6;
 
 /// Number of energy accumulators at the end of the state vector.
-const N_ACC: usize = 11;
+const N_ACC: usize = 12;
 // accumulator offsets
 const A_EXC: usize = 0;
 const A_RAD: usize = 1;
@@ -86,6 +86,8 @@ const A_MECH: usize = 7;
 const A_IMPACT: usize = 8;
 const A_SLACK: usize = 9;
 const A_LATCHED: usize = 10;
+/// Generator shaft energy drawn from flywheels whose clutch is free.
+const A_GEN_FREE: usize = 11;
 
 /// The device with the thesis's PTO, ready to simulate (the radiation fit done once).
 #[derive(Debug, Clone)]
@@ -216,6 +218,7 @@ impl ThesisDevice {
             g,
             displaced_volume: volume,
             mass: dev.mass_kg,
+            reference_depth: dev.reference_depth_m,
         };
         let pto = ThesisPto::new(pto_cfg, &statics, hydro.depth, surge, heave, pitch)?;
         let c33 = hydro.hydrostatic[(heave, heave)];
@@ -277,6 +280,13 @@ pub struct ThesisSummary {
     pub max_tension_n: f64,
     /// Fraction of the window with the wire slack.
     pub slack_fraction: f64,
+    /// Retightening impacts of a slack wire in the window.
+    pub retightenings: usize,
+    /// Least tension of the taut wire over the window's samples, N.
+    pub min_taut_tension_n: f64,
+    /// Share of the window's generator shaft energy drawn while that converter's clutch was
+    /// free (the flywheel feeding the generator, section 2.4); 0 without generator energy.
+    pub freewheel_share: f64,
     /// Fraction of the window latched.
     pub latched_fraction: f64,
     /// Energy lost in impacts (retightening, clutch catches, latching) over the run, J.
@@ -751,12 +761,16 @@ impl HybridSystem for ThesisSystem<'_> {
             pd -= e.fdrag[i] * qd[i];
         }
         let xd = e.s.x_dot;
-        let (mut pg, mut pel) = (0.0, 0.0);
+        let (mut pg, mut pel, mut pg_free) = (0.0, 0.0, 0.0);
         if self.dev.pto.flywheels {
             for j in 0..2 {
                 let c = &self.dev.pto.converters[j];
-                pg += c.shaft_power(e.s.xi_dot[j]);
+                let p = c.shaft_power(e.s.xi_dot[j]);
+                pg += p;
                 pel += c.electrical_power(e.s.xi_dot[j]);
+                if mode.latched || !mode.engaged[j] {
+                    pg_free += p;
+                }
             }
         }
         dy[a + A_EXC] = pe;
@@ -770,6 +784,7 @@ impl HybridSystem for ThesisSystem<'_> {
         dy[a + A_IMPACT] = 0.0;
         dy[a + A_SLACK] = if mode.taut { 0.0 } else { 1.0 };
         dy[a + A_LATCHED] = if mode.latched { 1.0 } else { 0.0 };
+        dy[a + A_GEN_FREE] = pg_free;
     }
 
     fn n_switches(&self) -> usize {
@@ -1142,6 +1157,17 @@ pub fn simulate_with(
         mean_power_damping_w: mean(A_DAMP),
         mean_power_absorbed_w: mean(A_EXC),
         slack_fraction: mean(A_SLACK),
+        freewheel_share: if mean(A_GEN) > 0.0 {
+            mean(A_GEN_FREE) / mean(A_GEN)
+        } else {
+            0.0
+        },
+        retightenings: sys
+            .event_log
+            .iter()
+            .filter(|(t, what)| *t >= t_tr && *t <= t_b && *what == "wire taut (impact)")
+            .count(),
+        min_taut_tension_n: f64::INFINITY,
         latched_fraction: mean(A_LATCHED),
         impact_loss_j: y[a + A_IMPACT],
         energy_residual: energy.residual() / energy.excitation.abs().max(f64::MIN_POSITIVE),
@@ -1179,6 +1205,9 @@ pub fn simulate_with(
         summary.max_stroke_m = summary.max_stroke_m.max(e.s.x.abs());
         summary.max_tension_n = summary.max_tension_n.max(e.acc.tension);
         if t >= t_tr && t <= t_b {
+            if mode.taut {
+                summary.min_taut_tension_n = summary.min_taut_tension_n.min(e.acc.tension);
+            }
             hsum += hq;
             hsum2 += hq * hq;
             hcnt += 1;
@@ -1313,6 +1342,9 @@ impl ThesisResponse {
             natural_period_s,
             max_wire_tension_n: Some(s.max_tension_n),
             slack_fraction: Some(s.slack_fraction),
+            retightenings: Some(s.retightenings),
+            min_taut_tension_n: Some(s.min_taut_tension_n),
+            freewheel_share: (self.damping_n_s_per_m == 0.0).then_some(s.freewheel_share),
         };
         let series = (!self.series.t.is_empty()).then(|| {
             let x = &self.series;

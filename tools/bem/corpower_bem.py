@@ -3,11 +3,11 @@
 
 Body: a CorPower-like light heaving buoy (docs/model.md section 8): a
 hemispherical bottom of radius 4 m under a vertical cylinder of radius 4 m,
-9 m overall, floating with its waterline at the hemisphere's equator (draft
-4 m, held down by the PTO pretension). Only the hemisphere is wetted, so only
-the hemisphere is meshed; a lid on the inner waterplane removes the irregular
-frequencies. Deep water, DOFs surge/heave/pitch (WAMIT modes 1, 3, 5), pitch
-about the centre of gravity.
+9 m overall, floating with its waterline 2 m up the cylinder (draft 6 m, held
+down by the PTO pretension; docs/device.md says why). The wetted hemisphere and
+the lowest 2 m of the cylinder wall are meshed as one body of revolution; a lid
+on the inner waterplane removes the irregular frequencies. Deep water, DOFs
+surge/heave/pitch (WAMIT modes 1, 3, 5), pitch about the centre of gravity.
 
 Output: WAMIT numeric files (.1 added mass/damping, .3 excitation, .hst
 hydrostatics), non-dimensional with ULEN = 1, in WAMIT's e^{+i omega t}
@@ -35,12 +35,20 @@ G = 9.81  # m/s^2, as WAMIT's default
 # --- The default buoy (docs/model.md section 8) -------------------------------
 RADIUS = 4.0  # m, hemisphere and cylinder radius ("about 8 m wide")
 HEIGHT = 9.0  # m overall: hemisphere (4 m) + cylinder (5 m) ("9 m high")
+# Submerged height of the cylinder: the waterline sits this far above the
+# hemisphere's equator. With 2 m the wire's pretension (rho V - m) g is 4.2 m
+# of heave stiffness (T0 / C33), about twice the phase-controlled heave
+# amplitude, so a latch holds the buoy without slackening the wire
+# (docs/device.md); 3 m of freeboard remain.
+SUBMERGED_CYLINDER = 2.0  # m
 MASS = 25_000.0  # kg structural mass (thesis)
 # Centre of gravity from a plausible mass split (mass_model() below, README):
 # 15 t of shell spread uniformly over the hemisphere, cylinder wall and top deck
-# (surface centroid z = +1.32 m) and 10 t of PTO, rack and ballast low in the
-# hemisphere (centroid z = -3.23 m): z_G = (15*1.32 - 10*3.23)/25 = -0.50 m.
-Z_COG = -0.5  # m, below the waterline (mass_model() gives -0.501; the hemisphere's centre is at z = 0)
+# (surface centroid +1.32 m above the hemisphere's centre) and 10 t of PTO,
+# rack and ballast low in the hemisphere (centroid 3.23 m below its centre):
+# z_G = (15*1.32 - 10*3.23)/25 = -0.50 m from the hemisphere's centre, which is
+# SUBMERGED_CYLINDER below the waterline.
+Z_COG = -0.5 - SUBMERGED_CYLINDER  # m below the waterline (mass_model() gives -0.501 - 2)
 
 
 def mass_model(shell_mass=15_000.0, machinery_mass=10_000.0, z_machinery=-3.23, k_machinery=1.0):
@@ -49,7 +57,8 @@ def mass_model(shell_mass=15_000.0, machinery_mass=10_000.0, z_machinery=-3.23, 
     A thin shell of uniform areal density over the hemisphere (r = 4 m), the
     cylinder wall (r = 4 m, 5 m high) and the top deck, plus PTO, rack and
     ballast as a compact mass low in the hemisphere (radius of gyration
-    k_machinery about its own centre). Returns (mass, z_G, I_yy about G).
+    k_machinery about its own centre). Returns (mass, z_G, I_yy about G), z_G
+    from the hemisphere's centre.
     """
     r, h = RADIUS, HEIGHT - RADIUS
     sigma = shell_mass / (2 * math.pi * r * r + 2 * math.pi * r * h + math.pi * r * r)
@@ -116,6 +125,49 @@ def hemisphere_body(radius, resolution, rotation_center, mass, cog, lid=True, na
         lid_mesh = cpt.mesh_disk(
             radius=radius * math.cos(theta),
             center=(0.0, 0.0, -radius * math.sin(theta)),
+            resolution=(max(resolution[0] // 4, 2), resolution[1]),
+            axial_symmetry=True,
+        )
+    return cpt.FloatingBody(
+        mesh=hull,
+        lid_mesh=lid_mesh,
+        dofs=cpt.rigid_body_dofs(only=["Surge", "Heave", "Pitch"], rotation_center=rotation_center),
+        center_of_mass=cog,
+        mass=mass,
+        name=name,
+    )
+
+
+def corpower_body(resolution, rotation_center, mass, cog, lid=True, name="hull"):
+    """The default hull's wetted part: the hemisphere (r = RADIUS, centre at
+    z = -SUBMERGED_CYLINDER) and the cylinder wall up to the waterline, one body
+    of revolution with the hemisphere's panel size, plus a lid.
+
+    `resolution` is that of the full sphere (mesh_sphere's): the hemisphere
+    keeps resolution[0] / 2 panels along its meridian, the wall as many panels
+    of the same height as fit in SUBMERGED_CYLINDER, and every ring has
+    resolution[1] panels.
+    """
+    r, h = RADIUS, SUBMERGED_CYLINDER
+    n_arc = resolution[0] // 2
+    dz = 0.5 * math.pi * r / n_arc
+    n_wall = max(1, math.ceil(h / dz)) if h > 0 else 0
+    arc = [(r * math.sin(t), 0.0, -h - r * math.cos(t)) for t in np.linspace(0.0, 0.5 * math.pi, n_arc + 1)]
+    wall = [(r, 0.0, z) for z in np.linspace(-h, 0.0, n_wall + 1)[1:]]
+    hull = cpt.RotationSymmetricMesh.from_profile_points(np.array(arc + wall), n=resolution[1], name=name)
+    lid_mesh = None
+    if lid:
+        # The lid sits on the hull's first vertex ring below the waterline (a
+        # lid exactly at z = 0 gave spurious bumps in B33 above 4.5 rad/s;
+        # README), still above Capytaine's lowest_lid_position(6 rad/s).
+        if n_wall > 0:
+            z_lid, r_lid = -h / n_wall, r
+        else:
+            theta = math.pi / resolution[0]
+            z_lid, r_lid = -r * math.sin(theta), r * math.cos(theta)
+        lid_mesh = cpt.mesh_disk(
+            radius=r_lid,
+            center=(0.0, 0.0, z_lid),
             resolution=(max(resolution[0] // 4, 2), resolution[1]),
             axial_symmetry=True,
         )
@@ -235,7 +287,7 @@ def corpower(res_name, omegas=None, lid=True):
     """Solve the default buoy at one mesh resolution; returns (body, dataset, K, seconds)."""
     res = RESOLUTIONS[res_name]
     cog = (0.0, 0.0, Z_COG)
-    body = hemisphere_body(RADIUS, res, rotation_center=cog, mass=MASS, cog=cog, lid=lid, name=f"corpower_{res_name}")
+    body = corpower_body(res, rotation_center=cog, mass=MASS, cog=cog, lid=lid, name=f"corpower_{res_name}")
     if omegas is None:
         omegas = corpower_omegas()
     ds, secs = solve(body, omegas)
@@ -252,16 +304,21 @@ def key_numbers(body, ds, stiffness):
     c55 = float(stiffness.sel(influenced_dof="Pitch", radiating_dof="Pitch"))
     vol = float(body.volume)
     t_n = 2.0 * math.pi * math.sqrt((MASS + ainf) / c33)  # [2.59] with A33(inf)
-    exact_v = 2.0 / 3.0 * math.pi * RADIUS**3
-    print(f"volume           {vol:10.3f} m^3 (exact hemisphere {exact_v:.3f})")
+    exact_v = 2.0 / 3.0 * math.pi * RADIUS**3 + math.pi * RADIUS**2 * SUBMERGED_CYLINDER
+    print(f"volume           {vol:10.3f} m^3 (exact hemisphere + cylinder {exact_v:.3f})")
     print(f"displaced mass   {RHO * vol:10.1f} kg; pretension (rho V - m) g = {(RHO * vol - MASS) * G / 1e6:.3f} MN")
     print(f"A33(0)           {a0:10.1f} kg  ({a0 / (RHO * vol):.3f} rho V)")
     print(f"A33(inf)         {ainf:10.1f} kg  ({ainf / (RHO * vol):.3f} rho V)")
     print(f"C33              {c33:10.4e} N/m (rho g pi r^2 = {RHO * G * math.pi * RADIUS**2:.4e})")
-    print(f"C55 about CoG    {c55:10.4e} N m/rad (rho g V (0 - z_G) = {RHO * G * exact_v * -Z_COG:.4e})")
+    # Buoyancy moment about G: rho g (V (z_B - z_G) + I_wp), I_wp = pi r^4 / 4.
+    z_b = (2.0 / 3.0 * math.pi * RADIUS**3 * (-SUBMERGED_CYLINDER - 3.0 * RADIUS / 8.0)
+           + math.pi * RADIUS**2 * SUBMERGED_CYLINDER * (-SUBMERGED_CYLINDER / 2.0)) / exact_v
+    c55_exact = RHO * G * (exact_v * (z_b - Z_COG) + math.pi * RADIUS**4 / 4.0)
+    print(f"C55 about CoG    {c55:10.4e} N m/rad (rho g (V (z_B - z_G) + pi r^4/4) = {c55_exact:.4e}, z_B = {z_b:+.3f} m)")
     print(f"heave T_n [2.59] {t_n:10.3f} s  (m = {MASS:.0f} kg + A33(inf))")
+    print(f"pretension / C33 {(RHO * vol - MASS) * G / c33:10.3f} m")
     m, z_g, i_yy = mass_model()
-    print(f"mass model       m = {m:.0f} kg, z_G = {z_g:+.3f} m, I55 about G = {i_yy:.4e} kg m^2 (k = {math.sqrt(i_yy / m):.2f} m)")
+    print(f"mass model       m = {m:.0f} kg, z_G = {z_g - SUBMERGED_CYLINDER:+.3f} m below the waterline, I55 about G = {i_yy:.4e} kg m^2 (k = {math.sqrt(i_yy / m):.2f} m)")
     # Haskind relation, deep water, axisymmetric body: B33 = omega k |F3|^2 / (2 rho g^2).
     b33 = ds.radiation_damping.sel(influenced_dof="Heave", radiating_dof="Heave")
     f3 = np.abs((ds.diffraction_force + ds.Froude_Krylov_force).sel(influenced_dof="Heave", wave_direction=0.0))

@@ -6,7 +6,7 @@
 //! use wecstudy::pto::thesis::converter::{Converter, Direction, Drivetrain};
 //! use wecstudy::pto::thesis::generator::PowerCurve;
 //! let dt = Drivetrain { j_fw: 3.0, gear_ratio: 10.0, r_pin: 0.25 };
-//! let up = Converter { direction: Direction::Up, drivetrain: dt, generator: PowerCurve::default(), pfrac: 1.0 };
+//! let up = Converter { direction: Direction::Up, drivetrain: dt, generator: PowerCurve::default(), pfrac: 1.0, free_decay_s: None };
 //! // The oscillator rising at 1 m/s catches a flywheel spinning at 30 rad/s (it would turn at 40):
 //! assert!(up.engage_function(1.0, 30.0) > 0.0);
 //! // Engaged, and the oscillator decelerating hard: the flywheel overruns, the clutch lets go.
@@ -80,8 +80,12 @@ pub struct Converter {
     pub drivetrain: Drivetrain,
     /// The generator on the flywheel shaft.
     pub generator: PowerCurve,
-    /// Controller share Pfrac,j ∈ [0, 1] of the generator's curve.
+    /// Controller share Pfrac,j ∈ [0, 1] of the generator's curve (the most it may draw).
     pub pfrac: f64,
+    /// The generator controller's free-decay time constant τ, s: the controller asks for the
+    /// torque J ξ̇ / τ (proportional to the flywheel speed), within Pfrac,j of the curve, so a
+    /// free flywheel below rated power decays as e^{−t/τ}. `None`: always Pfrac,j of the curve.
+    pub free_decay_s: Option<f64>,
 }
 
 impl Converter {
@@ -97,9 +101,26 @@ impl Converter {
         self.engaged_speed(x_dot) - xi_dot
     }
 
-    /// Generator braking torque Pfrac T_gen(ξ̇), N·m.
+    /// Generator braking torque Pfrac(ξ̇) T_gen(ξ̇), N·m: the controller's torque demand
+    /// J ξ̇ / τ, limited to Pfrac,j of the curve's torque (so to its rated power); without a
+    /// controller time constant, Pfrac,j T_gen(ξ̇) ([2.50–2.51], section 2.4).
     pub fn generator_torque(&self, xi_dot: f64) -> f64 {
-        self.pfrac * self.generator.torque(xi_dot)
+        let cap = self.pfrac * self.generator.torque(xi_dot);
+        match self.free_decay_s {
+            Some(tau) if xi_dot > 0.0 => cap.min(self.drivetrain.j_fw * xi_dot / tau),
+            _ => cap,
+        }
+    }
+
+    /// The controller's share of the generator's curve at `xi_dot`, Pfrac(ξ̇) ∈ [0, Pfrac,j]
+    /// (the P_frac of [2.50–2.51]); Pfrac,j where the curve gives no torque.
+    pub fn pfrac_at(&self, xi_dot: f64) -> f64 {
+        let full = self.generator.torque(xi_dot);
+        if full > 0.0 {
+            self.generator_torque(xi_dot) / full
+        } else {
+            self.pfrac
+        }
     }
 
     /// Free flywheel acceleration ξ̈_free = −Pfrac T_gen(ξ̇)/J [2.51, 3.10], rad/s².
@@ -131,9 +152,15 @@ impl Converter {
         self.drivetrain.j_fw * xi_ddot + self.generator_torque(xi_dot)
     }
 
-    /// Shaft power drawn by the generator, Pfrac P_gen(ξ̇), W.
+    /// Shaft power drawn by the generator, Pfrac(ξ̇) P_gen(ξ̇) = T ξ̇, W.
     pub fn shaft_power(&self, xi_dot: f64) -> f64 {
-        self.pfrac * self.generator.power(xi_dot)
+        if xi_dot <= 0.0 {
+            0.0
+        } else if self.free_decay_s.is_none() {
+            self.pfrac * self.generator.power(xi_dot)
+        } else {
+            self.generator_torque(xi_dot) * xi_dot
+        }
     }
 
     /// Electrical power, η_el Pfrac P_gen(ξ̇), W.

@@ -4,9 +4,9 @@
 //!
 //! ```
 //! use wecstudy::pto::thesis::{BuoyStatics, ThesisPto, ThesisPtoConfig};
-//! let statics = BuoyStatics { rho: 1025.0, g: 9.81, displaced_volume: 134.04, mass: 25_000.0 };
+//! let statics = BuoyStatics { rho: 1025.0, g: 9.81, displaced_volume: 234.57, mass: 25_000.0, reference_depth: 2.5 };
 //! let pto = ThesisPto::new(&ThesisPtoConfig::default(), &statics, None, None, 0, None).unwrap();
-//! let check = pto.consistency(25_000.0, 69_000.0, 505_000.0, 5.0);
+//! let check = pto.consistency(25_000.0, 77_000.0, 505_000.0, 5.0);
 //! assert!(check.ok, "{:?}", check.problems);
 //! assert!(check.static_residual_n.abs() < 1e-6);          // balanced at x_osc = 0
 //! assert!(check.gas_stiffness_n_per_m < check.c33_n_per_m); // softer than the waterplane
@@ -42,6 +42,11 @@ use wire::WireGeometry;
 /// Water depth used for the wire when neither the configuration nor the hydrodynamic data give
 /// one (model.md section 8), m.
 pub const DEFAULT_DEPTH_M: f64 = 50.0;
+
+/// The default generator controller's free-decay time constant τ, s (docs/device.md): long
+/// enough that a flywheel freed at the end of one stroke still spins when its clutch engages
+/// again a wave period later (8 s in the design wave).
+pub const FREE_DECAY_S: f64 = 4.0;
 
 /// How the wire behaves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -86,11 +91,16 @@ pub struct ThesisPtoConfig {
     pub pfrac_up: f64,
     /// Controller share Pfrac of the down converter's generator, [0, 1].
     pub pfrac_down: f64,
+    /// The generator controller's free-decay time constant τ, s: torque J ξ̇/τ up to the
+    /// generator's rated power (see [`converter::Converter::free_decay_s`]); unset: the fixed
+    /// shares `pfrac_up`, `pfrac_down` of the curve.
+    pub free_decay_s: Option<f64>,
     /// Oscillator friction µ, N·s/m [2.54].
     pub friction_n_s_per_m: f64,
     /// Water depth for the wire (anchor depth), m; unset: the hydro data's depth, else 50 m.
     pub depth_m: Option<f64>,
-    /// Depth of the wire's attachment below the body's reference point, m.
+    /// Depth of the wire's attachment below the body's reference point (the hydrodynamic
+    /// data's rotation centre, `device.reference_depth_m` below the waterline), m.
     pub attach_depth_m: f64,
     /// Wire behaviour.
     pub wire: WireModel,
@@ -103,19 +113,20 @@ impl Default for ThesisPtoConfig {
             d_cyl_m: 0.5,
             l_stroke_m: 3.0,
             v0_lower_m3: 1.0,
-            v0_upper_m3: 3.0,
+            v0_upper_m3: 5.0,
             p_lower_eq_pa: 1.0e6,
             gamma: 1.4,
             r_pin_m: 0.25,
             gear_ratio: 10.0,
-            j_fw_kgm2: 3.0,
+            j_fw_kgm2: 80.0,
             flywheels: true,
             generator: PowerCurve::default(),
             pfrac_up: 1.0,
             pfrac_down: 1.0,
+            free_decay_s: Some(FREE_DECAY_S),
             friction_n_s_per_m: 1000.0,
             depth_m: None,
-            attach_depth_m: 4.0,
+            attach_depth_m: 3.5,
             wire: WireModel::Slack,
         }
     }
@@ -146,6 +157,9 @@ impl ThesisPtoConfig {
             }
         }
         cfg.generator.validate("device.pto.generator")?;
+        if let Some(tau) = cfg.free_decay_s {
+            positive("device.pto.free_decay_s", tau)?;
+        }
         for (f, v) in [
             ("device.pto.d_cyl_m", cfg.d_cyl_m),
             ("device.pto.l_stroke_m", cfg.l_stroke_m),
@@ -180,6 +194,9 @@ pub struct BuoyStatics {
     pub displaced_volume: f64,
     /// Structural mass m_b, kg.
     pub mass: f64,
+    /// Depth of the body's reference point (the hydrodynamic data's rotation centre) below
+    /// the still waterline, m: the wire's attachment is measured from it.
+    pub reference_depth: f64,
 }
 
 impl BuoyStatics {
@@ -279,7 +296,14 @@ impl ThesisPto {
                 .filter(|d| d.is_finite() && *d > 0.0)
                 .unwrap_or(DEFAULT_DEPTH_M),
         };
-        let wire = WireGeometry::new(depth, cfg.attach_depth_m, surge, heave, pitch)?;
+        // The wire's geometry is measured from the body's reference point.
+        let wire = WireGeometry::new(
+            depth - statics.reference_depth,
+            cfg.attach_depth_m,
+            surge,
+            heave,
+            pitch,
+        )?;
         let dt = Drivetrain {
             j_fw: cfg.j_fw_kgm2,
             gear_ratio: cfg.gear_ratio,
@@ -291,12 +315,14 @@ impl ThesisPto {
                 drivetrain: dt,
                 generator: cfg.generator,
                 pfrac: cfg.pfrac_up,
+                free_decay_s: cfg.free_decay_s,
             },
             Converter {
                 direction: Direction::Down,
                 drivetrain: dt,
                 generator: cfg.generator,
                 pfrac: cfg.pfrac_down,
+                free_decay_s: cfg.free_decay_s,
             },
         ];
         Ok(ThesisPto {
@@ -341,9 +367,18 @@ impl ThesisPto {
                 "gas spring ({k_gas:.3e} N/m) not softer than C33 ({c33:.3e} N/m)"
             ));
         }
-        if reflected >= 0.2 * inertia {
+        if reflected >= 2.0 * inertia {
             problems.push(format!(
-                "reflected flywheel inertia {reflected:.0} kg not well below m_b + A∞ = {inertia:.0} kg (want < 20 %)"
+                "reflected flywheel inertia {reflected:.0} kg swamps m_b + A∞ = {inertia:.0} kg (want < 2×)"
+            ));
+        }
+        // A flywheel that stops before its next stroke stores nothing (section 2.4).
+        let c = &self.converters[0];
+        let w_r = c.generator.rated_speed_rad_s;
+        let t_free = c.drivetrain.j_fw * w_r / c.generator_torque(w_r).max(f64::MIN_POSITIVE);
+        if t_free < 0.5 * t_wave_min {
+            problems.push(format!(
+                "a free flywheel decays in {t_free:.2} s, less than half the shortest wave period {t_wave_min} s: it stores nothing between strokes"
             ));
         }
         if t_pto.max(t_alone) >= 0.6 * t_wave_min {
@@ -359,6 +394,7 @@ impl ThesisPto {
             c33_n_per_m: c33,
             gas_pressures_eq_pa: self.gas.pressures(0.0),
             reflected_mass_kg: reflected,
+            free_decay_time_s: t_free,
             buoy_inertia_kg: inertia,
             natural_period_alone_s: t_alone,
             natural_period_with_pto_s: t_pto,
@@ -384,6 +420,9 @@ pub struct Consistency {
     pub gas_pressures_eq_pa: (f64, f64),
     /// One flywheel's inertia seen by the oscillator, J (u/r)², kg.
     pub reflected_mass_kg: f64,
+    /// Time constant of a free flywheel's speed at the generator's rated speed,
+    /// J ω_r / T(ω_r), s.
+    pub free_decay_time_s: f64,
     /// m_b + A∞,33, kg.
     pub buoy_inertia_kg: f64,
     /// Heave natural period of the buoy alone [2.59], s.

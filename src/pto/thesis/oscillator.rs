@@ -6,7 +6,7 @@
 //! ```
 //! use wecstudy::pto::thesis::{ThesisPto, ThesisPtoConfig, BuoyStatics};
 //! use wecstudy::pto::thesis::oscillator::{Mode, PtoState};
-//! let statics = BuoyStatics { rho: 1025.0, g: 9.81, displaced_volume: 134.04, mass: 25_000.0 };
+//! let statics = BuoyStatics { rho: 1025.0, g: 9.81, displaced_volume: 234.57, mass: 25_000.0, reference_depth: 2.5 };
 //! let pto = ThesisPto::new(&ThesisPtoConfig::default(), &statics, None, None, 0, None).unwrap();
 //! // Heave only, buoy at rest with its excess buoyancy as its only force: nothing moves and
 //! // the wire carries the pretension.
