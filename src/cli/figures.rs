@@ -81,7 +81,7 @@ pub const FIGURES: &[(&str, &str)] = &[
     ),
     (
         "4.6",
-        "heave with and without phase control, mean powers in the legend",
+        "heave with and without phase control on the thesis PTO, mean electrical powers in the legend",
     ),
     (
         "4.7",
@@ -591,27 +591,30 @@ fn fig_4_4(args: &Args, ctx: &Context) -> Result<Made> {
 }
 
 /// Fig. 4.6: heave with the PTO engaged, without control and with latching, regular design wave.
-fn fig_4_6(args: &Args, ctx: &Context) -> Result<Made> {
-    let model = ctx.model()?;
+fn fig_4_6(args: &Args, _ctx: &Context) -> Result<Made> {
+    // The thesis's figure is of its own PTO (electrical power, 170 kW / 9 kW).
+    let device = DeviceConfig {
+        pto: PtoConfig::Thesis(crate::pto::thesis::ThesisPtoConfig::default()),
+        ..DeviceConfig::default()
+    };
+    let model = Model::load(&device)?;
     let d = record_length(args);
     let cfg = run_config(d, d / 2.0, true);
     let sea = regular(H_DESIGN, T_DESIGN);
     let without = checked(model.simulate(&sea, &Strategy::None, &cfg)?, "no control")?;
     let with = checked(model.simulate(&sea, &latching(), &cfg)?, "phase control")?;
+    let elec = |s: &crate::simulation::Summary| s.mean_power_elec_w.unwrap_or(f64::NAN);
     let files = thesis::fig_4_6(
         &ControlComparison {
-            sea: format!(
-                "regular wave H = {H_DESIGN} m, T = {T_DESIGN} s (ideal PTO {:.0} kN·s/m)",
-                damping_of(model) / 1e3
-            ),
+            sea: format!("regular wave H = {H_DESIGN} m, T = {T_DESIGN} s (thesis PTO)"),
             t: column(&with, "t")?,
             heave_without: column(&without, "q_heave")?,
             heave_with: column(&with, "q_heave")?,
             velocity_without: column(&without, "v_heave")?,
             velocity_with: column(&with, "v_heave")?,
-            power_without: without.summary.mean_power_mech_w,
-            power_with: with.summary.mean_power_mech_w,
-            power_kind: "mechanical".into(),
+            power_without: elec(&without.summary),
+            power_with: elec(&with.summary),
+            power_kind: "electrical".into(),
         },
         &args.out,
     )?;
@@ -619,14 +622,16 @@ fn fig_4_6(args: &Args, ctx: &Context) -> Result<Made> {
     Ok(Made {
         id: "4.6",
         headline: format!(
-            "mean power {:.1} kW without vs {:.1} kW with phase control (×{:.1}); amplitude {:.2} → {:.2} m; peak velocity {:.2} → {:.2} m/s",
-            a.mean_power_mech_w / 1e3,
-            b.mean_power_mech_w / 1e3,
-            b.mean_power_mech_w / a.mean_power_mech_w,
+            "thesis PTO: mean electrical power {:.1} kW without vs {:.1} kW with phase control (×{:.1}; thesis 9 / 170 kW); amplitude {:.2} → {:.2} m; peak velocity {:.2} → {:.2} m/s; slack {:.1} / {:.1} %",
+            elec(a) / 1e3,
+            elec(b) / 1e3,
+            elec(b) / elec(a),
             a.heave_amplitude_m,
             b.heave_amplitude_m,
             a.peak_velocity_m_per_s,
-            b.peak_velocity_m_per_s
+            b.peak_velocity_m_per_s,
+            100.0 * a.slack_fraction.unwrap_or(0.0),
+            100.0 * b.slack_fraction.unwrap_or(0.0)
         ),
         files,
     })
@@ -786,6 +791,7 @@ fn fig_4_3(args: &Args, _ctx: &Context) -> Result<Made> {
                 ),
             ],
             scaling: format!("r_pin/u = {r} m / {u}"),
+            freewheel_share: resp.summary.freewheel_share.unwrap_or(0.0),
         },
         &args.out,
     )?;
@@ -793,11 +799,13 @@ fn fig_4_3(args: &Args, _ctx: &Context) -> Result<Made> {
     Ok(Made {
         id: "4.3",
         headline: format!(
-            "thesis PTO, latching: mean power {:.1} kW mechanical, {:.1} kW electrical; peak heave velocity {:.2} m/s; latched {:.0} %",
+            "thesis PTO, latching: mean power {:.1} kW mechanical, {:.1} kW electrical, {:.0} % of it drawn from free-spinning flywheels; peak heave velocity {:.2} m/s; latched {:.0} %; slack {:.1} %",
             s.mean_power_mech_w / 1e3,
             s.mean_power_elec_w.unwrap_or(f64::NAN) / 1e3,
+            100.0 * s.freewheel_share.unwrap_or(0.0),
             s.peak_velocity_m_per_s,
-            100.0 * s.latched_fraction
+            100.0 * s.latched_fraction,
+            100.0 * s.slack_fraction.unwrap_or(0.0)
         ),
         files,
     })

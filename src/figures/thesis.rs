@@ -132,6 +132,8 @@ pub struct DrivetrainVelocities {
     pub flywheels: Vec<(String, Vec<f64>)>,
     /// How the flywheel speeds were scaled, e.g. `ω_fw · r_pin / u`.
     pub scaling: String,
+    /// Share of the generator energy drawn while the clutch was free (section 2.4).
+    pub freewheel_share: f64,
 }
 
 /// Draws fig. 4.3 as `fig4_3_drivetrain_velocities.*`.
@@ -145,8 +147,11 @@ pub fn fig_4_3(d: &DrivetrainVelocities, dir: &Path) -> Result<Vec<PathBuf>> {
     for (k, (label, v)) in d.flywheels.iter().enumerate() {
         panel = panel.series(Series::dashed(label.clone(), d.t.clone(), v.clone()).colour(1 + k));
     }
-    LineFigure::new("Oscillator and (scaled) flywheel velocities")
-        .panel(panel)
+    LineFigure::new(format!(
+        "Oscillator and (scaled) flywheel velocities: {:.0} % of the generator energy drawn while free",
+        100.0 * d.freewheel_share
+    ))
+    .panel(panel)
         .save(dir, "fig4_3_drivetrain_velocities")
 }
 
