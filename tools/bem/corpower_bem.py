@@ -109,6 +109,28 @@ def corpower_omegas():
     return np.round(np.concatenate([low, mid, high, top]), 6)
 
 
+def lid_disk(radius, z, resolution):
+    """A disk lid at depth z with a quarter as many rings as the sphere's meridian panels."""
+    return cpt.mesh_disk(
+        radius=radius,
+        center=(0.0, 0.0, z),
+        resolution=(max(resolution[0] // 4, 2), resolution[1]),
+        axial_symmetry=True,
+    )
+
+
+def rigid_body(hull, lid_mesh, rotation_center, mass, cog, name):
+    """The floating body with surge, heave and pitch about rotation_center."""
+    return cpt.FloatingBody(
+        mesh=hull,
+        lid_mesh=lid_mesh,
+        dofs=cpt.rigid_body_dofs(only=["Surge", "Heave", "Pitch"], rotation_center=rotation_center),
+        center_of_mass=cog,
+        mass=mass,
+        name=name,
+    )
+
+
 def hemisphere_body(radius, resolution, rotation_center, mass, cog, lid=True, name="hull"):
     """Immersed hemisphere (clipped sphere centred on the waterline) with a lid."""
     sphere = cpt.mesh_sphere(radius=radius, center=(0.0, 0.0, 0.0), resolution=resolution, axial_symmetry=True)
@@ -122,20 +144,8 @@ def hemisphere_body(radius, resolution, rotation_center, mass, cog, lid=True, na
         # lowest_lid_position(6 rad/s) = -0.25 m, so it removes the irregular
         # frequencies over the whole range (README).
         theta = math.pi / resolution[0]
-        lid_mesh = cpt.mesh_disk(
-            radius=radius * math.cos(theta),
-            center=(0.0, 0.0, -radius * math.sin(theta)),
-            resolution=(max(resolution[0] // 4, 2), resolution[1]),
-            axial_symmetry=True,
-        )
-    return cpt.FloatingBody(
-        mesh=hull,
-        lid_mesh=lid_mesh,
-        dofs=cpt.rigid_body_dofs(only=["Surge", "Heave", "Pitch"], rotation_center=rotation_center),
-        center_of_mass=cog,
-        mass=mass,
-        name=name,
-    )
+        lid_mesh = lid_disk(radius * math.cos(theta), -radius * math.sin(theta), resolution)
+    return rigid_body(hull, lid_mesh, rotation_center, mass, cog, name)
 
 
 def corpower_body(resolution, rotation_center, mass, cog, lid=True, name="hull"):
@@ -165,20 +175,8 @@ def corpower_body(resolution, rotation_center, mass, cog, lid=True, name="hull")
         else:
             theta = math.pi / resolution[0]
             z_lid, r_lid = -r * math.sin(theta), r * math.cos(theta)
-        lid_mesh = cpt.mesh_disk(
-            radius=r_lid,
-            center=(0.0, 0.0, z_lid),
-            resolution=(max(resolution[0] // 4, 2), resolution[1]),
-            axial_symmetry=True,
-        )
-    return cpt.FloatingBody(
-        mesh=hull,
-        lid_mesh=lid_mesh,
-        dofs=cpt.rigid_body_dofs(only=["Surge", "Heave", "Pitch"], rotation_center=rotation_center),
-        center_of_mass=cog,
-        mass=mass,
-        name=name,
-    )
+        lid_mesh = lid_disk(r_lid, z_lid, resolution)
+    return rigid_body(hull, lid_mesh, rotation_center, mass, cog, name)
 
 
 def solve(body, omegas, water_depth=np.inf, rho=RHO, g=G, with_limits=True):
