@@ -300,8 +300,6 @@ fn mutated_capytaine_datasets_neither_panic_nor_hang() {
 }
 
 #[test]
-#[ignore = "the NetCDF reader's errors on a damaged header are raw debug text (issue 18 item \
-            10, the `netcdf` branch's): to be run, and this ignore removed, once it is merged"]
 fn mutated_capytaine_datasets_load_or_fail_clearly_in_bounded_time() {
     fuzz_capytaine(true);
 }

@@ -55,6 +55,8 @@ impl CellEvaluator for Fake {
             outside_validity_fraction: self.outside,
             threshold_used_m: None,
             energy_residual: self.residual,
+            radiation_limit_w: None,
+            stroke_limit_w: None,
         })
     }
 }

@@ -141,12 +141,16 @@ mod tests {
         let r = b.stroke_limit_w(s) / budal;
         let fk = hydro.excitation_at(w).unwrap()[0].norm() / (hydro.rho * hydro.g * awp);
         eprintln!("|F3|/(rho g A_wp) = {fk:.4} at T = {t:.1} s; bound / Budal = {r:.4}");
-        // Exactly 4/π times |F̂₃|/(ρ g A_wp), which tends to 1 in long waves: 0.954 here
-        // (measured), a first-order correction in kR ≈ 0.04 times the draft's share.
+        // Exactly 4/π times |F̂₃|/(ρ g A_wp), which tends to 1 in long waves with a
+        // correction of first order in k = ω²/g (the pressure's decay over the 6 m draft):
+        // halving ω must cut 1 − |F̂₃|/(ρ g A_wp) about fourfold.
         assert!(
             (r / (4.0 / std::f64::consts::PI * fk) - 1.0).abs() < 1e-12,
             "ratio {r}"
         );
-        assert!((fk - 1.0).abs() < 0.06, "{fk}");
+        let fk_half = hydro.excitation_at(w / 2.0).unwrap()[0].norm() / (hydro.rho * hydro.g * awp);
+        let drop = (1.0 - fk) / (1.0 - fk_half);
+        assert!(fk < 1.0 && fk_half < 1.0 && fk_half > fk, "{fk} {fk_half}");
+        assert!((drop - 4.0).abs() < 0.5, "1 - F/(ρgA) falls {drop}x from ω/2 to ω");
     }
 }
