@@ -9,6 +9,7 @@ use num_complex::Complex64;
 use wecstudy::hydro::{Dof, HydroData};
 use wecstudy::waves::flux::group_velocity;
 use wecstudy::waves::measured::parse_spectrum_csv;
+use wecstudy::waves::synthesis::{FFT_TOL, synthesise};
 use wecstudy::waves::{
     Discretisation, ElevationRecord, Normalisation, Ramp, SeaState, Spectrum, SpectrumShape,
     WaveComponents, WaveExcitation, power_flux_irregular, power_flux_regular, seed_from_f64,
@@ -232,6 +233,96 @@ fn excitation_grid_is_identical_for_any_thread_count() {
         assert_eq!(e1.eval(t, &mut f1).to_bits(), e2.eval(t, &mut f2).to_bits());
         assert_eq!(f1, f2);
     }
+}
+
+/// The FFT synthesis [`synthesise`] against the direct sum Σ Re cₙ e^{iωₙt} and its
+/// derivative at every grid point, for η and two force signals of an irregular sea whose
+/// m₋₁-preserving frequencies lie off any uniform grid: within its stated ε (≤ 10⁻⁹) of
+/// Σ|cₙ| and ω_max Σ|cₙ|. A wrong kernel normalisation, centre shift or packing of value
+/// and derivative errs by O(1) here.
+#[test]
+fn fft_synthesis_equals_the_direct_sum_at_every_grid_point_within_its_bound() {
+    let h = hydro(5.0);
+    let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 2.0, 7.0);
+    let c = sea
+        .components((0.1, 5.0), &Discretisation::new(300.0, 4))
+        .unwrap()
+        .components;
+    let (n_sig, dt) = (3, 0.028);
+    let n_points = (300.0 / dt) as usize + 3;
+    let mut coef = Vec::new();
+    for n in 0..c.len() {
+        let z = Complex64::from_polar(c.amplitude[n], c.phase[n]);
+        let f = h.excitation_at(c.omega[n]).unwrap();
+        coef.extend([z, f[0] * z, f[1] * z]);
+    }
+    let mut grid = vec![0.0; 2 * n_sig * n_points];
+    let eps = synthesise(&c.omega, &coef, n_sig, dt, n_points, &mut grid);
+    assert!(eps <= FFT_TOL, "stated bound {eps:e}");
+    let w_max = c.omega.iter().cloned().fold(0.0, f64::max);
+    let mut worst: f64 = 0.0;
+    for sig in 0..n_sig {
+        let sum_abs: f64 = (0..c.len()).map(|n| coef[n * n_sig + sig].norm()).sum();
+        for j in (0..n_points).step_by(7).chain([n_points - 1]) {
+            let t = j as f64 * dt;
+            let (mut x, mut dx) = (0.0, 0.0);
+            for n in 0..c.len() {
+                let v = coef[n * n_sig + sig] * Complex64::from_polar(1.0, c.omega[n] * t);
+                x += v.re;
+                dx -= c.omega[n] * v.im;
+            }
+            let ex = (grid[j * 2 * n_sig + 2 * sig] - x).abs() / sum_abs;
+            let ed = (grid[j * 2 * n_sig + 2 * sig + 1] - dx).abs() / (w_max * sum_abs);
+            assert!(
+                ex <= eps && ed <= eps,
+                "signal {sig}, t = {t}: {ex:e}, {ed:e} > {eps:e}"
+            );
+            worst = worst.max(ex).max(ed);
+        }
+    }
+    // The bound is not vacuous: the synthesis does err, at round-off level times the
+    // deconvolution's gain.
+    assert!(worst > 0.0);
+}
+
+/// The FFT form keeps the m₋₁-preserving component frequencies (nothing is moved onto a
+/// uniform grid; their Te is `discrete_spectrum_has_m0_hs2_over_16_and_te_to_1e6`'s): the
+/// record built from them has the direct sum's mean square (so m₀) within what the grid's
+/// error bound allows.
+#[test]
+fn fft_record_has_the_mean_square_of_the_direct_sum() {
+    let h = hydro(5.0);
+    let (hs, te, t_end) = (2.0, 7.0, 600.0);
+    let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), hs, te);
+    let d = sea
+        .components((0.2, 4.0), &Discretisation::new(t_end, 12))
+        .unwrap();
+    let c = &d.components;
+    let exc = WaveExcitation::new(c, &h, t_end, Ramp::default()).unwrap();
+    let n = 20_000;
+    let (mut grid_ms, mut direct_ms) = (0.0, 0.0);
+    for i in 0..n {
+        let t = i as f64 * t_end / n as f64;
+        grid_ms += exc.elevation(t).powi(2);
+        direct_ms += c.elevation_direct(t).powi(2);
+    }
+    let rel = grid_ms / direct_ms - 1.0;
+    // |Δη| ≤ ε Σaₙ and |η| ≤ Σaₙ, so mean η² moves by ≤ 2ε (Σaₙ)² (ε the stated bound).
+    let bound = 2.0
+        * exc.relative_error_bound()
+        * c.amplitude.iter().sum::<f64>()
+        * c.amplitude.iter().sum::<f64>()
+        / (direct_ms / n as f64);
+    assert!(
+        rel.abs() <= bound,
+        "mean η² grid / direct − 1 = {rel:e} (bound {bound:e})"
+    );
+    let m0_sample = direct_ms / n as f64;
+    assert!(
+        (m0_sample / c.m0() - 1.0).abs() < 0.05,
+        "sample m0 {m0_sample} vs Σa²/2 {}",
+        c.m0()
+    );
 }
 
 #[test]

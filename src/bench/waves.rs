@@ -60,8 +60,8 @@ pub fn run() -> anyhow::Result<()> {
         "(components requested / kept with energy > 0; below 2π/Δω ≥ t_end they are spaced at random)"
     );
     println!(
-        "{:>17} {:>14} {:>14} {:>12}",
-        "components", "synthesis (s)", "eval (ns)", "grid Δt (s)"
+        "{:>17} {:>15} {:>14} {:>12}",
+        "components", "synthesis (ms)", "eval (ns)", "grid Δt (s)"
     );
     for n in [50usize, 500, 5000] {
         let mut disc = Discretisation::new(t_end, 7);
@@ -82,20 +82,38 @@ pub fn run() -> anyhow::Result<()> {
         black_box(acc);
         let per = t0.elapsed().as_secs_f64() / evals as f64 * 1e9;
         println!(
-            "{:>17} {:>14.3} {:>14.1} {:>12.5}",
+            "{:>17} {:>15.2} {:>14.1} {:>12.5}",
             format!("{n} / {}", d.components.len()),
-            synth,
+            synth * 1e3,
             per,
             exc.dt()
         );
     }
     let d = sea.components(hydro.omega_range(), &Discretisation::new(t_end, 7))?;
-    let t0 = Instant::now();
-    let exc = WaveExcitation::new(&d.components, &hydro, t_end, Ramp { duration: 20.0 })?;
+    // The first build of a length also plans its FFT (once per process); then best of 10.
+    let mut times = Vec::new();
+    let mut exc = None;
+    for _ in 0..11 {
+        let t0 = Instant::now();
+        exc = Some(WaveExcitation::new(
+            &d.components,
+            &hydro,
+            t_end,
+            Ramp { duration: 20.0 },
+        )?);
+        times.push(t0.elapsed().as_secs_f64());
+    }
+    let exc = exc.ok_or_else(|| anyhow::anyhow!("no record built"))?;
+    let first = times[0];
+    let mut rest = times[1..].to_vec();
+    rest.sort_by(f64::total_cmp);
     println!(
-        "default discretisation (2π/Δω ≥ {t_end} s): {} components, synthesis {:.3} s, error bound {:.1e} rel.",
+        "default discretisation (2π/Δω ≥ {t_end} s): {} components, {} grid points, synthesis best {:.2} ms, median {:.2} ms, first (with FFT planning) {:.2} ms (target < 5 ms); error bound {:.1e} rel.",
         d.components.len(),
-        t0.elapsed().as_secs_f64(),
+        exc.n_points(),
+        rest[0] * 1e3,
+        rest[rest.len() / 2] * 1e3,
+        first * 1e3,
         exc.relative_error_bound()
     );
     Ok(())

@@ -15,26 +15,27 @@
 //! τₖ(t) = r(t) Re Σₙ F̂ₖ(ωₙ) aₙ e^{i(ωₙ t + θₙ)} [3.5] and η(t) = r(t) Σₙ aₙ cos(ωₙ t + θₙ) [2.22],
 //! r the [`Ramp`].
 //!
-//! Error bound: the grid stores the value and the exact derivative of each unramped
-//! signal; cubic Hermite interpolation then errs by at most h⁴/384 · max|f⁗| ≤
-//! (ω_max h)⁴/384 · Σₙ|cₙ| (cₙ = aₙ or |F̂ₖ(ωₙ)| aₙ). The step is chosen as
-//! h = (384 · 10⁻⁶)^{1/4}/ω_max ≈ 0.140/ω_max, so the error is ≤ 10⁻⁶ · Σₙ|cₙ|
+//! Error bound: the grid stores the value and the derivative of each unramped signal;
+//! cubic Hermite interpolation then errs by at most h⁴/384 · max|f⁗| ≤
+//! (ω_max h)⁴/384 · Σₙ|cₙ| (cₙ = aₙ or |F̂ₖ(ωₙ)| aₙ). The grid itself is synthesised by
+//! one inverse FFT per signal ([`super::synthesis`], O(M log M) for M ≈ 1.5 grid points,
+//! whatever the number of components), exact to ≤ 10⁻⁹ Σₙ|cₙ|. The step is chosen as
+//! h ≈ (384 · 10⁻⁶)^{1/4}/ω_max ≈ 0.140/ω_max so that the two together stay ≤ 10⁻⁶ · Σₙ|cₙ|
 //! (in practice far less: most energy sits near ωp ≪ ω_max and the bound scales with ωₙ⁴)
-//! (see [`WaveExcitation::relative_error_bound`]); the grid is built by a phase
-//! recurrence per component (re-anchored with exact cos/sin every block), in parallel
-//! over time blocks — deterministic, the same for any thread count.
+//! (see [`WaveExcitation::relative_error_bound`]). Deterministic: the same for any thread
+//! count.
 
 use num_complex::Complex64;
-use rayon::prelude::*;
 
+use super::synthesis::{FFT_TOL, synthesise};
 use super::{Ramp, WaveComponents};
 use crate::hydro::HydroData;
 use crate::{Error, Result};
 
-/// The relative interpolation error kept: (ω_max h)⁴/384.
+/// The relative error kept: (ω_max h)⁴/384 of the interpolation plus the synthesis's.
 const REL_TOL: f64 = 1e-6;
-/// Grid points per block of the parallel precomputation (phase re-anchored per block).
-const BLOCK: usize = 512;
+/// What the synthesis error can add, in units of [`FFT_TOL`]: 1 + ω_max Δt/4 ≤ 1.05.
+const HERMITE_MARGIN: f64 = 1.05;
 /// Refuses grids larger than this many points (memory: 2(1+n_dofs) f64 each).
 const MAX_POINTS: usize = 50_000_000;
 
@@ -96,7 +97,7 @@ impl WaveExcitation {
             }
         }
         let w_max = components.omega.iter().cloned().fold(0.0, f64::max);
-        let dt = (384.0 * REL_TOL).powf(0.25) / w_max;
+        let dt = (384.0 * (REL_TOL - HERMITE_MARGIN * FFT_TOL)).powf(0.25) / w_max;
         let n_points = (t_end / dt).ceil() as usize + 3;
         if n_points > MAX_POINTS {
             return Err(Error::invalid(
@@ -107,28 +108,10 @@ impl WaveExcitation {
             ));
         }
         let mut data = vec![0.0; n_points * stride];
-        data.par_chunks_mut(BLOCK * stride)
-            .enumerate()
-            .for_each(|(b, chunk)| {
-                let j0 = b * BLOCK;
-                let len = chunk.len() / stride;
-                for n in 0..n_c {
-                    let w = components.omega[n];
-                    let rot = Complex64::from_polar(1.0, w * dt);
-                    let mut z = Complex64::from_polar(1.0, w * dt * j0 as f64);
-                    let cs = &coef[n * (1 + nd)..(n + 1) * (1 + nd)];
-                    for j in 0..len {
-                        let row = &mut chunk[j * stride..(j + 1) * stride];
-                        for (k, c) in cs.iter().enumerate() {
-                            let v = c * z;
-                            row[2 * k] += v.re;
-                            row[2 * k + 1] -= w * v.im; // d/dt Re(c e^{iωt}) = −ω Im(c e^{iωt})
-                        }
-                        z *= rot;
-                    }
-                }
-            });
-        let rel_bound = (w_max * dt).powi(4) / 384.0;
+        let eps = synthesise(&components.omega, &coef, 1 + nd, dt, n_points, &mut data);
+        // Grid values err by ≤ ε Σ|cₙ| and derivatives by ≤ ε ω_max Σ|cₙ|; the Hermite weights
+        // carry them with |h00| + |h01| = 1 and (|h10| + |h11|)/Δt ≤ 1/4.
+        let rel_bound = (w_max * dt).powi(4) / 384.0 + eps * (1.0 + 0.25 * w_max * dt);
         Ok(WaveExcitation {
             n_dofs: nd,
             dt,
@@ -144,6 +127,10 @@ impl WaveExcitation {
     /// Number of DOFs (that of the `hydro` it was built with).
     pub fn n_dofs(&self) -> usize {
         self.n_dofs
+    }
+    /// Number of grid points (t = 0, Δt, …, ≥ t_end + 2Δt).
+    pub fn n_points(&self) -> usize {
+        self.n_points
     }
     /// The grid step Δt, s.
     pub fn dt(&self) -> f64 {

@@ -16,6 +16,7 @@
 //! - [`SeaState::components`]: the discretisation into [`WaveComponents`] with seeded
 //!   random phases (ChaCha8, portable: the same seed gives the same sea everywhere).
 //! - [`excitation`]: τexc(t) [3.5] and η(t) precomputed once, interpolated in O(1).
+//! - [`synthesis`]: the sums of sinusoids on the excitation's grid, by inverse FFT.
 //! - [`measured`]: a measured elevation record or a tabulated spectrum from CSV text.
 //! - [`flux`]: the wave power flux per metre of crest.
 //!
@@ -26,6 +27,7 @@ pub mod excitation;
 pub mod flux;
 pub mod measured;
 pub mod spectrum;
+pub mod synthesis;
 
 pub use excitation::WaveExcitation;
 pub use flux::{power_flux_irregular, power_flux_regular, wave_number};
