@@ -20,6 +20,8 @@
 //! | [`study`] | study files, sea-state grids, tuning, parallel sweeps, occurrence tables and AEP |
 //! | [`output`] | Parquet and text output |
 //! | [`figures`] | the thesis's figures and power-matrix plots |
+//! | [`report`] | a study's results read back, heat maps as SVG, the self-contained report.html |
+//! | [`serve`] | the local web app (`wecstudy serve`) |
 //! | [`cli`] | the command line (the only place besides [`output`] that touches files and the terminal) |
 //!
 //! The model itself is written out equation by equation in `docs/model.md`.
@@ -38,6 +40,8 @@ pub mod simulation;
 pub mod study;
 pub mod output;
 pub mod figures;
+pub mod report;
+pub mod serve;
 pub mod bench;
 pub mod cli;
 

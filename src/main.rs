@@ -30,6 +30,10 @@ enum Command {
     Figures(cli::figures::Args),
     /// Plot power matrices, capture width and AEP contributions of a sweep's results.
     Plot(cli::plot::Args),
+    /// Write one self-contained report.html of a sweep's results.
+    Report(cli::report::Args),
+    /// Serve the local web app: run cases, browse studies, run a study.
+    Serve(cli::serve::Args),
     /// Print benchmark figures (wall time, steps, events) for the hot paths.
     Bench(cli::bench::Args),
 }
@@ -44,6 +48,8 @@ fn main() -> std::process::ExitCode {
         Command::Merge(a) => cli::merge::run(a),
         Command::Figures(a) => cli::figures::run(a),
         Command::Plot(a) => cli::plot::run(a),
+        Command::Report(a) => cli::report::run(a),
+        Command::Serve(a) => cli::serve::run(a),
         Command::Bench(a) => cli::bench::run(a),
     };
     match result {

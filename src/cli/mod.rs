@@ -9,5 +9,7 @@ pub mod fit;
 pub mod hydro;
 pub mod merge;
 pub mod plot;
+pub mod report;
+pub mod serve;
 pub mod simulate;
 pub mod sweep;

@@ -7,7 +7,7 @@
 //! wecstudy simulate study.toml --hs 2 --te 9 --param simulation.duration_s=1200 --param device.drag.cd.heave=0.4
 //! ```
 //!
-//! The study file's `[device]` table is a [`DeviceConfig`], `[simulation]` a
+//! The study file's `[device]` table is a [`DeviceConfig`](crate::simulation::config::DeviceConfig), `[simulation]` a
 //! [`SimulationConfig`]; an optional `[control]` table (a [`Strategy`], `kind = …`) and an
 //! optional `[sea]` table (a [`SeaState`]) are used when the command line does not give
 //! them. Other tables (the study's grids, …) are ignored here. `--param key=value` sets
@@ -19,16 +19,15 @@
 //! `p_pto` (W) and the cumulative energies `w_exc`, `w_rad`, `w_drag`, `w_pto` (J).
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
-use polars::prelude::{Column, DataFrame};
-use serde::Deserialize;
 
 use crate::control::Strategy;
-use crate::simulation::config::{DeviceConfig, SimulationConfig};
+use crate::simulation::case::{Case, Setting};
+use crate::simulation::config::SimulationConfig;
 use crate::simulation::response::{ENERGY_RESIDUAL_LIMIT, energy_balance_closes};
-use crate::simulation::{Model, Response, Series};
+use crate::simulation::{Model, Response};
 use crate::waves::{SeaState, SpectrumShape};
 
 /// Arguments of `wecstudy simulate`.
@@ -62,147 +61,49 @@ pub struct Args {
     pub out: Option<PathBuf>,
 }
 
-/// The tables of a study file that one run needs (the rest of the file is ignored).
-#[derive(Debug, Deserialize)]
-struct RunFile {
-    #[serde(default)]
-    device: DeviceConfig,
-    #[serde(default)]
-    simulation: SimulationConfig,
-    #[serde(default)]
-    control: Option<Strategy>,
-    #[serde(default)]
-    sea: Option<SeaState>,
-}
-
 /// Runs `wecstudy simulate`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let file = args.study.display().to_string();
     let text =
         std::fs::read_to_string(&args.study).with_context(|| format!("{file}: cannot read"))?;
-    let mut doc: toml::Table =
-        toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}", toml_error(&file, &text, &e)))?;
+    let mut settings = Vec::new();
     if let Some(s) = &args.strategy {
-        set_path(&mut doc, "control.kind", toml::Value::String(s.clone()));
+        settings.push(Setting {
+            path: "control.kind".into(),
+            value: toml::Value::String(s.clone()),
+        });
     }
     for p in &args.params {
-        let (k, v) = p
-            .split_once('=')
-            .with_context(|| format!("invalid `--param {p}`: expected KEY=VALUE"))?;
-        let key = if k.contains('.') {
-            k.trim().to_string()
-        } else {
-            format!("control.{}", k.trim())
-        };
-        set_path(&mut doc, &key, parse_value(v.trim()));
+        settings.push(Setting::parse(p)?);
     }
-    // A [control] table without `kind` (e.g. only `--param threshold_m=…`) is the default strategy.
-    if let Some(toml::Value::Table(c)) = doc.get_mut("control")
-        && !c.contains_key("kind")
-    {
-        c.insert(
-            "kind".into(),
-            toml::Value::String(Strategy::default().name().into()),
-        );
-    }
-    let rf = match toml::from_str::<RunFile>(&text) {
-        // Errors in the file as written carry their line.
-        Err(e) if args.strategy.is_none() && args.params.is_empty() => {
-            anyhow::bail!("{}", toml_error(&file, &text, &e))
-        }
-        _ => RunFile {
-            device: table(&doc, "device", &file)?.unwrap_or_default(),
-            simulation: table(&doc, "simulation", &file)?.unwrap_or_default(),
-            control: table(&doc, "control", &file)?,
-            sea: table(&doc, "sea", &file)?,
-        },
-    };
-    rf.device.validate()?;
-    rf.simulation.validate()?;
-    let strategy = rf.control.unwrap_or_default();
+    let case = Case::from_text(&text, &file, &settings)?;
     let sea = match (args.hs, args.te, args.height, args.period) {
         (Some(hs), Some(te), _, _) => {
             SeaState::irregular(SpectrumShape::jonswap(args.gamma), hs, te)
         }
         (_, _, Some(height), Some(period)) => SeaState::Regular { height, period },
-        _ => rf
+        _ => case
             .sea
+            .clone()
             .context("no sea state: give --hs/--te or --height/--period, or a [sea] table")?,
     };
-    sea.validate()?;
-
-    let model = Model::load(&rf.device)?;
-    let resp = model.simulate(&sea, &strategy, &rf.simulation)?;
-    print!("{}", report(&model, &sea, &strategy, &rf.simulation, &resp));
+    let (model, resp) = case.run(&sea)?;
+    print!(
+        "{}",
+        report(&model, &sea, &case.strategy, &case.simulation, &resp)
+    );
     if let Some(out) = &args.out {
         let series = resp
             .series
             .as_ref()
             .context("no series kept (simulation.keep_series = false)")?;
-        write_series(series, out)?;
+        crate::output::write_series(series, out)?;
         println!("time series: {} rows → {}", series.len(), out.display());
     }
     if !resp.outcome.status.is_success() {
         anyhow::bail!("the integration did not finish: {}", resp.outcome.status);
     }
     Ok(())
-}
-
-/// Deserialises table `name` of `doc` (after the command line's settings), naming it in errors.
-fn table<T: serde::de::DeserializeOwned>(
-    doc: &toml::Table,
-    name: &str,
-    file: &str,
-) -> anyhow::Result<Option<T>> {
-    match doc.get(name) {
-        None => Ok(None),
-        Some(v) => v
-            .clone()
-            .try_into()
-            .map(Some)
-            .map_err(|e: toml::de::Error| {
-                anyhow::anyhow!(
-                    "{file}: [{name}] (with the command line's settings): {}",
-                    e.message()
-                )
-            }),
-    }
-}
-
-fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> String {
-    match e.span() {
-        Some(span) => {
-            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-            crate::Error::parse(file, line, e.message()).to_string()
-        }
-        None => format!("{file}: {}", e.message()),
-    }
-}
-
-fn parse_value(v: &str) -> toml::Value {
-    toml::from_str::<toml::Table>(&format!("x = {v}"))
-        .ok()
-        .and_then(|mut t| t.remove("x"))
-        .unwrap_or_else(|| toml::Value::String(v.to_string()))
-}
-
-fn set_path(doc: &mut toml::Table, path: &str, value: toml::Value) {
-    let mut parts: Vec<&str> = path.split('.').collect();
-    let last = parts.pop().unwrap_or(path);
-    let mut t = doc;
-    for p in parts {
-        let entry = t
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        if !entry.is_table() {
-            *entry = toml::Value::Table(toml::Table::new());
-        }
-        let toml::Value::Table(next) = entry else {
-            return;
-        };
-        t = next;
-    }
-    t.insert(last.to_string(), value);
 }
 
 /// The printed summary of one run.
@@ -338,16 +239,4 @@ fn report(
         s.wall_time_s * 1e3
     );
     o
-}
-
-/// Writes the series to `path` as Parquet through a temporary file renamed at the end.
-pub fn write_series(series: &Series, path: &Path) -> anyhow::Result<()> {
-    let cols: Vec<Column> = series
-        .columns
-        .iter()
-        .map(|(n, v)| Column::new(n.as_str().into(), v.as_slice()))
-        .collect();
-    let mut df = DataFrame::new(series.len(), cols)?;
-    crate::output::write_parquet(path, &mut df, &[])?;
-    Ok(())
 }

@@ -79,6 +79,18 @@ pub fn write_parquet(path: &Path, df: &mut DataFrame, meta: &[(String, String)])
         .map_err(|e| Error::file(path.display(), format!("cannot rename into place: {e}")))
 }
 
+/// Writes a run's time series to `path` as Parquet (one column per series), atomically.
+pub fn write_series(series: &crate::simulation::Series, path: &Path) -> Result<()> {
+    let cols: Vec<Column> = series
+        .columns
+        .iter()
+        .map(|(n, v)| Column::new(n.as_str().into(), v.as_slice()))
+        .collect();
+    let mut df = DataFrame::new(series.len(), cols)
+        .map_err(|e| Error::numerical(format!("building the series frame: {e}")))?;
+    write_parquet(path, &mut df, &[])
+}
+
 /// Reads a Parquet file into a DataFrame, with its key-value metadata.
 pub fn read_parquet(path: &Path) -> Result<(DataFrame, Vec<(String, String)>)> {
     let f =

@@ -10,6 +10,7 @@
 //! ```
 
 pub mod buoy;
+pub mod case;
 pub mod config;
 pub mod frequency_domain;
 pub mod ideal;

@@ -1,0 +1,223 @@
+//! `report.html`: one self-contained page of a study's results (inline CSS, inline SVG
+//! heat maps, no script, nothing fetched) to send to a colleague: the description, device
+//! and numerics, every matrix, the AEP, the failed or flagged cells and the provenance.
+//!
+//! ```no_run
+//! use wecstudy::report::{StudyResults, render};
+//! let r = StudyResults::load("results/north_sea".as_ref())?;
+//! let html = render(&r);
+//! assert!(html.starts_with("<!DOCTYPE html>"));
+//! # Ok::<(), wecstudy::Error>(())
+//! ```
+
+pub mod results;
+pub mod svg;
+
+use std::fmt::Write as _;
+
+pub use results::StudyResults;
+
+use crate::study::sweep::Status;
+use svg::{caption, esc_html};
+
+/// The report's style sheet (also the web app's, so both look alike).
+pub const CSS: &str = include_str!("report.css");
+
+/// Metadata keys shown as provenance, with their label.
+pub const PROVENANCE: [(&str, &str); 16] = [
+    ("wecstudy.version", "wecstudy version"),
+    ("wecstudy.git_commit", "git commit"),
+    ("wecstudy.study_file", "study file"),
+    ("wecstudy.study_sha256", "study file SHA-256"),
+    ("wecstudy.started_utc", "sweep started (UTC)"),
+    ("wecstudy.objective", "objective"),
+    ("wecstudy.rtol", "rtol"),
+    ("wecstudy.atol", "atol"),
+    ("wecstudy.seeds", "seeds"),
+    ("wecstudy.spectrum", "spectrum"),
+    ("wecstudy.te_over_tp", "Te/Tp"),
+    ("wecstudy.duration_s", "duration (s)"),
+    ("wecstudy.ramp_s", "ramp (s)"),
+    ("wecstudy.transient_s", "transient (s)"),
+    ("wecstudy.wave_components", "wave components"),
+    ("wecstudy.shard", "shard"),
+];
+
+/// The study file's description and its `[device]`, `[simulation]` and `[waves]` tables,
+/// as TOML text, when the study file is at hand.
+fn study_tables(r: &StudyResults) -> (Option<String>, Vec<(String, String)>) {
+    let Some(doc) = r
+        .study_text
+        .as_deref()
+        .and_then(|t| toml::from_str::<toml::Table>(t).ok())
+    else {
+        return (None, Vec::new());
+    };
+    let description = doc
+        .get("study")
+        .and_then(|s| s.get("description"))
+        .and_then(|d| d.as_str())
+        .map(str::to_string);
+    let tables = ["device", "simulation", "waves", "site"]
+        .iter()
+        .filter_map(|name| {
+            let t = doc.get(*name)?.as_table()?;
+            let mut wrapped = toml::Table::new();
+            wrapped.insert((*name).to_string(), toml::Value::Table(t.clone()));
+            Some((name.to_string(), toml::to_string(&wrapped).ok()?))
+        })
+        .collect();
+    (description, tables)
+}
+
+/// The AEP table as HTML rows.
+pub fn aep_table(r: &StudyResults) -> String {
+    let mut s = String::from(
+        "<table class=\"aep\"><tr><th>strategy</th><th>AEP (MWh/yr)</th><th>occurrence covered</th><th>occurrence in failed cells</th><th>hours/yr</th></tr>",
+    );
+    for a in &r.aep {
+        let _ = write!(
+            s,
+            "<tr><td>{}</td><td>{:.1}</td><td>{:.2} %</td><td>{:.2} %</td><td>{}</td></tr>",
+            esc_html(&a.strategy),
+            a.aep_wh / 1e6,
+            100.0 * a.occurrence_covered,
+            100.0 * a.occurrence_missing,
+            a.hours_per_year
+        );
+    }
+    s.push_str("</table>");
+    s
+}
+
+/// The provenance table.
+pub fn provenance_table(r: &StudyResults) -> String {
+    let mut s = String::from("<table class=\"meta\">");
+    for (key, label) in PROVENANCE {
+        let _ = write!(
+            s,
+            "<tr><th>{label}</th><td><code>{}</code></td></tr>",
+            esc_html(r.meta(key))
+        );
+    }
+    s.push_str("</table>");
+    s
+}
+
+/// The failed or flagged cells as a table.
+pub fn flagged_table(r: &StudyResults) -> String {
+    let flagged = r.flagged();
+    if flagged.is_empty() {
+        return "<p>No cell failed or was flagged.</p>".to_string();
+    }
+    let mut s = String::from(
+        "<table class=\"flagged\"><tr><th>grid</th><th>strategy</th><th>H/Hs (m)</th><th>T/Te (s)</th><th>seed</th><th>status</th><th>message</th></tr>",
+    );
+    for c in flagged {
+        let _ = write!(
+            s,
+            "<tr class=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            c.status.name(),
+            esc_html(&c.grid),
+            esc_html(&c.strategy),
+            c.hs_m,
+            c.te_s,
+            c.seed.map_or("–".to_string(), |s| s.to_string()),
+            c.status.name(),
+            esc_html(&c.message)
+        );
+    }
+    s.push_str("</table>");
+    s
+}
+
+/// The whole report.
+pub fn render(r: &StudyResults) -> String {
+    let (description, tables) = study_tables(r);
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>wecstudy report: {name}</title><style>{CSS}</style></head><body><main>",
+        name = esc_html(&r.name)
+    );
+    let _ = write!(s, "<h1>Study <code>{}</code></h1>", esc_html(&r.name));
+    match &description {
+        Some(d) => {
+            let _ = write!(s, "<p class=\"description\">{}</p>", esc_html(d));
+        }
+        None => s.push_str(
+            "<p class=\"description\">The study file named in the metadata is not at hand (or no longer has the recorded SHA-256): its description and tables are not shown.</p>",
+        ),
+    }
+    let failed = r
+        .records
+        .iter()
+        .filter(|c| c.status == Status::Failed)
+        .count();
+    let sims: usize = r.records.iter().map(|c| c.evaluations).sum();
+    let _ = write!(
+        s,
+        "<p>{} cells ({} failed), {} simulations. Results folder <code>{}</code>.</p>",
+        r.records.len(),
+        failed,
+        sims,
+        esc_html(&r.dir.display().to_string())
+    );
+    if !r.aep.is_empty() {
+        s.push_str("<h2>Annual energy production</h2>");
+        s.push_str(&aep_table(r));
+    }
+    if !tables.is_empty() {
+        s.push_str("<h2>Device and numerics</h2><div class=\"tables\">");
+        for (_, text) in &tables {
+            let _ = write!(s, "<pre>{}</pre>", esc_html(text));
+        }
+        s.push_str("</div>");
+    }
+    let mut current = "";
+    for m in &r.matrices {
+        if m.quantity != current {
+            if !current.is_empty() {
+                s.push_str("</div>");
+            }
+            current = &m.quantity;
+            let (unit, _, title) = svg::display_unit(&m.quantity);
+            let _ = write!(
+                s,
+                "<h2>{}{}</h2><div class=\"maps\">",
+                title,
+                if unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({unit})")
+                }
+            );
+        }
+        let _ = write!(
+            s,
+            "<figure>{}<figcaption>{}</figcaption></figure>",
+            svg::heatmap(m),
+            esc_html(&caption(m))
+        );
+    }
+    if !current.is_empty() {
+        s.push_str("</div>");
+    }
+    s.push_str("<h2>Failed or flagged cells</h2>");
+    s.push_str(&flagged_table(r));
+    s.push_str("<h2>Provenance</h2>");
+    s.push_str(&provenance_table(r));
+    if let Some(text) = &r.study_text {
+        let _ = write!(
+            s,
+            "<details><summary>Study file</summary><pre>{}</pre></details>",
+            esc_html(text)
+        );
+    }
+    let _ = write!(
+        s,
+        "<footer>Written by <code>wecstudy report</code> {}. Values are seed means; a sea state with a failed seed has none.</footer></main></body></html>\n",
+        env!("CARGO_PKG_VERSION")
+    );
+    s
+}

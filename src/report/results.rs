@@ -1,0 +1,358 @@
+//! A sweep's output folder read back: the cells, the matrices the sweep wrote, the AEP and
+//! the metadata, plus what is derived from them for display (AEP contribution per sea
+//! state, tuned-parameter maps). Shared by `wecstudy report` and `wecstudy serve`.
+//!
+//! ```no_run
+//! use wecstudy::report::StudyResults;
+//! let r = StudyResults::load("results/north_sea".as_ref())?;
+//! for m in &r.matrices { println!("{} {} {}", m.quantity, m.grid, m.strategy); }
+//! # Ok::<(), wecstudy::Error>(())
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use polars::prelude::DataType;
+use sha2::{Digest, Sha256};
+
+use crate::output::{Metadata, metadata_value, read_cells, read_parquet};
+use crate::study::matrix::{Aep, Matrix};
+use crate::study::schema::GridKind;
+use crate::study::sweep::{CellRecord, Status};
+use crate::{Error, Result};
+
+/// The quantities of [`StudyResults::matrices`], in display order, with their unit.
+pub const QUANTITIES: [(&str, &str); 8] = [
+    ("power_w", "W"),
+    ("capture_width_m", "m"),
+    ("ratio", ""),
+    ("occurrence", ""),
+    ("aep_contribution_wh", "Wh/yr"),
+    ("tuned_damping_n_s_per_m", "N·s/m"),
+    ("tuned_latch_threshold_m", "m"),
+    ("tuned_latch_duration_s", "s"),
+];
+
+/// A study's results as read from its output folder.
+#[derive(Debug, Clone)]
+pub struct StudyResults {
+    /// The folder.
+    pub dir: PathBuf,
+    /// The study's name (from the metadata, else the folder's name).
+    pub name: String,
+    /// `cells.parquet`: one record per sea state, strategy and seed.
+    pub records: Vec<CellRecord>,
+    /// The Parquet key-value metadata of `cells.parquet` (version, commit, SHA-256, …).
+    pub meta: Metadata,
+    /// Every matrix: the ones the sweep wrote (power, capture width, ratio, occurrence),
+    /// then the derived ones (AEP contribution, tuned parameters), ordered as [`QUANTITIES`].
+    pub matrices: Vec<Matrix>,
+    /// `aep.parquet`, when the study has a site.
+    pub aep: Vec<Aep>,
+    /// The study file's text, when the file named in the metadata still has the SHA-256
+    /// the sweep recorded.
+    pub study_text: Option<String>,
+}
+
+impl StudyResults {
+    /// Reads the results in `dir` (which must hold `cells.parquet`).
+    pub fn load(dir: &Path) -> Result<StudyResults> {
+        let (records, meta) = read_cells(&dir.join("cells.parquet"))?;
+        let name = metadata_value(&meta, "wecstudy.study_name")
+            .map(str::to_string)
+            .or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()))
+            .unwrap_or_default();
+        let mut matrices = Vec::new();
+        let mut pairs: Vec<(String, String)> = Vec::new();
+        for r in &records {
+            let p = (r.grid.clone(), r.strategy.clone());
+            if !pairs.contains(&p) {
+                pairs.push(p);
+            }
+        }
+        let mut grids: Vec<String> = Vec::new();
+        for (g, _) in &pairs {
+            if !grids.contains(g) {
+                grids.push(g.clone());
+            }
+        }
+        for q in ["power_w", "capture_width_m"] {
+            for (g, s) in &pairs {
+                let p = dir.join(format!("{q}_{g}_{s}.parquet"));
+                if p.is_file() {
+                    matrices.push(read_matrix_file(&p, q, g, s)?);
+                }
+            }
+        }
+        for g in &grids {
+            let prefix = format!("ratio_{g}_");
+            for p in files_with(dir, &prefix)? {
+                let stem = p
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                let s = stem.trim_start_matches(&prefix).to_string();
+                matrices.push(read_matrix_file(&p, "ratio", g, &s)?);
+            }
+        }
+        for g in &grids {
+            let p = dir.join(format!("occurrence_{g}.parquet"));
+            if p.is_file() {
+                matrices.push(read_matrix_file(&p, "occurrence", g, "")?);
+            }
+        }
+        let aep_path = dir.join("aep.parquet");
+        let aep = if aep_path.is_file() {
+            read_aep(&aep_path)?
+        } else {
+            Vec::new()
+        };
+        let hours = aep.first().map_or(8766.0, |a| a.hours_per_year);
+        let contributions: Vec<Matrix> = matrices
+            .iter()
+            .filter(|m| m.quantity == "occurrence")
+            .flat_map(|occ| {
+                matrices
+                    .iter()
+                    .filter(|p| p.quantity == "power_w" && p.grid == occ.grid)
+                    .map(|p| contribution(p, occ, hours))
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        matrices.extend(contributions);
+        for (g, s) in &pairs {
+            let maps = tuned_maps(&records, g, s, &matrices);
+            matrices.extend(maps);
+        }
+        matrices.sort_by_key(|m| QUANTITIES.iter().position(|(q, _)| *q == m.quantity));
+        let study_text = metadata_value(&meta, "wecstudy.study_file").and_then(|f| {
+            let text = std::fs::read_to_string(f).ok()?;
+            let hash = hex(&Sha256::digest(text.as_bytes()));
+            (Some(hash.as_str()) == metadata_value(&meta, "wecstudy.study_sha256")).then_some(text)
+        });
+        Ok(StudyResults {
+            dir: dir.to_path_buf(),
+            name,
+            records,
+            meta,
+            matrices,
+            aep,
+            study_text,
+        })
+    }
+
+    /// The records of one sea state of one strategy (its seeds).
+    pub fn cell_records(&self, grid: &str, strategy: &str, i: usize, j: usize) -> Vec<&CellRecord> {
+        self.records
+            .iter()
+            .filter(|r| {
+                r.grid == grid
+                    && r.strategy == strategy
+                    && r.key.i_height == i
+                    && r.key.i_period == j
+            })
+            .collect()
+    }
+
+    /// Records that failed, or whose message flags something (energy balance, bound, …).
+    pub fn flagged(&self) -> Vec<&CellRecord> {
+        self.records
+            .iter()
+            .filter(|r| r.status == Status::Failed || !r.message.is_empty())
+            .collect()
+    }
+
+    /// A metadata value, or `unknown`.
+    pub fn meta(&self, key: &str) -> &str {
+        metadata_value(&self.meta, key).unwrap_or("unknown")
+    }
+}
+
+/// Whether `dir` holds a sweep's results (`cells.parquet`).
+pub fn is_results_dir(dir: &Path) -> bool {
+    dir.join("cells.parquet").is_file()
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+fn files_with(dir: &Path, prefix: &str) -> Result<Vec<PathBuf>> {
+    let entries = std::fs::read_dir(dir)
+        .map_err(|e| Error::file(dir.display(), format!("cannot list: {e}")))?;
+    let mut out: Vec<PathBuf> = entries
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            p.extension().is_some_and(|e| e == "parquet")
+                && p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with(prefix))
+        })
+        .collect();
+    out.sort();
+    Ok(out)
+}
+
+/// Reads a matrix file as `output::matrix_frame` writes it: the row labels (`hs_m` or
+/// `height_m`), then one `te_s=<Te>` or `period_s=<T>` column per period.
+fn read_matrix_file(path: &Path, quantity: &str, grid: &str, strategy: &str) -> Result<Matrix> {
+    let (df, _) = read_parquet(path)?;
+    let bad = |m: String| Error::file(path.display(), m);
+    let cols = df.columns();
+    let Some(first) = cols.first() else {
+        return Err(bad("no columns".into()));
+    };
+    let kind = match first.name().as_str() {
+        "hs_m" => GridKind::Irregular,
+        "height_m" => GridKind::Regular,
+        other => {
+            return Err(bad(format!(
+                "first column `{other}` is not hs_m or height_m"
+            )));
+        }
+    };
+    let f64s = |c: &polars::prelude::Column| -> Result<Vec<Option<f64>>> {
+        let c = c
+            .cast(&DataType::Float64)
+            .map_err(|e| bad(format!("column `{}`: {e}", c.name())))?;
+        Ok(c.f64()
+            .map_err(|e| bad(format!("column `{}`: {e}", c.name())))?
+            .iter()
+            .collect())
+    };
+    let heights: Vec<f64> = f64s(first)?
+        .into_iter()
+        .map(|v| v.unwrap_or(f64::NAN))
+        .collect();
+    let mut periods = Vec::new();
+    let mut values = vec![Vec::new(); heights.len()];
+    for c in &cols[1..] {
+        let label = c.name().as_str();
+        let t = label
+            .split_once('=')
+            .and_then(|(_, t)| t.parse::<f64>().ok())
+            .ok_or_else(|| bad(format!("column `{label}` is not `te_s=<Te>`")))?;
+        periods.push(t);
+        for (row, v) in values.iter_mut().zip(f64s(c)?) {
+            row.push(v);
+        }
+    }
+    Ok(Matrix {
+        quantity: quantity.into(),
+        grid: grid.into(),
+        kind,
+        strategy: strategy.into(),
+        heights,
+        periods,
+        values,
+    })
+}
+
+fn read_aep(path: &Path) -> Result<Vec<Aep>> {
+    let (df, _) = read_parquet(path)?;
+    let bad = |m: String| Error::file(path.display(), m);
+    let num = |name: &str| -> Result<Vec<f64>> {
+        let c = df
+            .column(name)
+            .and_then(|c| c.cast(&DataType::Float64))
+            .map_err(|e| bad(format!("column `{name}`: {e}")))?;
+        Ok(c.f64()
+            .map_err(|e| bad(format!("column `{name}`: {e}")))?
+            .iter()
+            .map(|v| v.unwrap_or(f64::NAN))
+            .collect())
+    };
+    let strategy: Vec<String> = df
+        .column("strategy")
+        .and_then(|c| c.cast(&DataType::String))
+        .map_err(|e| bad(format!("column `strategy`: {e}")))?
+        .str()
+        .map_err(|e| bad(format!("column `strategy`: {e}")))?
+        .iter()
+        .map(|s| s.unwrap_or("").to_string())
+        .collect();
+    let (e, cov, miss, hours) = (
+        num("aep_wh")?,
+        num("occurrence_covered")?,
+        num("occurrence_missing")?,
+        num("hours_per_year")?,
+    );
+    Ok((0..strategy.len())
+        .map(|i| Aep {
+            strategy: strategy[i].clone(),
+            aep_wh: e[i],
+            occurrence_covered: cov[i],
+            occurrence_missing: miss[i],
+            hours_per_year: hours[i],
+        })
+        .collect())
+}
+
+/// P × occurrence × hours per year, Wh/yr: each sea state's share of the AEP (the AEP is
+/// the sum of this matrix, as `study::matrix` computes it).
+fn contribution(p: &Matrix, occ: &Matrix, hours: f64) -> Matrix {
+    let values = p
+        .values
+        .iter()
+        .zip(&occ.values)
+        .map(|(rp, ro)| {
+            rp.iter()
+                .zip(ro)
+                .map(|(w, o)| Some((*w)? * (*o)? * hours))
+                .collect()
+        })
+        .collect();
+    Matrix {
+        quantity: "aep_contribution_wh".into(),
+        values,
+        ..p.clone()
+    }
+}
+
+/// The seed mean of each tuned parameter of strategy `s` on grid `g` (none when untuned).
+fn tuned_maps(records: &[CellRecord], g: &str, s: &str, matrices: &[Matrix]) -> Vec<Matrix> {
+    let rs: Vec<&CellRecord> = records
+        .iter()
+        .filter(|r| r.grid == g && r.strategy == s)
+        .collect();
+    if !rs.iter().any(|r| r.on_bound.is_some()) {
+        return Vec::new();
+    }
+    let Some(shape) = matrices
+        .iter()
+        .find(|m| m.quantity == "power_w" && m.grid == g && m.strategy == s)
+    else {
+        return Vec::new();
+    };
+    let params: [(&str, fn(&CellRecord) -> Option<f64>); 3] = [
+        ("tuned_damping_n_s_per_m", |r| r.damping_n_s_per_m),
+        ("tuned_latch_threshold_m", |r| r.latch_threshold_m),
+        ("tuned_latch_duration_s", |r| r.latch_duration_s),
+    ];
+    let mut out = Vec::new();
+    for (quantity, f) in params {
+        if !rs.iter().any(|r| r.status == Status::Ok && f(r).is_some()) {
+            continue;
+        }
+        let mut values = vec![vec![None; shape.periods.len()]; shape.heights.len()];
+        for (i, row) in values.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                let xs: Vec<f64> = rs
+                    .iter()
+                    .filter(|r| {
+                        r.key.i_height == i && r.key.i_period == j && r.status == Status::Ok
+                    })
+                    .filter_map(|r| f(r))
+                    .collect();
+                if !xs.is_empty() {
+                    *v = Some(xs.iter().sum::<f64>() / xs.len() as f64);
+                }
+            }
+        }
+        out.push(Matrix {
+            quantity: quantity.into(),
+            values,
+            ..shape.clone()
+        });
+    }
+    out
+}

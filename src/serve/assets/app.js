@@ -1,0 +1,370 @@
+// wecstudy serve: the page script (no framework; uPlot for the time series).
+// Run page: the form's fields are study-file paths (device.mass_kg, sea.height, …); the
+// server reads them as `wecstudy simulate` reads a study file with --param settings.
+// A link ?run=<fields>&run=<fields> runs each case in turn, keeping all but the last
+// for comparison (the same as pressing "Keep for comparison" between runs).
+"use strict";
+
+const $ = (sel, root = document) => root.querySelector(sel);
+const $$ = (sel, root = document) => Array.from(root.querySelectorAll(sel));
+
+function fmt(v, digits = 4) {
+  if (v === null || v === undefined) return "–";
+  if (typeof v !== "number") return String(v);
+  if (!isFinite(v)) return String(v);
+  const a = Math.abs(v);
+  if (a !== 0 && (a >= 1e6 || a < 1e-3)) return v.toExponential(digits - 1);
+  return v.toPrecision(digits).replace(/\.?0+$/, (m) => (m.includes(".") ? "" : m));
+}
+
+// ---------- run page ----------
+
+function switchVisibility(form) {
+  for (const div of $$("[data-when]", form)) {
+    const [name, value] = div.dataset.when.split("=");
+    const sel = form.elements[name];
+    div.hidden = !(sel && sel.value === value);
+  }
+}
+
+function fillForm(form, fields) {
+  for (const [name, value] of Object.entries(fields)) {
+    const el = form.elements[name];
+    if (!el || el.type === "hidden") continue;
+    el.value = String(value);
+  }
+  switchVisibility(form);
+}
+
+function formFields(form) {
+  const fields = {};
+  for (const el of $$("input, select", form)) {
+    if (!el.name || el.name === "label") continue;
+    if (el.closest("[data-when]") && el.closest("[data-when]").hidden) continue;
+    if (el.value.trim() === "") continue;
+    fields[el.name] = el.value.trim();
+  }
+  return fields;
+}
+
+function clearErrors(form) {
+  for (const e of $$(".err", form)) e.textContent = "";
+  for (const l of $$(".field-error", form)) l.classList.remove("field-error");
+}
+
+function showFieldError(form, field, message) {
+  const span = field && $(`.err[data-err-for="${CSS.escape(field)}"]`, form);
+  if (span && !span.closest("[data-when]")?.hidden) {
+    span.textContent = message;
+    span.previousElementSibling?.classList.add("field-error");
+    return true;
+  }
+  return false;
+}
+
+const SUMMARY = [
+  ["mean_power_mech_w", "mean mechanical power", "kW", 1e-3],
+  ["mean_power_elec_w", "mean electrical power", "kW", 1e-3],
+  ["heave_amplitude_m", "heave amplitude", "m", 1],
+  ["max_stroke_m", "max stroke", "m", 1],
+  ["peak_velocity_m_per_s", "peak heave velocity", "m/s", 1],
+  ["latched_fraction", "latched fraction", "%", 100],
+  ["latches", "latches", "", 1],
+  ["slack_fraction", "slack-wire fraction", "%", 100],
+  ["max_wire_tension_n", "max wire tension", "kN", 1e-3],
+  ["threshold_m", "latching threshold", "m", 1],
+  ["pto_damping_n_s_per_m", "PTO damping", "N·s/m", 1],
+  ["natural_period_s", "heave natural period", "s", 1],
+  ["energy_excitation_j", "W_exc", "J", 1],
+  ["energy_stored_change_j", "ΔE stored", "J", 1],
+  ["energy_radiation_j", "W_rad", "J", 1],
+  ["energy_drag_j", "W_drag", "J", 1],
+  ["energy_pto_j", "W_pto", "J", 1],
+  ["energy_residual", "energy balance residual (of W_pto)", "", 1],
+  ["status", "integration", "", 1],
+  ["steps", "steps", "", 1],
+  ["events", "events", "", 1],
+];
+
+const state = { current: null, pinned: [] };
+
+function renderSummary() {
+  const table = $("#summary");
+  const runs = [state.current, ...state.pinned].filter(Boolean);
+  if (!runs.length) { table.hidden = true; return; }
+  let html = "<tr><th>quantity</th>" + runs.map((r) => `<th>${escapeHtml(r.label)}</th>`).join("") + "</tr>";
+  for (const [key, label, unit, f] of SUMMARY) {
+    if (runs.every((r) => r.summary[key] === null || r.summary[key] === undefined)) continue;
+    html += `<tr><th>${label}${unit ? " (" + unit + ")" : ""}</th>`;
+    runs.forEach((r, k) => {
+      const v = r.summary[key];
+      const shown = typeof v === "number" ? fmt(v * f, 5) : fmt(v);
+      const id = k === 0 ? ` id="sum-${key}"` : "";
+      const raw = typeof v === "number" ? ` data-value="${v}"` : "";
+      html += `<td${id}${raw}>${escapeHtml(shown)}</td>`;
+    });
+    html += "</tr>";
+  }
+  table.innerHTML = html;
+  table.hidden = false;
+}
+
+function escapeHtml(s) {
+  return String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
+}
+
+// Shades the latched intervals of the current run (and of the kept runs, lighter).
+function latchPlugin(runs) {
+  return {
+    hooks: {
+      drawClear: (u) => {
+        const ctx = u.ctx;
+        ctx.save();
+        runs.forEach((r, k) => {
+          ctx.fillStyle = k === 0 ? "rgba(255,140,0,0.18)" : "rgba(120,120,120,0.12)";
+          for (const [a, b] of r.latched_intervals) {
+            const x0 = u.valToPos(a, "x", true);
+            const x1 = u.valToPos(b, "x", true);
+            if (x1 < u.bbox.left || x0 > u.bbox.left + u.bbox.width) continue;
+            const l = Math.max(x0, u.bbox.left);
+            const w = Math.min(x1, u.bbox.left + u.bbox.width) - l;
+            ctx.fillRect(l, u.bbox.top, w, u.bbox.height);
+          }
+        });
+        ctx.restore();
+      },
+    },
+  };
+}
+
+const COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"];
+
+// One plot: `cols` are [series name, label, unit, scale] of each run.
+function plot(el, title, cols, runs, sync) {
+  const avail = cols.filter(([c]) => runs.some((r) => r.series[c]));
+  if (!avail.length) return null;
+  const tables = runs.map((r) => [r.series.t, ...avail.map(([c]) => r.series[c] || r.series.t.map(() => null))]);
+  const data = tables.length === 1 ? tables[0] : uPlot.join(tables);
+  const series = [{ label: "t (s)" }];
+  const scales = { x: { time: false } };
+  const axes = [{ label: "t (s)" }];
+  const units = [...new Set(avail.map(([, , u]) => u))];
+  units.forEach((u, k) => {
+    scales[u] = {};
+    axes.push({ scale: u, label: u, side: k === 0 ? 3 : 1, grid: { show: k === 0 } });
+  });
+  runs.forEach((r, k) => {
+    avail.forEach(([, label, unit], n) => {
+      series.push({
+        label: runs.length > 1 ? `${label} · ${r.label}` : label,
+        scale: unit,
+        stroke: COLOURS[n % COLOURS.length],
+        dash: k === 0 ? undefined : [6, 4],
+        width: k === 0 ? 1.5 : 1.2,
+        value: (u, v) => (v === null ? "–" : fmt(v, 4)),
+      });
+    });
+  });
+  const div = document.createElement("div");
+  div.className = "plot";
+  div.dataset.title = title;
+  el.appendChild(div);
+  const width = Math.min(1150, el.clientWidth || 1100);
+  return new uPlot({
+    title, width, height: 240, series, scales, axes,
+    cursor: { sync: { key: sync }, drag: { x: true, y: false } },
+    plugins: [latchPlugin(runs)],
+  }, data, div);
+}
+
+function renderPlots() {
+  const el = $("#plots");
+  el.innerHTML = "";
+  const runs = [state.current, ...state.pinned].filter(Boolean);
+  if (!runs.length) return;
+  const sync = "wecstudy";
+  plot(el, "Elevation η and heave (latched intervals shaded)", [["eta", "η", "m"], ["q_heave", "heave", "m"]], runs, sync);
+  plot(el, "Heave velocity", [["v_heave", "heave velocity", "m/s"]], runs, sync);
+  plot(el, "PTO force and power", [["f_pto_heave", "PTO force", "N"], ["p_pto", "PTO power", "W"]], runs, sync);
+  plot(el, "Thesis PTO: oscillator and flywheel velocities", [["v_osc", "oscillator velocity", "m/s"], ["flywheel_up_rad_s", "flywheel up", "rad/s"], ["flywheel_down_rad_s", "flywheel down", "rad/s"]], runs, sync);
+  plot(el, "Thesis PTO: wire tension", [["wire_tension", "wire tension", "N"]], runs, sync);
+}
+
+async function runCase(form, label) {
+  clearErrors(form);
+  const status = $("#status");
+  status.className = "status";
+  const t0 = performance.now();
+  status.innerHTML = '<span class="spinner"></span> running…';
+  const timer = setInterval(() => {
+    status.innerHTML = `<span class="spinner"></span> running… ${((performance.now() - t0) / 1000).toFixed(0)} s`;
+  }, 1000);
+  $("#run").disabled = true;
+  document.body.dataset.state = "running";
+  try {
+    const res = await fetch("/api/run", {
+      method: "POST",
+      headers: { "Content-Type": "application/json" },
+      body: JSON.stringify({ fields: formFields(form), label }),
+    });
+    const body = await res.json();
+    if (!body.ok) {
+      const placed = showFieldError(form, body.field, body.error);
+      status.className = "status error";
+      status.textContent = (placed ? "Fix the marked field: " : "The run failed: ") + body.error;
+      document.body.dataset.state = "error";
+      return false;
+    }
+    state.current = body;
+    status.textContent = `Run ${body.id} finished in ${body.summary.wall_time_s.toFixed(2)} s (${body.summary.status}).`;
+    $("#downloads").innerHTML = `Series: <a href="/api/runs/${body.id}/series.csv">CSV</a> · <a href="/api/runs/${body.id}/series.parquet">Parquet</a>`;
+    $("#pin").disabled = false;
+    renderSummary();
+    renderPlots();
+    document.body.dataset.state = "done";
+    return true;
+  } catch (e) {
+    status.className = "status error";
+    status.textContent = "The server did not answer: " + e;
+    document.body.dataset.state = "error";
+    return false;
+  } finally {
+    clearInterval(timer);
+    $("#run").disabled = false;
+  }
+}
+
+function describe(fields) {
+  return [fields["control.kind"], fields["sea.kind"] === "irregular" ? `Hs ${fields["sea.hs"]} Te ${fields["sea.te"]}` : `H ${fields["sea.height"]} T ${fields["sea.period"]}`].join(", ");
+}
+
+async function initRunPage() {
+  const form = $("#case-form");
+  const res = await fetch("/api/defaults");
+  const d = await res.json();
+  const defaults = d.fields || {};
+  fillForm(form, defaults);
+  for (const s of $$("[data-switch]", form)) s.addEventListener("change", () => switchVisibility(form));
+  form.addEventListener("submit", (ev) => {
+    ev.preventDefault();
+    const label = form.elements.label.value.trim() || describe(formFields(form));
+    runCase(form, label);
+  });
+  $("#pin").addEventListener("click", () => {
+    if (!state.current) return;
+    state.pinned.unshift(state.current);
+    state.current = null;
+    $("#pin").disabled = true;
+    $("#unpin").disabled = false;
+    renderSummary();
+    renderPlots();
+  });
+  $("#unpin").addEventListener("click", () => {
+    state.pinned = [];
+    $("#unpin").disabled = true;
+    renderSummary();
+    renderPlots();
+  });
+  const cases = new URLSearchParams(location.search).getAll("run");
+  for (let k = 0; k < cases.length; k++) {
+    fillForm(form, defaults);
+    const p = new URLSearchParams(cases[k]);
+    const fields = {};
+    for (const [key, v] of p) if (key !== "label") fields[key] = v;
+    fillForm(form, fields);
+    form.elements.label.value = p.get("label") || "";
+    const label = p.get("label") || describe(formFields(form));
+    const ok = await runCase(form, label);
+    if (!ok) return;
+    if (k + 1 < cases.length) $("#pin").click();
+  }
+}
+
+// ---------- studies ----------
+
+function initStudyPage() {
+  const root = $("#study");
+  const study = root.dataset.study;
+  const detail = $("#cell-detail");
+  root.addEventListener("click", async (ev) => {
+    const cell = ev.target.closest(".cell");
+    const svg = ev.target.closest("svg.heatmap");
+    if (!cell || !svg || !svg.dataset.strategy) return;
+    const strategy = svg.dataset.quantity === "ratio" ? svg.dataset.strategy.split("_over_")[0] : svg.dataset.strategy;
+    const q = new URLSearchParams({ grid: svg.dataset.grid, strategy, i: cell.dataset.i, j: cell.dataset.j });
+    const res = await fetch(`/api/studies/${encodeURIComponent(study)}/cell?${q}`);
+    const body = await res.json();
+    const recs = body.records || [];
+    let html = `<b>${escapeHtml(strategy)}</b>, grid ${escapeHtml(body.grid)}: ${recs.length} seed(s) <button type="button" id="cell-close">close</button>`;
+    html += "<table><tr><th>H/Hs (m)</th><th>T/Te (s)</th><th>Tp (s)</th><th>seed</th><th>status</th><th>evaluations</th><th>on bound</th><th>damping (N·s/m)</th><th>threshold (m)</th><th>duration (s)</th><th>P mech (kW)</th><th>P elec (kW)</th><th>latched</th><th>energy residual</th><th>message</th></tr>";
+    for (const r of recs) {
+      html += `<tr class="${r.status}"><td>${r.hs_m}</td><td>${r.te_s}</td><td>${fmt(r.tp_s)}</td><td>${r.seed ?? "–"}</td><td>${r.status}</td><td>${r.evaluations}</td><td>${r.on_bound ?? "–"}</td><td>${fmt(r.damping_n_s_per_m)}</td><td>${fmt(r.latch_threshold_m)}</td><td>${fmt(r.latch_duration_s)}</td><td>${r.mean_power_mech_w === null ? "–" : fmt(r.mean_power_mech_w / 1e3)}</td><td>${r.mean_power_elec_w === null ? "–" : fmt(r.mean_power_elec_w / 1e3)}</td><td>${r.latched_fraction === null ? "–" : fmt(100 * r.latched_fraction) + " %"}</td><td>${fmt(r.energy_residual)}</td><td>${escapeHtml(r.message)}</td></tr>`;
+    }
+    html += "</table>";
+    detail.innerHTML = html;
+    detail.hidden = false;
+    $("#cell-close").addEventListener("click", () => { detail.hidden = true; });
+  });
+}
+
+function showSweep(s) {
+  const bar = $("#sweep-progress");
+  const text = $("#sweep-text");
+  const cancel = $("#sweep-cancel");
+  if (s.state === "none") return;
+  bar.hidden = false;
+  if (s.state === "running") {
+    bar.max = s.total; bar.value = s.done;
+    text.textContent = `${s.study}: ${s.done} / ${s.total} cells`;
+    cancel.disabled = false;
+  } else {
+    cancel.disabled = true;
+    if (s.state === "finished") {
+      bar.value = bar.max;
+      text.innerHTML = `${escapeHtml(s.study)}: finished. <a href="/studies/${encodeURIComponent(s.study)}">Open the study</a><pre>${escapeHtml(s.message)}</pre>`;
+    } else if (s.state === "cancelled") {
+      text.textContent = `${s.study}: cancelled after ${s.done} cells (kept for --resume).`;
+    } else {
+      text.innerHTML = `${escapeHtml(s.study)}: failed<pre>${escapeHtml(s.message)}</pre>`;
+    }
+  }
+}
+
+function followSweep() {
+  const es = new EventSource("/api/sweep/events");
+  es.addEventListener("progress", (ev) => {
+    const s = JSON.parse(ev.data);
+    showSweep(s);
+    if (s.state !== "running") es.close();
+  });
+  es.onerror = () => es.close();
+}
+
+function initStudiesPage() {
+  const form = $("#sweep-form");
+  form.addEventListener("submit", async (ev) => {
+    ev.preventDefault();
+    clearErrors(form);
+    const res = await fetch("/api/sweep", {
+      method: "POST",
+      headers: { "Content-Type": "application/json" },
+      body: JSON.stringify({ study: form.elements.study.value }),
+    });
+    const body = await res.json();
+    if (!body.ok) {
+      if (!showFieldError(form, body.field, body.error)) $("#sweep-text").textContent = body.error;
+      return;
+    }
+    followSweep();
+  });
+  $("#sweep-cancel").addEventListener("click", async () => {
+    const res = await fetch("/api/sweep/cancel", { method: "POST" });
+    showSweep(await res.json());
+  });
+  followSweep();
+}
+
+const page = document.body.dataset.page;
+if (page === "run") initRunPage();
+else if (page === "study") initStudyPage();
+else if (page === "studies") initStudiesPage();

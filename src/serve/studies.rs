@@ -1,0 +1,283 @@
+//! Studies for the web app: the results folder's studies, a study's page (the report's heat
+//! maps, AEP and provenance, with a cell's records on click), files inside the results
+//! folder only, and a sweep started from the page (`wecstudy sweep --resume` in a child
+//! process: its journal gives the progress, killing it cancels and keeps finished cells).
+//!
+//! ```
+//! use wecstudy::serve::studies::inside;
+//! let root = std::env::temp_dir();
+//! assert!(inside(&root, "../etc/passwd").is_none());
+//! assert!(inside(&root, "/etc/passwd").is_none());
+//! ```
+
+use std::path::{Component, Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Mutex};
+
+use serde_json::{Value, json};
+
+use crate::report::results::is_results_dir;
+use crate::report::{StudyResults, aep_table, flagged_table, provenance_table, svg};
+use crate::{Error, Result};
+
+/// The path `rel` (relative, `/`-separated, from a URL) inside `root`, when it exists and
+/// stays inside `root` after resolving `..` and symbolic links; `None` otherwise.
+pub fn inside(root: &Path, rel: &str) -> Option<PathBuf> {
+    let rel = Path::new(rel);
+    if rel
+        .components()
+        .any(|c| !matches!(c, Component::Normal(_) | Component::CurDir))
+    {
+        return None;
+    }
+    let root = root.canonicalize().ok()?;
+    let p = root.join(rel).canonicalize().ok()?;
+    p.starts_with(&root).then_some(p)
+}
+
+/// The studies (folders holding `cells.parquet`) directly under `root`, sorted by name.
+pub fn list(root: &Path) -> Vec<String> {
+    let mut out: Vec<String> = std::fs::read_dir(root)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| is_results_dir(&e.path()))
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    out.sort();
+    out
+}
+
+/// The study `name` under `root` (a single folder name, never a path).
+pub fn load(root: &Path, name: &str) -> Result<StudyResults> {
+    let dir = (!name.contains('/') && !name.contains('\\'))
+        .then(|| inside(root, name))
+        .flatten()
+        .filter(|d| is_results_dir(d))
+        .ok_or_else(|| {
+            Error::invalid("study", format!("no study `{name}` in the results folder"))
+        })?;
+    StudyResults::load(&dir)
+}
+
+/// The body of a study's page: heat maps (clickable cells), AEP, flagged cells, provenance.
+pub fn page_body(r: &StudyResults) -> String {
+    use std::fmt::Write as _;
+    let e = svg::esc_html;
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "<h1>Study <code>{}</code></h1><p>{} cells. Click a cell of a power or capture-width map for its seeds, tuned parameters and evaluations. <a href=\"/files/{}/summary.md\">summary.md</a></p>",
+        e(&r.name),
+        r.records.len(),
+        e(&r.dir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default())
+    );
+    if !r.aep.is_empty() {
+        s.push_str("<h2>Annual energy production</h2>");
+        s.push_str(&aep_table(r));
+    }
+    s.push_str("<div id=\"cell-detail\" class=\"cell-detail\" hidden></div>");
+    let mut current = "";
+    for m in &r.matrices {
+        if m.quantity != current {
+            if !current.is_empty() {
+                s.push_str("</div>");
+            }
+            current = &m.quantity;
+            let (_, _, title) = svg::display_unit(&m.quantity);
+            let _ = write!(s, "<h2>{title}</h2><div class=\"maps\">");
+        }
+        let _ = write!(s, "<figure>{}</figure>", svg::heatmap(m));
+    }
+    if !current.is_empty() {
+        s.push_str("</div>");
+    }
+    s.push_str("<h2>Failed or flagged cells</h2>");
+    s.push_str(&flagged_table(r));
+    s.push_str("<h2>Metadata</h2>");
+    s.push_str(&provenance_table(r));
+    s
+}
+
+/// The records of one sea state of one strategy, as JSON.
+pub fn cell_json(r: &StudyResults, grid: &str, strategy: &str, i: usize, j: usize) -> Value {
+    let recs: Vec<Value> = r
+        .cell_records(grid, strategy, i, j)
+        .iter()
+        .map(|c| {
+            let m = c.metrics;
+            json!({
+                "hs_m": c.hs_m, "te_s": c.te_s, "tp_s": c.tp_s, "seed": c.seed,
+                "status": c.status.name(), "message": c.message,
+                "evaluations": c.evaluations, "on_bound": c.on_bound,
+                "damping_n_s_per_m": c.damping_n_s_per_m,
+                "latch_threshold_m": c.latch_threshold_m,
+                "latch_duration_s": c.latch_duration_s,
+                "mean_power_mech_w": m.map(|m| m.mean_power_mech_w),
+                "mean_power_elec_w": m.and_then(|m| m.mean_power_elec_w),
+                "max_stroke_m": m.map(|m| m.max_stroke_m),
+                "latched_fraction": m.map(|m| m.latched_fraction),
+                "energy_residual": m.map(|m| m.energy_residual),
+            })
+        })
+        .collect();
+    json!({ "grid": grid, "strategy": strategy, "i": i, "j": j, "records": recs })
+}
+
+/// A sweep started from the page.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SweepState {
+    /// Running: cells finished of the total.
+    Running {
+        /// Finished (journalled) cells.
+        done: usize,
+        /// All cells.
+        total: usize,
+    },
+    /// Finished; the message is the sweep's report.
+    Finished(String),
+    /// Failed; the message is its error.
+    Failed(String),
+    /// Cancelled from the page.
+    Cancelled {
+        /// Cells finished (kept in the journal for `--resume`).
+        done: usize,
+    },
+}
+
+impl SweepState {
+    /// As JSON for the page.
+    pub fn to_json(&self, study: &str) -> Value {
+        match self {
+            SweepState::Running { done, total } => {
+                json!({"study": study, "state": "running", "done": done, "total": total})
+            }
+            SweepState::Finished(m) => json!({"study": study, "state": "finished", "message": m}),
+            SweepState::Failed(m) => json!({"study": study, "state": "failed", "message": m}),
+            SweepState::Cancelled { done } => {
+                json!({"study": study, "state": "cancelled", "done": done})
+            }
+        }
+    }
+
+    /// Whether the sweep has ended.
+    pub fn ended(&self) -> bool {
+        !matches!(self, SweepState::Running { .. })
+    }
+}
+
+/// The one sweep the page may run at a time.
+pub struct Sweep {
+    /// The study's name.
+    pub study: String,
+    journal: PathBuf,
+    child: Child,
+    state: SweepState,
+    output: Arc<Mutex<String>>,
+}
+
+/// Starts `program sweep <file> --resume --quiet` (the file is validated first).
+pub fn start_sweep(program: &Path, file: &Path) -> Result<Sweep> {
+    let study = crate::study::Study::load(file, &|g| {
+        crate::waves::te_over_tp(&crate::waves::SpectrumShape::jonswap(g))
+    })?;
+    let total = study.cells().len();
+    let mut child = Command::new(program)
+        .arg("sweep")
+        .arg(file)
+        .args(["--resume", "--quiet"])
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| Error::file(program.display(), format!("cannot start the sweep: {e}")))?;
+    let output = Arc::new(Mutex::new(String::new()));
+    for pipe in [
+        child
+            .stdout
+            .take()
+            .map(|p| Box::new(p) as Box<dyn std::io::Read + Send>),
+        child
+            .stderr
+            .take()
+            .map(|p| Box::new(p) as Box<dyn std::io::Read + Send>),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        let out = output.clone();
+        std::thread::spawn(move || {
+            let mut text = String::new();
+            let mut pipe = pipe;
+            let _ = std::io::Read::read_to_string(&mut pipe, &mut text);
+            if let Ok(mut o) = out.lock() {
+                o.push_str(&text);
+            }
+        });
+    }
+    Ok(Sweep {
+        study: study.name.clone(),
+        journal: study.output_dir.join("journal.tsv"),
+        child,
+        state: SweepState::Running { done: 0, total },
+        output,
+    })
+}
+
+impl Sweep {
+    /// Cells in the journal (finished lines after the header).
+    fn journalled(&self) -> usize {
+        std::fs::read_to_string(&self.journal)
+            .map(|t| t.matches('\n').count().saturating_sub(1))
+            .unwrap_or(0)
+    }
+
+    /// The state now (polls the child and its journal).
+    pub fn poll(&mut self) -> SweepState {
+        if let SweepState::Running { total, .. } = self.state {
+            match self.child.try_wait() {
+                Ok(None) => {
+                    self.state = SweepState::Running {
+                        done: self.journalled().min(total),
+                        total,
+                    }
+                }
+                Ok(Some(status)) => {
+                    // Give the pipe readers a moment to finish collecting the output.
+                    std::thread::sleep(std::time::Duration::from_millis(50));
+                    let text = self.output.lock().map(|o| o.clone()).unwrap_or_default();
+                    self.state = if status.success() {
+                        SweepState::Finished(text)
+                    } else {
+                        SweepState::Failed(text)
+                    };
+                }
+                Err(e) => {
+                    self.state = SweepState::Failed(format!("cannot wait for the sweep: {e}"))
+                }
+            }
+        }
+        self.state.clone()
+    }
+
+    /// Kills the sweep; the journal keeps its finished cells.
+    pub fn cancel(&mut self) -> SweepState {
+        if !self.state.ended() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+            self.state = SweepState::Cancelled {
+                done: self.journalled(),
+            };
+        }
+        self.state.clone()
+    }
+}
+
+impl Drop for Sweep {
+    fn drop(&mut self) {
+        self.cancel();
+    }
+}
