@@ -214,9 +214,9 @@ pub fn render(r: &StudyResults) -> String {
             esc_html(text)
         );
     }
-    let _ = write!(
+    let _ = writeln!(
         s,
-        "<footer>Written by <code>wecstudy report</code> {}. Values are seed means; a sea state with a failed seed has none.</footer></main></body></html>\n",
+        "<footer>Written by <code>wecstudy report</code> {}. Values are seed means; a sea state with a failed seed has none.</footer></main></body></html>",
         env!("CARGO_PKG_VERSION")
     );
     s

@@ -308,6 +308,9 @@ fn contribution(p: &Matrix, occ: &Matrix, hours: f64) -> Matrix {
     }
 }
 
+/// A record's value of one tuned parameter.
+type Param = fn(&CellRecord) -> Option<f64>;
+
 /// The seed mean of each tuned parameter of strategy `s` on grid `g` (none when untuned).
 fn tuned_maps(records: &[CellRecord], g: &str, s: &str, matrices: &[Matrix]) -> Vec<Matrix> {
     let rs: Vec<&CellRecord> = records
@@ -323,7 +326,7 @@ fn tuned_maps(records: &[CellRecord], g: &str, s: &str, matrices: &[Matrix]) -> 
     else {
         return Vec::new();
     };
-    let params: [(&str, fn(&CellRecord) -> Option<f64>); 3] = [
+    let params: [(&str, Param); 3] = [
         ("tuned_damping_n_s_per_m", |r| r.damping_n_s_per_m),
         ("tuned_latch_threshold_m", |r| r.latch_threshold_m),
         ("tuned_latch_duration_s", |r| r.latch_duration_s),

@@ -373,8 +373,8 @@ pub fn form_defaults(text: &str, file: &str) -> Result<BTreeMap<String, Value>> 
     };
     add("device", toml::Value::try_from(&case.device));
     add("simulation", toml::Value::try_from(&case.simulation));
-    add("control", toml::Value::try_from(&case.strategy));
-    add("sea", toml::Value::try_from(&sea));
+    add("control", toml::Value::try_from(case.strategy));
+    add("sea", toml::Value::try_from(sea));
     Ok(out)
 }
 
