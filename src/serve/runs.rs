@@ -498,6 +498,7 @@ mod tests {
             .filter(|(k, _)| {
                 [
                     "device.mass_kg",
+                    "device.pto.kind",
                     "device.pto.damping_n_s_per_m",
                     "simulation.duration_s",
                     "simulation.rtol",
@@ -506,6 +507,7 @@ mod tests {
                     "control.kind",
                 ]
                 .contains(&k.as_str())
+                    || k.starts_with("sea.")
             })
             .map(|(k, v)| {
                 let s = match v {
