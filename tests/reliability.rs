@@ -19,17 +19,20 @@ fn ratio(_gamma: f64) -> Result<f64> {
 }
 
 /// A stand-in device: power grows with Hs; cells above `fail_above` fail; the buoy is
-/// outside the linear model for `outside` of the time.
+/// outside the linear model for `outside` of the time; `radiation_limit_w` is the Falnes
+/// limit it reports (none: not checked).
 struct Fake {
     fail_above: f64,
     outside: f64,
     residual: f64,
+    radiation_limit_w: Option<f64>,
 }
 
 const FAKE: Fake = Fake {
     fail_above: 99.0,
     outside: 0.0,
     residual: 1e-6,
+    radiation_limit_w: None,
 };
 
 impl CellEvaluator for Fake {
@@ -55,7 +58,7 @@ impl CellEvaluator for Fake {
             outside_validity_fraction: self.outside,
             threshold_used_m: None,
             energy_residual: self.residual,
-            radiation_limit_w: None,
+            radiation_limit_w: self.radiation_limit_w,
             stroke_limit_w: None,
         })
     }
@@ -313,6 +316,12 @@ fn exit_codes_tell_a_scheduler_whether_cells_failed_or_were_flagged() {
         ..FAKE
     };
     assert_eq!(exit_status(&run(&flagged)).unwrap(), EXIT_FLAGGED_CELLS);
+    // A mean power above the Falnes limit is a physics check's flag too (a model error).
+    let above_bound = Fake {
+        radiation_limit_w: Some(1.0),
+        ..FAKE
+    };
+    assert_eq!(exit_status(&run(&above_bound)).unwrap(), EXIT_FLAGGED_CELLS);
     let all = Fake {
         fail_above: 0.0,
         ..FAKE

@@ -92,8 +92,9 @@ pub fn exit_status(records: &[crate::study::CellRecord]) -> anyhow::Result<u8> {
     let flagged = records
         .iter()
         .filter(|r| {
-            r.metrics
-                .is_some_and(|m| !energy_balance_closes(m.energy_residual))
+            r.metrics.is_some_and(|m| {
+                !energy_balance_closes(m.energy_residual) || m.bound_violation().is_some()
+            })
         })
         .count();
     Ok(if !failed.is_empty() {
@@ -105,7 +106,7 @@ pub fn exit_status(records: &[crate::study::CellRecord]) -> anyhow::Result<u8> {
         EXIT_FAILED_CELLS
     } else if flagged > 0 {
         eprintln!(
-            "wecstudy: {flagged} cells flagged by the energy-balance check (exit status {EXIT_FLAGGED_CELLS})"
+            "wecstudy: {flagged} cells flagged by a physics check: energy balance or a physical bound (exit status {EXIT_FLAGGED_CELLS})"
         );
         EXIT_FLAGGED_CELLS
     } else {
