@@ -310,6 +310,8 @@ fn contribution(p: &Matrix, occ: &Matrix, hours: f64) -> Matrix {
 
 /// A record's value of one tuned parameter.
 type Param = fn(&CellRecord) -> Option<f64>;
+/// Whether a record's parameter was searched (given whether the strategy switches).
+type Tuned = fn(&CellRecord, bool) -> bool;
 
 /// The seed mean of each tuned parameter of strategy `s` on grid `g` (none when untuned).
 fn tuned_maps(records: &[CellRecord], g: &str, s: &str, matrices: &[Matrix]) -> Vec<Matrix> {
@@ -326,14 +328,33 @@ fn tuned_maps(records: &[CellRecord], g: &str, s: &str, matrices: &[Matrix]) -> 
     else {
         return Vec::new();
     };
-    let params: [(&str, Param); 3] = [
-        ("tuned_damping_n_s_per_m", |r| r.damping_n_s_per_m),
-        ("tuned_latch_threshold_m", |r| r.latch_threshold_m),
-        ("tuned_latch_duration_s", |r| r.latch_duration_s),
+    // A switching strategy records the damping it used even when that was the PTO's fixed
+    // value: a map is drawn only for a parameter that was searched. A one-parameter search
+    // reports its bound as the control's; for linear damping that parameter is the damping.
+    let switching = |r: &CellRecord| r.latch_threshold_m.is_some() || r.latch_duration_s.is_some();
+    let params: [(&str, Param, Tuned); 3] = [
+        (
+            "tuned_damping_n_s_per_m",
+            |r| r.damping_n_s_per_m,
+            |r, sw| r.damping_on_bound.is_some() || (!sw && r.on_bound.is_some()),
+        ),
+        (
+            "tuned_latch_threshold_m",
+            |r| r.latch_threshold_m,
+            |r, _| r.control_on_bound.is_some(),
+        ),
+        (
+            "tuned_latch_duration_s",
+            |r| r.latch_duration_s,
+            |r, _| r.control_on_bound.is_some(),
+        ),
     ];
     let mut out = Vec::new();
-    for (quantity, f) in params {
-        if !rs.iter().any(|r| r.status == Status::Ok && f(r).is_some()) {
+    for (quantity, f, tuned) in params {
+        if !rs
+            .iter()
+            .any(|r| r.status == Status::Ok && f(r).is_some() && tuned(r, switching(r)))
+        {
             continue;
         }
         let mut values = vec![vec![None; shape.periods.len()]; shape.heights.len()];

@@ -151,6 +151,9 @@ mod tests {
         let fk_half = hydro.excitation_at(w / 2.0).unwrap()[0].norm() / (hydro.rho * hydro.g * awp);
         let drop = (1.0 - fk) / (1.0 - fk_half);
         assert!(fk < 1.0 && fk_half < 1.0 && fk_half > fk, "{fk} {fk_half}");
-        assert!((drop - 4.0).abs() < 0.5, "1 - F/(ρgA) falls {drop}x from ω/2 to ω");
+        assert!(
+            (drop - 4.0).abs() < 0.5,
+            "1 - F/(ρgA) falls {drop}x from ω/2 to ω"
+        );
     }
 }
