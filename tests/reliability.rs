@@ -639,3 +639,47 @@ fn a_range_too_long_to_count_is_an_error_not_an_overflow() {
         .to_string();
     assert!(e.starts_with("r.toml:") && e.contains("too many"), "{e}");
 }
+
+/// Power grows with the damping, but above 4e5 N·s/m the buoy leaves the linear model for a
+/// fifth of the time.
+struct LeavesTheModel;
+
+impl CellEvaluator for LeavesTheModel {
+    type Prepared = ();
+    fn prepare(&self, _: &Study, _: &Cell) -> Result<()> {
+        Ok(())
+    }
+    fn evaluate(&self, _: &(), _: &Cell, p: &Strategy) -> Result<CellMetrics> {
+        let b = match *p {
+            Strategy::LinearDamping { damping_n_s_per_m } => damping_n_s_per_m,
+            _ => 1.0,
+        };
+        Ok(CellMetrics {
+            mean_power_mech_w: 1e3 * b.ln(),
+            mean_power_elec_w: None,
+            max_stroke_m: 1.0,
+            max_wire_tension_n: None,
+            latched_fraction: 0.0,
+            slack_fraction: None,
+            outside_validity_fraction: if b > 4e5 { 0.2 } else { 0.0 },
+            threshold_used_m: None,
+            energy_residual: 1e-6,
+            radiation_limit_w: None,
+            stroke_limit_w: None,
+        })
+    }
+}
+
+#[test]
+fn tuning_keeps_to_settings_the_linear_model_can_answer_for() {
+    let dir = common::temp_dir("rel-valid-tune");
+    let f = dir.join("rel.toml");
+    std::fs::write(&f, study_text(&dir, "builtin", "linear_damping", "iec")).unwrap();
+    let study = load(&f);
+    let records = run_sweep(&study, &LeavesTheModel, &SweepOptions::default()).unwrap();
+    for r in &records {
+        assert_eq!(r.status, Status::Ok, "{}", r.message);
+        let b = r.damping_n_s_per_m.unwrap();
+        assert!(b <= 4e5, "tuned damping {b} leaves the model");
+    }
+}

@@ -103,6 +103,17 @@ impl CellMetrics {
             }),
         }
     }
+
+    /// What a tuner maximises: the objective's power while the buoy stays within the linear
+    /// model ([`OUTSIDE_VALIDITY_LIMIT`]), else minus the excess, so that every setting the
+    /// model can answer for beats every setting it cannot, and the search is led back to
+    /// them. Without it the tuner prefers motions that leave the model (the power it would
+    /// report there is not a result of this model, and the cell then fails).
+    pub fn tuning_score(&self, objective: Objective) -> Result<f64> {
+        let p = self.power(objective)?;
+        let excess = self.outside_validity_fraction - OUTSIDE_VALIDITY_LIMIT;
+        Ok(if excess > 0.0 { -excess } else { p })
+    }
 }
 
 /// Evaluates cells: the product wires the time-domain simulation; tests use analytic ones.
@@ -474,7 +485,7 @@ pub fn evaluate_prepared<E: CellEvaluator>(
             let mut eval = |x: f64, b: f64| {
                 let m =
                     evaluator.evaluate(prepared, cell, &params_of(strategy.kind, x, Some(b)))?;
-                Ok((m.power(objective)?, m))
+                Ok((m.tuning_score(objective)?, m))
             };
             maximise_joint(&joint, &mut eval).map(|o| {
                 (
@@ -488,7 +499,7 @@ pub fn evaluate_prepared<E: CellEvaluator>(
         (_, Some(spec), _) => {
             let mut eval = |x: f64| {
                 let m = evaluator.evaluate(prepared, cell, &params_of(strategy.kind, x, None))?;
-                Ok((m.power(objective)?, m))
+                Ok((m.tuning_score(objective)?, m))
             };
             maximise(&spec, &mut eval).map(|o| {
                 let on = Some(o.on_bound);
