@@ -17,6 +17,7 @@ use std::fmt::Write as _;
 
 pub use results::StudyResults;
 
+use crate::study::matrix::Matrix;
 use crate::study::sweep::Status;
 use svg::{caption, esc_html};
 
@@ -132,6 +133,43 @@ pub fn flagged_table(r: &StudyResults) -> String {
 }
 
 /// The whole report.
+/// Every matrix as a heat map, one `<h2>` section of maps per quantity (the matrices come
+/// ordered by quantity); with `captions`, the unit in the heading and a caption per map (the
+/// report), else the title alone (the interactive study page, which shows values on hover).
+pub fn heatmap_sections(matrices: &[Matrix], captions: bool) -> String {
+    let mut s = String::new();
+    let mut current = "";
+    for m in matrices {
+        if m.quantity != current {
+            if !current.is_empty() {
+                s.push_str("</div>");
+            }
+            current = &m.quantity;
+            let (unit, _, title) = svg::display_unit(&m.quantity);
+            let unit = if captions && !unit.is_empty() {
+                format!(" ({unit})")
+            } else {
+                String::new()
+            };
+            let _ = write!(s, "<h2>{title}{unit}</h2><div class=\"maps\">");
+        }
+        if captions {
+            let _ = write!(
+                s,
+                "<figure>{}<figcaption>{}</figcaption></figure>",
+                svg::heatmap(m),
+                esc_html(&caption(m))
+            );
+        } else {
+            let _ = write!(s, "<figure>{}</figure>", svg::heatmap(m));
+        }
+    }
+    if !current.is_empty() {
+        s.push_str("</div>");
+    }
+    s
+}
+
 pub fn render(r: &StudyResults) -> String {
     let (description, tables) = study_tables(r);
     let mut s = String::new();
@@ -174,35 +212,7 @@ pub fn render(r: &StudyResults) -> String {
         }
         s.push_str("</div>");
     }
-    let mut current = "";
-    for m in &r.matrices {
-        if m.quantity != current {
-            if !current.is_empty() {
-                s.push_str("</div>");
-            }
-            current = &m.quantity;
-            let (unit, _, title) = svg::display_unit(&m.quantity);
-            let _ = write!(
-                s,
-                "<h2>{}{}</h2><div class=\"maps\">",
-                title,
-                if unit.is_empty() {
-                    String::new()
-                } else {
-                    format!(" ({unit})")
-                }
-            );
-        }
-        let _ = write!(
-            s,
-            "<figure>{}<figcaption>{}</figcaption></figure>",
-            svg::heatmap(m),
-            esc_html(&caption(m))
-        );
-    }
-    if !current.is_empty() {
-        s.push_str("</div>");
-    }
+    s.push_str(&heatmap_sections(&r.matrices, true));
     s.push_str("<h2>Failed or flagged cells</h2>");
     s.push_str(&flagged_table(r));
     s.push_str("<h2>Provenance</h2>");

@@ -17,7 +17,9 @@ use std::sync::{Arc, Mutex};
 use serde_json::{Value, json};
 
 use crate::report::results::is_results_dir;
-use crate::report::{StudyResults, aep_table, flagged_table, provenance_table, svg};
+use crate::report::{
+    StudyResults, aep_table, flagged_table, heatmap_sections, provenance_table, svg,
+};
 use crate::{Error, Result};
 
 /// The path `rel` (relative, `/`-separated, from a URL) inside `root`, when it exists and
@@ -80,21 +82,7 @@ pub fn page_body(r: &StudyResults) -> String {
         s.push_str(&aep_table(r));
     }
     s.push_str("<div id=\"cell-detail\" class=\"cell-detail\" hidden></div>");
-    let mut current = "";
-    for m in &r.matrices {
-        if m.quantity != current {
-            if !current.is_empty() {
-                s.push_str("</div>");
-            }
-            current = &m.quantity;
-            let (_, _, title) = svg::display_unit(&m.quantity);
-            let _ = write!(s, "<h2>{title}</h2><div class=\"maps\">");
-        }
-        let _ = write!(s, "<figure>{}</figure>", svg::heatmap(m));
-    }
-    if !current.is_empty() {
-        s.push_str("</div>");
-    }
+    s.push_str(&heatmap_sections(&r.matrices, false));
     s.push_str("<h2>Failed or flagged cells</h2>");
     s.push_str(&flagged_table(r));
     s.push_str("<h2>Metadata</h2>");
