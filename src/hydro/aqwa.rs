@@ -207,12 +207,7 @@ fn per_frequency(secs: &[Section], name: &str, nf: usize, file: &str) -> Result<
 /// Reads an AQWA `.AH1` database (see the module docs). `opts.rho` and `opts.g`,
 /// when given, must agree with the file's, as must `opts.depth`.
 pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::file(path, format!("cannot read: {e}")))?;
-    let name = std::path::Path::new(path)
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| path.to_string());
+    let (name, text) = super::read_named(path)?;
     parse(&name, path, &text, opts)
 }
 

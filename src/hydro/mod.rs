@@ -381,6 +381,18 @@ impl Format {
     }
 }
 
+/// A text data file's name (its stem, for the dataset's name) and content; an error naming
+/// the file when it cannot be read. Shared by the text readers.
+fn read_named(path: &str) -> Result<(String, String)> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::file(path, format!("cannot read: {e}")))?;
+    let name = std::path::Path::new(path)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.to_string());
+    Ok((name, text))
+}
+
 impl HydroData {
     /// Loads a dataset: `builtin` (or `builtin:<name>`), a WAMIT `.out` report, a
     /// WAMIT stem or one of its numeric files (`.1`, `.2`, `.3`, `.hst`: the

@@ -408,12 +408,7 @@ fn numbers_after(s: &str, sep: char, file: &str, line: usize, what: &str) -> Res
 /// g, ULEN, the depth and the displaced volume. ρ comes from `opts` (WAMIT does
 /// not print it; default 1025 kg/m³).
 pub fn read_out(path: &str, opts: &LoadOptions) -> Result<HydroData> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::file(path, format!("cannot read: {e}")))?;
-    let name = std::path::Path::new(path)
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| path.to_string());
+    let (name, text) = super::read_named(path)?;
     parse_out(&name, path, &text, opts)
 }
 
