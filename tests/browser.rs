@@ -530,6 +530,30 @@ fn a_study_page_shows_its_heat_maps_and_a_cells_records() {
         "{body}"
     );
     assert!(body.contains("\"evaluations\":") && body.contains("\"status\":\"ok\""));
+    // A click on a cell, through the page's own handler (a shared #cell= link dispatches
+    // the click): the records table appears with that sea state's row.
+    let page = load(
+        &browser,
+        &server.url("/studies/small#cell=power_w/small/latching/1/0"),
+        5_000,
+        None,
+    );
+    let detail = page
+        .dom
+        .split("id=\"cell-detail\"")
+        .nth(1)
+        .and_then(|s| s.split("</div>").next())
+        .expect("the cell-detail box");
+    assert!(
+        !detail.starts_with(" class=\"cell-detail\" hidden"),
+        "the clicked cell's records stayed hidden: {detail}"
+    );
+    assert!(detail.contains("<b>latching</b>, grid small: "), "{detail}");
+    assert!(
+        detail.contains("<td>2.5</td><td>6</td>"),
+        "no Hs 2.5 m, Te 6 s row in the clicked cell's table: {detail}"
+    );
+    assert!(detail.contains("<td>ok</td>"), "{detail}");
     screenshot(
         &browser,
         &server.url("/studies/small"),

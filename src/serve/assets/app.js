@@ -292,6 +292,8 @@ function initStudyPage() {
     if (!cell || !svg || !svg.dataset.strategy) return;
     const strategy = svg.dataset.quantity === "ratio" ? svg.dataset.strategy.split("_over_")[0] : svg.dataset.strategy;
     const q = new URLSearchParams({ grid: svg.dataset.grid, strategy, i: cell.dataset.i, j: cell.dataset.j });
+    // The address names the open cell, so a colleague given the link sees the same records.
+    history.replaceState(null, "", `#cell=${[svg.dataset.quantity, svg.dataset.grid, svg.dataset.strategy, cell.dataset.i, cell.dataset.j].map(encodeURIComponent).join("/")}`);
     const res = await fetch(`/api/studies/${encodeURIComponent(study)}/cell?${q}`);
     const body = await res.json();
     const recs = body.records || [];
@@ -303,8 +305,21 @@ function initStudyPage() {
     html += "</table>";
     detail.innerHTML = html;
     detail.hidden = false;
-    $("#cell-close").addEventListener("click", () => { detail.hidden = true; });
+    $("#cell-close").addEventListener("click", () => {
+      detail.hidden = true;
+      history.replaceState(null, "", location.pathname);
+    });
   });
+  // A shared link (#cell=quantity/grid/strategy/i/j) opens its cell as a click on it would.
+  const m = /^#cell=([^/]+)\/([^/]+)\/([^/]+)\/(\d+)\/(\d+)$/.exec(location.hash);
+  if (m) {
+    const [quantity, grid, strategy, i, j] = m.slice(1).map(decodeURIComponent);
+    for (const svg of $$("svg.heatmap", root)) {
+      if (svg.dataset.quantity !== quantity || svg.dataset.grid !== grid || svg.dataset.strategy !== strategy) continue;
+      const cell = $(`.cell[data-i="${i}"][data-j="${j}"]`, svg);
+      if (cell) cell.dispatchEvent(new MouseEvent("click", { bubbles: true }));
+    }
+  }
 }
 
 function showSweep(s) {
