@@ -28,7 +28,7 @@ use crate::figures::matrix::{Cell, Occurrence, PowerKind, plot_cells};
 pub struct Args {
     /// A sweep's output folder (holding `cells.parquet`), or a `cells.parquet` file.
     pub results: PathBuf,
-    /// Folder for the plots [default: `<results>/plots`].
+    /// Folder for the plots (default: `<results>/plots`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Which mean power the matrices show.

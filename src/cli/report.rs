@@ -15,7 +15,7 @@ use crate::report::{StudyResults, render};
 pub struct Args {
     /// A sweep's output folder (holding `cells.parquet`).
     pub results: PathBuf,
-    /// The HTML file to write [default: `<results>/report.html`].
+    /// The HTML file to write (default: `<results>/report.html`).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }

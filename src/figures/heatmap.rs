@@ -3,7 +3,7 @@
 //!
 //! ```no_run
 //! use wecstudy::figures::HeatMap;
-//! let map = HeatMap::new("Mean mechanical power, phase control", "Te [s]", "Hs [m]", "P [kW]")
+//! let map = HeatMap::new("Mean mechanical power, phase control", "Te (s)", "Hs (m)", "P (kW)")
 //!     .columns(vec![6.0, 8.0, 10.0])
 //!     .rows(vec![1.0, 2.0])
 //!     .values(vec![vec![10.0, 20.0, 15.0], vec![40.0, 80.0, f64::NAN]]); // NaN: not computed
@@ -30,11 +30,11 @@ use crate::{Error, Result};
 pub struct HeatMap {
     /// Figure title.
     pub title: String,
-    /// Label of the column axis with its unit (e.g. `Te [s]`).
+    /// Label of the column axis with its unit (e.g. `Te (s)`).
     pub x_label: String,
-    /// Label of the row axis with its unit (e.g. `Hs [m]`).
+    /// Label of the row axis with its unit (e.g. `Hs (m)`).
     pub y_label: String,
-    /// Label of the colour bar: the quantity and its unit (e.g. `P [kW]`).
+    /// Label of the colour bar: the quantity and its unit (e.g. `P (kW)`).
     pub value_label: String,
     /// Column coordinates (e.g. Te values), one per column.
     pub columns: Vec<f64>,

@@ -5,8 +5,8 @@
 //! let t = vec![0.0, 1.0, 2.0];
 //! LineFigure::new("Heave of the buoy, regular wave H = 2 m, T = 8 s")
 //!     .share_x()
-//!     .panel(Panel::new("t [s]", "η [m]").series(Series::line("η", t.clone(), vec![0.0, 1.0, 0.0])))
-//!     .panel(Panel::new("t [s]", "q [m]").series(Series::dashed("heave", t, vec![0.0, 0.5, 0.0])))
+//!     .panel(Panel::new("t (s)", "η (m)").series(Series::line("η", t.clone(), vec![0.0, 1.0, 0.0])))
+//!     .panel(Panel::new("t (s)", "q (m)").series(Series::dashed("heave", t, vec![0.0, 0.5, 0.0])))
 //!     .save(std::path::Path::new("out"), "fig").unwrap();
 //! ```
 //!
@@ -49,7 +49,7 @@ pub struct Series {
     pub y: Vec<f64>,
     /// Line or markers.
     pub style: SeriesStyle,
-    /// Index into [`PALETTE`](super::PALETTE); `None` takes the series' position in its panel.
+    /// Index into [`PALETTE`]; `None` takes the series' position in its panel.
     pub colour: Option<usize>,
     /// Line width in pixels (default 2).
     pub width: Option<u32>,
@@ -118,9 +118,9 @@ pub enum Legend {
 /// One set of axes.
 #[derive(Debug, Clone)]
 pub struct Panel {
-    /// x-axis label with its unit, e.g. `t [s]`.
+    /// x-axis label with its unit, e.g. `t (s)`.
     pub x_label: String,
-    /// y-axis label with its unit, e.g. `heave q [m]`.
+    /// y-axis label with its unit, e.g. `heave q (m)`.
     pub y_label: String,
     /// Optional panel title (drawn above the axes).
     pub title: Option<String>,

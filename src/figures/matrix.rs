@@ -30,15 +30,15 @@ pub struct Cell {
     pub strategy: String,
     /// The strategy's kind (`none`, `linear_damping`, `latch_threshold`, `latch_duration`) when known.
     pub kind: Option<String>,
-    /// Significant wave height (or regular wave height) [m].
+    /// Significant wave height (or regular wave height) (m).
     pub hs_m: f64,
-    /// Energy period (or regular wave period) [s].
+    /// Energy period (or regular wave period) (s).
     pub te_s: f64,
-    /// Mean mechanical power [W].
+    /// Mean mechanical power (W).
     pub power_mech_w: f64,
-    /// Mean electrical power [W] (NaN when not computed).
+    /// Mean electrical power (W) (NaN when not computed).
     pub power_elec_w: f64,
-    /// Capture width [m] (NaN when not computed).
+    /// Capture width (m) (NaN when not computed).
     pub capture_width_m: f64,
     /// The cell finished (status `ok`).
     pub ok: bool,
@@ -73,7 +73,7 @@ impl PowerKind {
 /// Probability of occurrence of sea states, for the contribution to the annual energy.
 #[derive(Debug, Clone)]
 pub struct Occurrence {
-    /// `(Hs [m], Te [s], probability)` entries; probabilities of one grid sum to at most 1.
+    /// `(Hs (m), Te (s), probability)` entries; probabilities of one grid sum to at most 1.
     pub entries: Vec<(f64, f64, f64)>,
     /// Hours in a year (8766 for 365.25 days).
     pub hours_per_year: f64,
@@ -193,8 +193,8 @@ fn scale(m: &[Vec<f64>], k: f64) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Draws every matrix of a sweep into `dir`: per grid and strategy the mean power [kW] and
-/// capture width [m]; per grid the ratio of the first latching strategy's power to the first
+/// Draws every matrix of a sweep into `dir`: per grid and strategy the mean power (kW) and
+/// capture width (m); per grid the ratio of the first latching strategy's power to the first
 /// linear-damping strategy's; and, given `occurrence`, each strategy's contribution to the
 /// annual energy [MWh/yr] per sea state.
 pub fn plot_cells(

@@ -8,7 +8,7 @@
 //! let t: Vec<f64> = (0..200).map(|i| i as f64 * 0.1).collect();
 //! let eta: Vec<f64> = t.iter().map(|t| (t * 0.785).cos()).collect();
 //! let fig = LineFigure::new("Regular wave H = 2 m, T = 8 s")
-//!     .panel(Panel::new("t [s]", "η [m]").series(Series::line("η", t, eta)));
+//!     .panel(Panel::new("t (s)", "η (m)").series(Series::line("η", t, eta)));
 //! let files = fig.save(std::path::Path::new("out"), "eta").unwrap();
 //! assert_eq!(files.len(), 3); // eta.png, eta.svg, eta.csv
 //! ```
@@ -17,7 +17,7 @@
 //! compiled into the binary and registered with plotters on first use, so no system font
 //! library is needed.
 //!
-//! - [`line`]: line charts with one or more panels stacked vertically (optionally sharing x).
+//! - [`mod@line`]: line charts with one or more panels stacked vertically (optionally sharing x).
 //! - [`heatmap`]: matrices (Hs rows × Te columns) with the value printed in each cell and a
 //!   colour bar, the way IEC TS 62600-100 power matrices are shown.
 //! - [`thesis`]: the figures of the thesis's chapters 2 and 4, built from data computed by the

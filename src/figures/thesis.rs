@@ -22,11 +22,11 @@ use crate::{Error, Result};
 /// Fig. 2.6: a wave spectrum and one elevation record drawn from it.
 #[derive(Debug, Clone)]
 pub struct SpectrumRecord {
-    /// Significant wave height Hs [m].
+    /// Significant wave height Hs (m).
     pub hs: f64,
-    /// Energy period Te [s].
+    /// Energy period Te (s).
     pub te: f64,
-    /// Peak period Tp [s] (from Te through the spectrum's shape).
+    /// Peak period Tp (s) (from Te through the spectrum's shape).
     pub tp: f64,
     /// Name of the spectral shape, e.g. `JONSWAP γ = 3.3`.
     pub shape: String,
@@ -34,9 +34,9 @@ pub struct SpectrumRecord {
     pub omega: Vec<f64>,
     /// One-sided spectral density S(ω) [m²·s/rad].
     pub density: Vec<f64>,
-    /// Times of the record [s].
+    /// Times of the record (s).
     pub t: Vec<f64>,
-    /// Surface elevation η(t) at the buoy [m].
+    /// Surface elevation η(t) at the buoy (m).
     pub eta: Vec<f64>,
     /// Seed of the random phases.
     pub seed: u64,
@@ -70,11 +70,11 @@ pub fn fig_2_6(d: &SpectrumRecord, dir: &Path) -> Result<Vec<PathBuf>> {
 pub struct HeaveCase {
     /// Panel title: the sea state, e.g. `Regular wave H = 2.26 m, T = 8 s`.
     pub title: String,
-    /// Times [s].
+    /// Times (s).
     pub t: Vec<f64>,
-    /// Surface elevation η at the buoy [m].
+    /// Surface elevation η at the buoy (m).
     pub eta: Vec<f64>,
-    /// Heave displacement of the buoy q₃ [m].
+    /// Heave displacement of the buoy q₃ (m).
     pub heave: Vec<f64>,
 }
 
@@ -124,7 +124,7 @@ pub fn fig_4_2(cases: &[HeaveCase], dir: &Path) -> Result<Vec<PathBuf>> {
 pub struct DrivetrainVelocities {
     /// Sea state, e.g. `regular wave H = 2.26 m, T = 8 s`.
     pub sea: String,
-    /// Times [s].
+    /// Times (s).
     pub t: Vec<f64>,
     /// Oscillator velocity ẋ_osc [m/s].
     pub oscillator: Vec<f64>,
@@ -164,13 +164,13 @@ pub struct ToleranceStudy {
     pub rms_regular: Vec<f64>,
     /// RMS error of ẋ_osc against the reference, irregular sea [m/s].
     pub rms_irregular: Vec<f64>,
-    /// Wall-clock run time, regular wave [s].
+    /// Wall-clock run time, regular wave (s).
     pub time_regular: Vec<f64>,
-    /// Wall-clock run time, irregular sea [s].
+    /// Wall-clock run time, irregular sea (s).
     pub time_irregular: Vec<f64>,
     /// The reference tolerance, e.g. `atol 1e-10, rtol 1e-11`.
     pub reference: String,
-    /// Simulated duration of each run [s].
+    /// Simulated duration of each run (s).
     pub duration: f64,
 }
 
@@ -225,11 +225,11 @@ pub fn fig_4_4(d: &ToleranceStudy, dir: &Path) -> Result<Vec<PathBuf>> {
 pub struct RadiationForces {
     /// Sea state or motion that drove the force, for the title.
     pub motion: String,
-    /// Times [s].
+    /// Times (s).
     pub t: Vec<f64>,
-    /// Each approximation's force [N] with its label (e.g. `2-state fit`).
+    /// Each approximation's force (N) with its label (e.g. `2-state fit`).
     pub models: Vec<(String, Vec<f64>)>,
-    /// The direct convolution of K(t) with the velocity history [N].
+    /// The direct convolution of K(t) with the velocity history (N).
     pub exact: Vec<f64>,
 }
 
@@ -269,19 +269,19 @@ pub fn fig_4_5(d: &RadiationForces, dir: &Path) -> Result<Vec<PathBuf>> {
 pub struct ControlComparison {
     /// Sea state, for the title.
     pub sea: String,
-    /// Times [s].
+    /// Times (s).
     pub t: Vec<f64>,
-    /// Heave without control [m].
+    /// Heave without control (m).
     pub heave_without: Vec<f64>,
-    /// Heave with phase control [m].
+    /// Heave with phase control (m).
     pub heave_with: Vec<f64>,
     /// Heave velocity without control [m/s].
     pub velocity_without: Vec<f64>,
     /// Heave velocity with phase control [m/s].
     pub velocity_with: Vec<f64>,
-    /// Mean power without control [W].
+    /// Mean power without control (W).
     pub power_without: f64,
-    /// Mean power with phase control [W].
+    /// Mean power with phase control (W).
     pub power_with: f64,
     /// Which power: `electrical` or `mechanical`.
     pub power_kind: String,
@@ -320,27 +320,27 @@ pub fn fig_4_6(d: &ControlComparison, dir: &Path) -> Result<Vec<PathBuf>> {
 /// Fig. 4.7: mean mechanical power against period and against height, damping vs phase control.
 #[derive(Debug, Clone)]
 pub struct PowerCurves {
-    /// Wave height of the period sweep [m].
+    /// Wave height of the period sweep (m).
     pub height: f64,
-    /// Periods [s].
+    /// Periods (s).
     pub periods: Vec<f64>,
-    /// Optimal linear damping, power against period [W].
+    /// Optimal linear damping, power against period (W).
     pub damping_vs_period: Vec<f64>,
     /// Phase control with the thesis's threshold [2.60] and the PTO's damping, power
-    /// against period [W].
+    /// against period (W).
     pub phase_vs_period: Vec<f64>,
-    /// Phase control with threshold and damping tuned jointly, power against period [W].
+    /// Phase control with threshold and damping tuned jointly, power against period (W).
     pub tuned_vs_period: Vec<f64>,
-    /// Wave period of the height sweep [s].
+    /// Wave period of the height sweep (s).
     pub period: f64,
-    /// Heights [m].
+    /// Heights (m).
     pub heights: Vec<f64>,
-    /// Optimal linear damping, power against height [W].
+    /// Optimal linear damping, power against height (W).
     pub damping_vs_height: Vec<f64>,
     /// Phase control with the thesis's threshold [2.60] and the PTO's damping, power
-    /// against height [W].
+    /// against height (W).
     pub phase_vs_height: Vec<f64>,
-    /// Phase control with threshold and damping tuned jointly, power against height [W].
+    /// Phase control with threshold and damping tuned jointly, power against height (W).
     pub tuned_vs_height: Vec<f64>,
     /// `regular waves` or `irregular seas (H = Hs, T = Te)`.
     pub waves: String,

@@ -1,7 +1,7 @@
 //! Output of a sweep: `cells.parquet`, the matrices and AEP as Parquet (polars), a CSV per
 //! power matrix and a Markdown summary. Every file is written to a temporary name beside
 //! the target and renamed, so a reader never sees a half-written file; and a study's files
-//! are written as a set into a staging folder swapped in whole ([`unit`]).
+//! are written as a set into a staging folder swapped in whole ([`mod@unit`]).
 //!
 //! ```no_run
 //! use wecstudy::output;
@@ -727,7 +727,7 @@ pub fn bounds_line(records: &[CellRecord]) -> String {
 }
 
 /// Writes everything of a study as the new set of `study.output_dir` (staged, swapped in
-/// whole under the folder's lock, [`unit`]); returns the files written.
+/// whole under the folder's lock, [`mod@unit`]); returns the files written.
 pub fn write_study(
     study: &Study,
     records: &[CellRecord],

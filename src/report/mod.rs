@@ -170,6 +170,7 @@ pub fn heatmap_sections(matrices: &[Matrix], captions: bool) -> String {
     s
 }
 
+/// The whole report of `r` as one self-contained HTML page (styles and figures inline).
 pub fn render(r: &StudyResults) -> String {
     let (description, tables) = study_tables(r);
     let mut s = String::new();
