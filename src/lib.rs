@@ -27,6 +27,7 @@
 //! The model itself is written out equation by equation in `docs/model.md`.
 //! Equation numbers in brackets, e.g. [2.48], are the thesis's.
 
+pub mod atomic;
 pub mod error;
 
 pub mod hydro;

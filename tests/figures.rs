@@ -2,10 +2,8 @@
 
 mod common;
 
-use std::fs::File;
 use std::path::Path;
 
-use polars::prelude::*;
 use wecstudy::figures::{HeatMap, LineFigure, Panel, Series};
 
 /// Walks a PNG's chunks: checks the signature, reads IHDR, and requires IDAT data and a final
@@ -166,126 +164,6 @@ fn heat_map_writes_decodable_png_svg_and_matrix_csv() {
 }
 
 /// A synthetic sweep output in the study's schema: two strategies, two seeds, one failed cell.
-fn write_synthetic_cells(path: &Path) {
-    let mut hs = Vec::new();
-    let mut te = Vec::new();
-    let mut tp = Vec::new();
-    let mut strategy = Vec::new();
-    let mut seed = Vec::new();
-    let mut pm = Vec::new();
-    let mut pe = Vec::new();
-    let mut flux = Vec::new();
-    let mut cw = Vec::new();
-    let mut cwr = Vec::new();
-    let mut status = Vec::new();
-    for (s, gain) in [("linear_damping", 1.0), ("latch_threshold", 2.5)] {
-        for h in [1.0, 2.0, 3.0] {
-            for t in [6.0, 8.0, 10.0, 12.0] {
-                for sd in [1u64, 2] {
-                    let j = 1025.0 * 9.81f64.powi(2) / (64.0 * std::f64::consts::PI) * h * h * t;
-                    let width = gain * 1.5 * (8.0 / t) * (1.0 + 0.01 * sd as f64);
-                    hs.push(h);
-                    te.push(t);
-                    tp.push(t / 0.9);
-                    strategy.push(s);
-                    seed.push(sd);
-                    pm.push(j * width);
-                    pe.push(0.8 * j * width);
-                    flux.push(j);
-                    cw.push(width);
-                    cwr.push(width / 8.0);
-                    status.push(if h == 3.0 && t == 6.0 && s == "latch_threshold" {
-                        "failed: step size too small"
-                    } else {
-                        "ok"
-                    });
-                }
-            }
-        }
-    }
-    let mut df = df!(
-        "hs_m" => hs, "te_s" => te, "tp_s" => tp, "strategy" => strategy, "seed" => seed,
-        "mean_power_mech_w" => pm, "mean_power_elec_w" => pe, "wave_power_flux_w_per_m" => flux,
-        "capture_width_m" => cw, "capture_width_ratio" => cwr, "status" => status
-    )
-    .unwrap();
-    ParquetWriter::new(File::create(path).unwrap())
-        .finish(&mut df)
-        .unwrap();
-}
-
-#[test]
-fn plot_command_draws_power_capture_width_ratio_and_aep_maps() {
-    let dir = common::temp_dir("plot");
-    write_synthetic_cells(&dir.join("cells.parquet"));
-    std::fs::write(
-        dir.join("occurrence.csv"),
-        "hs_m,te_s,probability\n1,6,0.2\n1,8,0.3\n2,8,0.3\n3,10,0.2\n",
-    )
-    .unwrap();
-    let args = wecstudy::cli::plot::Args {
-        results: dir.clone(),
-        out: None,
-        power: wecstudy::figures::matrix::PowerKind::Mechanical,
-        hours_per_year: 8766.0,
-    };
-    wecstudy::cli::plot::run(&args).unwrap();
-    let out = dir.join("plots");
-    for stem in [
-        "linear_damping_power",
-        "latch_threshold_power",
-        "linear_damping_capture_width",
-        "latch_threshold_capture_width",
-        "ratio_latch_threshold_over_linear_damping",
-        "linear_damping_aep",
-        "latch_threshold_aep",
-    ] {
-        assert_figure(&out, stem, 4);
-    }
-    // the ratio is the synthetic gain (2.5), and the failed cell is blank
-    let ratio =
-        std::fs::read_to_string(out.join("ratio_latch_threshold_over_linear_damping.csv")).unwrap();
-    let row3: Vec<&str> = ratio.lines().nth(3).unwrap().split(',').collect();
-    assert_eq!(row3[0], "3");
-    assert_eq!(row3[1], "", "the failed cell must be blank");
-    let r: f64 = row3[2].parse().unwrap();
-    assert!((r - 2.5).abs() < 1e-12, "ratio {r}");
-    // AEP of the damping strategy at (Hs 2, Te 8): P · 0.3 · 8766 h
-    let aep = std::fs::read_to_string(out.join("linear_damping_aep.csv")).unwrap();
-    let v: f64 = aep
-        .lines()
-        .nth(2)
-        .unwrap()
-        .split(',')
-        .nth(2)
-        .unwrap()
-        .parse()
-        .unwrap();
-    let j = 1025.0 * 9.81f64.powi(2) / (64.0 * std::f64::consts::PI) * 4.0 * 8.0;
-    let p = j * 1.5 * (1.0 + 0.015); // mean of the two seeds
-    assert!((v - p * 0.3 * 8766.0 / 1e6).abs() < 1e-9 * v, "AEP {v}");
-}
-
-#[test]
-fn plot_command_names_the_missing_column() {
-    let dir = common::temp_dir("plot_bad");
-    let mut df = df!("hs_m" => [1.0], "te_s" => [8.0]).unwrap();
-    ParquetWriter::new(File::create(dir.join("cells.parquet")).unwrap())
-        .finish(&mut df)
-        .unwrap();
-    let args = wecstudy::cli::plot::Args {
-        results: dir,
-        out: None,
-        power: wecstudy::figures::matrix::PowerKind::Mechanical,
-        hours_per_year: 8766.0,
-    };
-    let msg = format!("{:#}", wecstudy::cli::plot::run(&args).unwrap_err());
-    assert!(
-        msg.contains("cells.parquet") && msg.contains("strategy"),
-        "{msg}"
-    );
-}
-
 #[test]
 fn figures_command_writes_each_thesis_figure_as_png_svg_and_csv() {
     let dir = common::temp_dir("thesis");
@@ -324,37 +202,4 @@ fn figures_command_rejects_an_unknown_figure_by_name() {
     };
     let msg = wecstudy::cli::figures::make(&args).unwrap_err().to_string();
     assert!(msg.contains("--only") && msg.contains("9.9"), "{msg}");
-}
-
-#[test]
-fn plot_command_reads_the_sweeps_occurrence_matrix_for_its_grid_only() {
-    let dir = common::temp_dir("plot_occ");
-    write_synthetic_cells(&dir.join("cells.parquet"));
-    // the sweep's layout: hs_m, then one `te_s=<Te>` column per period
-    let mut occ = df!(
-        "hs_m" => [1.0, 2.0, 3.0],
-        "te_s=6" => [0.1, 0.0, 0.0],
-        "te_s=8" => [0.2, 0.3, 0.0],
-        "te_s=10" => [0.0, 0.0, 0.4]
-    )
-    .unwrap();
-    ParquetWriter::new(File::create(dir.join("occurrence_iec.parquet")).unwrap())
-        .finish(&mut occ)
-        .unwrap();
-    let occurrence =
-        wecstudy::cli::plot::read_occurrence_matrix(&dir.join("occurrence_iec.parquet"), 8766.0)
-            .unwrap();
-    assert_eq!(occurrence.grid.as_deref(), Some("iec"));
-    assert_eq!(occurrence.probability(2.0, 8.0), Some(0.3));
-    assert_eq!(occurrence.probability(3.0, 10.0), Some(0.4));
-    // the synthetic cells have no grid column (grid ""), so an `iec` table does not apply
-    let args = wecstudy::cli::plot::Args {
-        results: dir.clone(),
-        out: None,
-        power: wecstudy::figures::matrix::PowerKind::Mechanical,
-        hours_per_year: 8766.0,
-    };
-    wecstudy::cli::plot::run(&args).unwrap();
-    assert!(!dir.join("plots/linear_damping_aep.png").exists());
-    assert!(dir.join("plots/linear_damping_power.png").exists());
 }

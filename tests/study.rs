@@ -155,7 +155,9 @@ fn pool(n: usize) -> rayon::ThreadPool {
 }
 
 fn values(path: &Path) -> Vec<Vec<Option<f64>>> {
-    output::read_matrix(path).expect("read matrix").1
+    output::read_matrix(path, "", "", "")
+        .expect("read matrix")
+        .values
 }
 
 #[test]
@@ -987,4 +989,114 @@ fn the_shared_excitation_run_equals_the_models_own_simulation() {
             );
         }
     }
+}
+
+/// The analytic device with one seed of one sea state failing (seed 2 at Hs 1.5 m, Te 7 s):
+/// the sweep's matrix is null there although seed 1 succeeded.
+struct OneSeedFails(Analytic);
+
+impl CellEvaluator for OneSeedFails {
+    type Prepared = f64;
+    fn prepare(&self, study: &Study, cell: &Cell) -> Result<f64> {
+        if let SeaStateSpec::Irregular { hs, te, .. } = cell.sea
+            && hs == 1.5
+            && te == 7.0
+            && cell.seed == Some(2)
+        {
+            return Err(Error::numerical("seed 2 diverged"));
+        }
+        self.0.prepare(study, cell)
+    }
+    fn evaluate(&self, k: &f64, cell: &Cell, p: &Strategy) -> Result<CellMetrics> {
+        self.0.evaluate(k, cell, p)
+    }
+}
+
+/// A heat map's CSV (`y \ x` header, then one row per Hs) as values, blank as `None`.
+fn heat_map_csv(path: &Path) -> Vec<Vec<Option<f64>>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .skip(1)
+                .map(|v| (!v.is_empty()).then(|| v.parse::<f64>().expect("a number")))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn plot_draws_the_matrices_the_sweep_wrote_with_a_failed_seed_blank() {
+    let dir = common::temp_dir("study-plot");
+    // Strategy names that hint at nothing: the plot must take the ratio from the sweep.
+    let text = study_text(&dir, "")
+        .replace("name = \"phase_control\"", "name = \"alpha\"")
+        .replace("name = \"linear_damping\"", "name = \"beta\"");
+    let study = Study::parse(&text, "analytic.toml", &ratio).expect("valid study");
+    let ev = OneSeedFails(Analytic { fail_above: 99.0 });
+    let records = run_sweep(&study, &ev, &SweepOptions::default()).unwrap();
+    let failed: Vec<&CellRecord> = records
+        .iter()
+        .filter(|r| r.status == Status::Failed)
+        .collect();
+    assert_eq!(failed.len(), 2, "seed 2 of one sea state, both strategies");
+    output::write_study(&study, &records, &output::study_metadata(&study, "t", None)).unwrap();
+    let res = &study.output_dir;
+    wecstudy::cli::plot::run(&wecstudy::cli::plot::Args {
+        results: res.clone(),
+        out: None,
+    })
+    .unwrap();
+    let (i, j) = (2, 1); // Hs 1.5 m, Te 7 s
+    for s in ["alpha", "beta"] {
+        let sweep = values(&res.join(format!("power_w_scatter_{s}.parquet")));
+        let drawn = heat_map_csv(&res.join(format!("plots/scatter_{s}_power.csv")));
+        assert_eq!(
+            sweep[i][j], None,
+            "{s}: the sweep's matrix is null where a seed failed"
+        );
+        assert_eq!(drawn[i][j], None, "{s}: and the heat map is blank there");
+        for (a, b) in sweep.iter().flatten().zip(drawn.iter().flatten()) {
+            match (a, b) {
+                (Some(w), Some(kw)) => assert!(
+                    (w * 1e-3 - kw).abs() <= 1e-9 * kw.abs(),
+                    "{s}: {w} W vs {kw} kW"
+                ),
+                (None, None) => {}
+                _ => panic!("{s}: the sweep has {a:?}, the heat map {b:?}"),
+            }
+        }
+        assert_eq!(
+            sweep.iter().flatten().filter(|v| v.is_some()).count(),
+            6 * 3 - 1
+        );
+        assert!(res.join(format!("plots/scatter_{s}_aep.png")).is_file());
+    }
+    // The ratio is the sweep's own file (alpha / beta from the strategies' kinds).
+    let ratio = values(&res.join("ratio_scatter_alpha_over_beta.parquet"));
+    let drawn = heat_map_csv(&res.join("plots/scatter_ratio_alpha_over_beta.csv"));
+    assert_eq!(drawn[i][j], None);
+    assert_eq!(
+        ratio.iter().flatten().filter(|v| v.is_some()).count(),
+        drawn.iter().flatten().filter(|v| v.is_some()).count()
+    );
+    // A folder without a sweep's output is named in the error.
+    let err = wecstudy::cli::plot::run(&wecstudy::cli::plot::Args {
+        results: dir.join("nothing-here"),
+        out: None,
+    })
+    .unwrap_err();
+    assert!(format!("{err:#}").contains("cells.parquet"), "{err:#}");
+}
+
+#[test]
+fn cells_parquet_reads_back_to_the_records_written() {
+    let dir = common::temp_dir("study-cells-roundtrip");
+    let study = study_in(&dir);
+    let ev = OneSeedFails(Analytic { fail_above: 2.6 });
+    let records = run_sweep(&study, &ev, &SweepOptions::default()).unwrap();
+    output::write_study(&study, &records, &output::study_metadata(&study, "t", None)).unwrap();
+    let (back, _) = output::read_cells(&study.output_dir.join("cells.parquet")).unwrap();
+    assert_eq!(back, records);
 }

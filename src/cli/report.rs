@@ -28,7 +28,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| args.results.join("report.html"));
-    crate::output::write_atomic(&out, html.as_bytes())?;
+    crate::atomic::write_atomic(&out, html.as_bytes())?;
     println!(
         "{}: {} cells, {} matrices, {} flagged → {} ({} kB)",
         r.name,

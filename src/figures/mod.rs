@@ -83,7 +83,7 @@ pub const PALETTE: [(u8, u8, u8); 8] = [
     (127, 127, 127),
 ];
 
-pub(crate) use crate::output::write_atomic;
+pub(crate) use crate::atomic::write_atomic;
 
 /// Creates `dir` (and its parents) if needed.
 pub(crate) fn ensure_dir(dir: &Path) -> Result<()> {

@@ -11,14 +11,13 @@
 
 use std::path::{Path, PathBuf};
 
-use polars::prelude::DataType;
 use sha2::{Digest, Sha256};
 
-use crate::output::{Metadata, metadata_value, read_cells, read_parquet};
+use crate::Result;
+use crate::output::matrices::{read_aep, read_matrices};
+use crate::output::{Metadata, metadata_value, read_cells};
 use crate::study::matrix::{Aep, Matrix};
-use crate::study::schema::GridKind;
 use crate::study::sweep::{CellRecord, Status};
-use crate::{Error, Result};
 
 /// The quantities of [`StudyResults::matrices`], in display order, with their unit.
 pub const QUANTITIES: [(&str, &str); 8] = [
@@ -61,43 +60,12 @@ impl StudyResults {
             .map(str::to_string)
             .or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()))
             .unwrap_or_default();
-        let mut matrices = Vec::new();
+        let mut matrices = read_matrices(dir, &records)?;
         let mut pairs: Vec<(String, String)> = Vec::new();
         for r in &records {
             let p = (r.grid.clone(), r.strategy.clone());
             if !pairs.contains(&p) {
                 pairs.push(p);
-            }
-        }
-        let mut grids: Vec<String> = Vec::new();
-        for (g, _) in &pairs {
-            if !grids.contains(g) {
-                grids.push(g.clone());
-            }
-        }
-        for q in ["power_w", "capture_width_m"] {
-            for (g, s) in &pairs {
-                let p = dir.join(format!("{q}_{g}_{s}.parquet"));
-                if p.is_file() {
-                    matrices.push(read_matrix_file(&p, q, g, s)?);
-                }
-            }
-        }
-        for g in &grids {
-            let prefix = format!("ratio_{g}_");
-            for p in files_with(dir, &prefix)? {
-                let stem = p
-                    .file_stem()
-                    .map(|s| s.to_string_lossy().into_owned())
-                    .unwrap_or_default();
-                let s = stem.trim_start_matches(&prefix).to_string();
-                matrices.push(read_matrix_file(&p, "ratio", g, &s)?);
-            }
-        }
-        for g in &grids {
-            let p = dir.join(format!("occurrence_{g}.parquet"));
-            if p.is_file() {
-                matrices.push(read_matrix_file(&p, "occurrence", g, "")?);
             }
         }
         let aep_path = dir.join("aep.parquet");
@@ -174,117 +142,6 @@ pub fn is_results_dir(dir: &Path) -> bool {
 
 fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
-}
-
-fn files_with(dir: &Path, prefix: &str) -> Result<Vec<PathBuf>> {
-    let entries = std::fs::read_dir(dir)
-        .map_err(|e| Error::file(dir.display(), format!("cannot list: {e}")))?;
-    let mut out: Vec<PathBuf> = entries
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| {
-            p.extension().is_some_and(|e| e == "parquet")
-                && p.file_name()
-                    .is_some_and(|n| n.to_string_lossy().starts_with(prefix))
-        })
-        .collect();
-    out.sort();
-    Ok(out)
-}
-
-/// Reads a matrix file as `output::matrix_frame` writes it: the row labels (`hs_m` or
-/// `height_m`), then one `te_s=<Te>` or `period_s=<T>` column per period.
-fn read_matrix_file(path: &Path, quantity: &str, grid: &str, strategy: &str) -> Result<Matrix> {
-    let (df, _) = read_parquet(path)?;
-    let bad = |m: String| Error::file(path.display(), m);
-    let cols = df.columns();
-    let Some(first) = cols.first() else {
-        return Err(bad("no columns".into()));
-    };
-    let kind = match first.name().as_str() {
-        "hs_m" => GridKind::Irregular,
-        "height_m" => GridKind::Regular,
-        other => {
-            return Err(bad(format!(
-                "first column `{other}` is not hs_m or height_m"
-            )));
-        }
-    };
-    let f64s = |c: &polars::prelude::Column| -> Result<Vec<Option<f64>>> {
-        let c = c
-            .cast(&DataType::Float64)
-            .map_err(|e| bad(format!("column `{}`: {e}", c.name())))?;
-        Ok(c.f64()
-            .map_err(|e| bad(format!("column `{}`: {e}", c.name())))?
-            .iter()
-            .collect())
-    };
-    let heights: Vec<f64> = f64s(first)?
-        .into_iter()
-        .map(|v| v.unwrap_or(f64::NAN))
-        .collect();
-    let mut periods = Vec::new();
-    let mut values = vec![Vec::new(); heights.len()];
-    for c in &cols[1..] {
-        let label = c.name().as_str();
-        let t = label
-            .split_once('=')
-            .and_then(|(_, t)| t.parse::<f64>().ok())
-            .ok_or_else(|| bad(format!("column `{label}` is not `te_s=<Te>`")))?;
-        periods.push(t);
-        for (row, v) in values.iter_mut().zip(f64s(c)?) {
-            row.push(v);
-        }
-    }
-    Ok(Matrix {
-        quantity: quantity.into(),
-        grid: grid.into(),
-        kind,
-        strategy: strategy.into(),
-        heights,
-        periods,
-        values,
-    })
-}
-
-fn read_aep(path: &Path) -> Result<Vec<Aep>> {
-    let (df, _) = read_parquet(path)?;
-    let bad = |m: String| Error::file(path.display(), m);
-    let num = |name: &str| -> Result<Vec<f64>> {
-        let c = df
-            .column(name)
-            .and_then(|c| c.cast(&DataType::Float64))
-            .map_err(|e| bad(format!("column `{name}`: {e}")))?;
-        Ok(c.f64()
-            .map_err(|e| bad(format!("column `{name}`: {e}")))?
-            .iter()
-            .map(|v| v.unwrap_or(f64::NAN))
-            .collect())
-    };
-    let strategy: Vec<String> = df
-        .column("strategy")
-        .and_then(|c| c.cast(&DataType::String))
-        .map_err(|e| bad(format!("column `strategy`: {e}")))?
-        .str()
-        .map_err(|e| bad(format!("column `strategy`: {e}")))?
-        .iter()
-        .map(|s| s.unwrap_or("").to_string())
-        .collect();
-    let (e, cov, miss, hours) = (
-        num("aep_wh")?,
-        num("occurrence_covered")?,
-        num("occurrence_missing")?,
-        num("hours_per_year")?,
-    );
-    Ok((0..strategy.len())
-        .map(|i| Aep {
-            strategy: strategy[i].clone(),
-            aep_wh: e[i],
-            occurrence_covered: cov[i],
-            occurrence_missing: miss[i],
-            hours_per_year: hours[i],
-        })
-        .collect())
 }
 
 /// P × occurrence × hours per year, Wh/yr: each sea state's share of the AEP (the AEP is

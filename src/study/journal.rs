@@ -288,7 +288,7 @@ impl Journal {
             }
         }
         // Rewrite the clean part (drops a torn tail), then append.
-        crate::output::write_atomic(path, keep.as_bytes())?;
+        crate::atomic::write_atomic(path, keep.as_bytes())?;
         let file = std::fs::OpenOptions::new()
             .append(true)
             .open(path)
