@@ -198,7 +198,7 @@ fn test_consistency_of_declutching_with_the_exact_periodic_orbit_of_the_switchin
 }
 
 fn study(text: &str) -> Study {
-    Study::parse(text, "test.toml", &|_| Ok(0.9)).unwrap()
+    Study::parse(text, "test.toml").unwrap()
 }
 
 fn regular_study(h: f64, t: f64, strategies: &str) -> String {
@@ -389,7 +389,7 @@ tune = { lower = 0.0, upper = 1.2, scale = "half_height", max_evaluations = 20, 
 #[test]
 fn joint_damping_and_declutching_keys_are_validated_naming_key_and_line() {
     let err = |strategies: &str| {
-        Study::parse(&regular_study(1.0, 6.0, strategies), "s.toml", &|_| Ok(0.9))
+        Study::parse(&regular_study(1.0, 6.0, strategies), "s.toml")
             .unwrap_err()
             .to_string()
     };
@@ -420,7 +420,6 @@ fn joint_damping_and_declutching_keys_are_validated_naming_key_and_line() {
             "[[strategy]]\nname = \"d\"\nkind = \"declutch_duration\"\nduration_s = 0.5\n",
         ),
         "s.toml",
-        &|_| Ok(0.9),
     );
     assert!(ok.is_ok());
 }

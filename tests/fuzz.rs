@@ -326,8 +326,7 @@ fn mutated_study_files_validate_or_fail_clearly_in_bounded_time() {
             let file = f.display().to_string();
             let r = bounded(move || {
                 let text = String::from_utf8_lossy(&bytes).into_owned();
-                Study::parse(&text, &file, &wecstudy::cli::sweep::te_over_tp)
-                    .map(|s| s.cells().len())
+                Study::parse(&text, &file).map(|s| s.cells().len())
             });
             let ctx = format!("{name} case {case} (seed {seed}): {what}");
             match r {

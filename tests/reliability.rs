@@ -14,10 +14,6 @@ use wecstudy::study::sweep::{OUTSIDE_VALIDITY_LIMIT, SweepOptions, evaluate_cell
 use wecstudy::study::{CellEvaluator, CellMetrics, Status, Study};
 use wecstudy::{Error, Result};
 
-fn ratio(_gamma: f64) -> Result<f64> {
-    Ok(0.9)
-}
-
 /// A stand-in device: power grows with Hs; cells above `fail_above` fail; the buoy is
 /// outside the linear model for `outside` of the time; `radiation_limit_w` is the Falnes
 /// limit it reports (none: not checked).
@@ -107,7 +103,7 @@ fn study_with_wamit_files(dir: &Path) -> PathBuf {
 }
 
 fn load(f: &Path) -> Study {
-    Study::load(f, &ratio).unwrap()
+    Study::load(f).unwrap()
 }
 
 #[test]
@@ -287,9 +283,7 @@ fn a_grid_name_that_is_not_a_plain_file_name_is_refused_at_load() {
     let dir = common::temp_dir("rel-grid-name");
     for bad in ["../../x", "a/b", "", "x y"] {
         let text = study_text(&dir, "builtin", "linear_damping", bad);
-        let e = Study::parse(&text, "g.toml", &ratio)
-            .unwrap_err()
-            .to_string();
+        let e = Study::parse(&text, "g.toml").unwrap_err().to_string();
         assert!(
             e.starts_with("g.toml:") && e.contains("grid[0].name"),
             "{bad:?}: {e}"
@@ -357,9 +351,7 @@ fn limits_are_checked_at_load_before_any_simulation() {
         "transient_s = 80.0",
         "transient_s = 80.0\nwave_components = 2000000000",
     );
-    let e = Study::parse(&text, "w.toml", &ratio)
-        .unwrap_err()
-        .to_string();
+    let e = Study::parse(&text, "w.toml").unwrap_err().to_string();
     assert!(
         e.contains("simulation.wave_components") && e.contains("limit"),
         "{e}"
@@ -445,7 +437,7 @@ fn a_directory_as_device_hydro_is_named_a_directory() {
     let dir = common::temp_dir("rel-hydro-dir");
     std::fs::create_dir_all(dir.join("bemdir")).unwrap();
     let text = study_text(&dir, "bemdir", "linear_damping", "iec");
-    let e = Study::parse(&text, &dir.join("d.toml").display().to_string(), &ratio)
+    let e = Study::parse(&text, &dir.join("d.toml").display().to_string())
         .unwrap_err()
         .to_string();
     assert!(
@@ -634,9 +626,7 @@ fn a_range_too_long_to_count_is_an_error_not_an_overflow() {
         "te_s = [6.0, 8.0]",
         "te_s = { start = 4.0, stop = 13.0e30, step = 1.0 }",
     );
-    let e = Study::parse(&text, "r.toml", &ratio)
-        .unwrap_err()
-        .to_string();
+    let e = Study::parse(&text, "r.toml").unwrap_err().to_string();
     assert!(e.starts_with("r.toml:") && e.contains("too many"), "{e}");
 }
 

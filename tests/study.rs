@@ -14,11 +14,6 @@ use wecstudy::study::sweep::{SweepOptions, merge_records, run_sweep};
 use wecstudy::study::{CellEvaluator, CellMetrics, CellRecord, Status, Study};
 use wecstudy::{Error, Result};
 
-/// Te/Tp of JONSWAP γ = 3.3 as the tests' stand-in (the product asks the waves module).
-fn ratio(_gamma: f64) -> Result<f64> {
-    Ok(0.9)
-}
-
 /// A smooth analytic device for exercising the sweep machinery: one heaving body with
 /// constant coefficients in the frequency domain. Linear damping b gives the exact
 /// P(b) = ½ b |F a|² / ((B + b)² + X²), X = ω(m + A) − C/ω, maximal at
@@ -144,7 +139,7 @@ model = "haver_nyhus"
 }
 
 fn study_in(dir: &Path) -> Study {
-    Study::parse(&study_text(dir, ""), "analytic.toml", &ratio).expect("valid study")
+    Study::parse(&study_text(dir, ""), "analytic.toml").expect("valid study")
 }
 
 fn pool(n: usize) -> rayon::ThreadPool {
@@ -190,7 +185,7 @@ fn occurrence_hs_marginal_matches_the_lognormal_and_weibull_closed_forms() {
 #[test]
 fn north_sea_study_occurrence_covers_the_bulk_of_the_climate() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/north_sea.toml");
-    let study = Study::load(&path, &ratio).expect("north_sea.toml is valid");
+    let study = Study::load(&path).expect("north_sea.toml is valid");
     let site = study.site.as_ref().expect("north sea has a site");
     let g = &study.grids[site.grid];
     assert_eq!(
@@ -210,7 +205,7 @@ fn north_sea_study_occurrence_covers_the_bulk_of_the_climate() {
 fn tuned_damping_of_the_analytic_buoy_lands_on_b_opt() {
     let dir = common::temp_dir("study-bopt");
     let grid = "[[grid]]\nname = \"regular\"\nkind = \"regular\"\nheight_m = [2.0]\nperiod_s = [6.0, 8.0, 10.0]\n";
-    let mut study = Study::parse(&study_text(&dir, grid), "a.toml", &ratio).unwrap();
+    let mut study = Study::parse(&study_text(&dir, grid), "a.toml").unwrap();
     study.grids.remove(0);
     study.site = None;
     let recs = run_sweep(
@@ -425,7 +420,7 @@ fn shards_merged_equal_the_full_run() {
         )
         .unwrap();
         output::write_outputs(
-            &output::shard_dir(&study, shard),
+            &wecstudy::study::shards::dir(&study, shard),
             &study,
             &recs,
             &meta,
@@ -436,7 +431,7 @@ fn shards_merged_equal_the_full_run() {
     let merged = output::read_shards(&study).unwrap();
     assert_eq!(merged, full);
     // A missing shard is an error naming it.
-    std::fs::remove_dir_all(output::shard_dir(&study, Shard { k: 2, n: 3 })).unwrap();
+    std::fs::remove_dir_all(wecstudy::study::shards::dir(&study, Shard { k: 2, n: 3 })).unwrap();
     let err = output::read_shards(&study).unwrap_err().to_string();
     assert!(err.contains("shard 2 of 3"), "{err}");
     // Duplicated cells are refused too.
@@ -545,9 +540,7 @@ fn latching_threshold_is_tuned_within_its_bounds() {
 // ---------- bad study files fail before any simulation, naming key and line ----------
 
 fn parse_err(text: &str) -> String {
-    Study::parse(text, "bad.toml", &ratio)
-        .unwrap_err()
-        .to_string()
+    Study::parse(text, "bad.toml").unwrap_err().to_string()
 }
 
 fn good() -> String {
@@ -601,7 +594,7 @@ fn an_electrical_objective_for_the_thesis_ptos_damping_baseline_is_an_error() {
     );
     // The same study on the mechanical objective is fine.
     let ok = text.replace("objective = \"electrical\"", "objective = \"mechanical\"");
-    assert!(Study::parse(&ok, "ok.toml", &ratio).is_ok());
+    assert!(Study::parse(&ok, "ok.toml").is_ok());
 }
 
 #[test]
@@ -676,7 +669,7 @@ fn the_shipped_study_files_are_valid() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("studies")
             .join(f);
-        Study::load(&path, &ratio).unwrap_or_else(|e| panic!("{f}: {e}"));
+        Study::load(&path).unwrap_or_else(|e| panic!("{f}: {e}"));
     }
 }
 
@@ -821,7 +814,7 @@ tune = {{ lower = 1.0e4, upper = 5.0e6, max_evaluations = 25, tolerance = 1e-3 }
 "#,
         out = dir.display()
     );
-    let study = Study::parse(&text, "bopt.toml", &wecstudy::cli::sweep::te_over_tp).unwrap();
+    let study = Study::parse(&text, "bopt.toml").unwrap();
     let ev = SimulationEvaluator::new(&study).unwrap();
     let fd = ev.model().frequency_domain().unwrap();
     let recs = run_sweep(&study, &ev, &SweepOptions::default()).unwrap();
@@ -938,12 +931,7 @@ fn cli_sweep_shards_and_merge_write_the_documented_files_and_agree() {
 #[test]
 fn the_shared_excitation_run_equals_the_models_own_simulation() {
     let dir = common::temp_dir("study-shared-exc");
-    let study = Study::parse(
-        &tiny_study(&dir),
-        "tiny.toml",
-        &wecstudy::cli::sweep::te_over_tp,
-    )
-    .unwrap();
+    let study = Study::parse(&tiny_study(&dir), "tiny.toml").unwrap();
     let ev = SimulationEvaluator::new(&study).unwrap();
     let cells = study.cells();
     let strategies = [
@@ -1033,7 +1021,7 @@ fn plot_draws_the_matrices_the_sweep_wrote_with_a_failed_seed_blank() {
     let text = study_text(&dir, "")
         .replace("name = \"phase_control\"", "name = \"alpha\"")
         .replace("name = \"linear_damping\"", "name = \"beta\"");
-    let study = Study::parse(&text, "analytic.toml", &ratio).expect("valid study");
+    let study = Study::parse(&text, "analytic.toml").expect("valid study");
     let ev = OneSeedFails(Analytic { fail_above: 99.0 });
     let records = run_sweep(&study, &ev, &SweepOptions::default()).unwrap();
     let failed: Vec<&CellRecord> = records

@@ -61,8 +61,7 @@ fn line(what: &str, recs: &[CellRecord], secs: f64) {
 /// Runs the benchmark and prints its figures.
 pub fn run() -> anyhow::Result<()> {
     let path = study_path();
-    let te_over_tp = crate::cli::sweep::te_over_tp;
-    let mut study = Study::load(&path, &te_over_tp)?;
+    let mut study = Study::load(&path)?;
     study.output_dir =
         std::env::temp_dir().join(format!("wecstudy-bench-sweep-{}", std::process::id()));
     let t0 = Instant::now();

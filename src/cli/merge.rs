@@ -24,7 +24,7 @@ pub struct Args {
 
 /// Runs `wecstudy merge`; the exit status is the sweep's ([`crate::cli::sweep::exit_status`]).
 pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
-    let study = Study::load(&args.study, &crate::cli::sweep::te_over_tp)?;
+    let study = Study::load(&args.study)?;
     // The study folder's lock, taken before the shards are read: no shard can still be
     // writing, and no other merge or sweep writes the folder meanwhile.
     let unit = output::unit::Unit::begin(&study.output_dir, None, false)?;

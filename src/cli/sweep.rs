@@ -38,11 +38,6 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// Te/Tp of a JONSWAP spectrum of peak enhancement `gamma`, from the waves module.
-pub fn te_over_tp(gamma: f64) -> crate::Result<f64> {
-    crate::waves::te_over_tp(&crate::waves::SpectrumShape::jonswap(gamma))
-}
-
 /// The commit of the source tree this binary was built from, when it is a git checkout.
 pub fn git_commit() -> Option<String> {
     let out = std::process::Command::new("git")
@@ -137,7 +132,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
         None => Shard::ALL,
     };
     // Everything that can be wrong in the file is found here, before any simulation.
-    let study = Study::load(&args.study, &te_over_tp)?;
+    let study = Study::load(&args.study)?;
     let evaluator = crate::study::evaluator::SimulationEvaluator::new(&study)?;
     let model = evaluator.model();
     println!("drag: {}", model.device.drag.describe(&model.hydro)?);
@@ -177,7 +172,7 @@ pub fn sweep<E: CellEvaluator>(
         output::unit::Unit::begin(&study.output_dir, None, resume)?
     } else {
         output::unit::Unit::begin(
-            &output::shard_dir(study, shard),
+            &crate::study::shards::dir(study, shard),
             Some(&study.output_dir),
             resume,
         )?

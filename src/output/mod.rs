@@ -33,9 +33,9 @@ pub use summary::{bounds_line, summary_markdown};
 use crate::Error;
 use crate::Result;
 use crate::atomic::write_atomic;
-use crate::study::Study;
 use crate::study::matrix::Matrices;
 use crate::study::sweep::CellRecord;
+use crate::study::{Study, shards};
 
 /// Writes everything of a study as the new set of `study.output_dir` (staged, swapped in
 /// whole under the folder's lock, [`mod@unit`]); returns the files written.
@@ -98,88 +98,20 @@ pub fn write_outputs(
     Ok(written)
 }
 
-/// Where shard `k` of `n` writes: `<output_dir>/shard-K-of-N/`.
-pub fn shard_dir(study: &Study, shard: crate::study::grid::Shard) -> PathBuf {
-    study
-        .output_dir
-        .join(format!("shard-{}-of-{}", shard.k, shard.n))
-}
-
-/// Reads every `shard-K-of-N/cells.parquet` of the study, checks that all N shards are there,
-/// each run on the same input files as `study` (the SHA-256 of the study file and of its BEM
-/// data: an error names a file that differs), and joins them.
+/// Reads every `shard-K-of-N/cells.parquet` of the study ([`crate::study::shards`] finds them
+/// and checks that all N are there, each run on the same input files as `study` and holding
+/// its cells) and joins them.
 pub fn read_shards(study: &Study) -> Result<Vec<CellRecord>> {
-    let dir = &study.output_dir;
-    let entries = std::fs::read_dir(dir)
-        .map_err(|e| Error::file(dir.display(), format!("cannot list shards: {e}")))?;
-    let mut found: Vec<(usize, usize, PathBuf)> = Vec::new();
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        let Some(rest) = name.strip_prefix("shard-") else {
-            continue;
-        };
-        let Some((k, n)) = rest.split_once("-of-") else {
-            continue;
-        };
-        if let (Ok(k), Ok(n)) = (k.parse::<usize>(), n.parse::<usize>()) {
-            found.push((k, n, e.path()));
-        }
-    }
-    let Some(n) = found.iter().map(|f| f.1).max() else {
-        return Err(Error::file(
-            dir.display(),
-            "no shard-K-of-N folders: run `wecstudy sweep --shard K/N` first",
-        ));
-    };
-    if let Some(f) = found.iter().find(|f| f.1 != n) {
-        return Err(Error::file(
-            f.2.display(),
-            format!(
-                "shards of {} and of {n} are mixed: remove the stale ones",
-                f.1
-            ),
-        ));
-    }
-    found.sort();
     let mut parts = Vec::new();
-    for k in 1..=n {
-        let Some(f) = found.iter().find(|f| f.0 == k) else {
-            return Err(Error::file(
-                dir.display(),
-                format!("shard {k} of {n} is missing"),
-            ));
-        };
-        let p = f.2.join("cells.parquet");
-        if !p.exists() {
-            return Err(Error::file(
-                p.display(),
-                format!("shard {k} of {n} has not finished (no cells.parquet)"),
-            ));
-        }
+    for (shard, p) in shards::find(study)? {
         let (recs, kv) = read_cells(&p)?;
-        let Some(inputs) = metadata_value(&kv, "wecstudy.inputs") else {
-            return Err(Error::file(
-                p.display(),
-                "has no `wecstudy.inputs` metadata (the SHA-256 of its input files): rerun the shard",
-            ));
-        };
-        crate::study::provenance::check_same(
-            &crate::study::provenance::Input::parse_list(inputs),
-            &study.inputs,
-            &format!("shard {k} of {n} ({})", p.display()),
+        shards::check(
+            study,
+            shard,
+            &p,
+            &recs,
+            metadata_value(&kv, "wecstudy.inputs"),
         )?;
-        let expected = crate::study::grid::Shard { k, n }
-            .select(study.cells())
-            .len();
-        if recs.len() != expected {
-            return Err(Error::file(
-                p.display(),
-                format!(
-                    "holds {} cells, shard {k} of {n} has {expected}",
-                    recs.len()
-                ),
-            ));
-        }
         parts.push(recs);
     }
     crate::study::sweep::merge_records(study, parts)

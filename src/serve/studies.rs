@@ -169,9 +169,7 @@ pub struct Sweep {
 
 /// Starts `program sweep <file> --resume --quiet` (the file is validated first).
 pub fn start_sweep(program: &Path, file: &Path) -> Result<Sweep> {
-    let study = crate::study::Study::load(file, &|g| {
-        crate::waves::te_over_tp(&crate::waves::SpectrumShape::jonswap(g))
-    })?;
+    let study = crate::study::Study::load(file)?;
     let total = study.cells().len();
     let mut child = Command::new(program)
         .arg("sweep")

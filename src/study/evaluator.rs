@@ -9,7 +9,7 @@
 //! ```no_run
 //! use wecstudy::study::{Study, evaluator::SimulationEvaluator, sweep::{run_sweep, SweepOptions}};
 //! # fn main() -> wecstudy::Result<()> {
-//! let study = Study::load("studies/north_sea.toml".as_ref(), &wecstudy::cli::sweep::te_over_tp)?;
+//! let study = Study::load("studies/north_sea.toml".as_ref())?;
 //! let ev = SimulationEvaluator::new(&study)?;          // loads the BEM data, fits the radiation
 //! let records = run_sweep(&study, &ev, &SweepOptions::default())?;
 //! # Ok(()) }
@@ -22,7 +22,7 @@ use crate::simulation::config::SimulationConfig;
 use crate::simulation::{Model, Response};
 use crate::study::bounds::PowerBounds;
 use crate::study::grid::{Cell, SeaStateSpec};
-use crate::study::{CellEvaluator, CellMetrics, SpectrumShape, Study};
+use crate::study::{CellEvaluator, CellMetrics, Study};
 use crate::waves::{self, SeaState, WaveComponents, WaveExcitation};
 use crate::{Error, Result};
 
@@ -59,10 +59,7 @@ impl SimulationEvaluator {
             keep_series: false,
             ..study.simulation.clone()
         };
-        let shape = match study.spectrum {
-            SpectrumShape::Jonswap { gamma } => waves::SpectrumShape::jonswap(gamma),
-            SpectrumShape::PiersonMoskowitz => waves::SpectrumShape::PiersonMoskowitz,
-        };
+        let shape = study.spectrum.clone();
         Ok(SimulationEvaluator {
             model,
             config,

@@ -4,7 +4,7 @@
 //! ```no_run
 //! use wecstudy::study::{Study, sweep::{run_sweep, SweepOptions}};
 //! # fn demo(evaluator: &impl wecstudy::study::CellEvaluator) -> wecstudy::Result<()> {
-//! let study = Study::load("studies/north_sea.toml".as_ref(), &|_gamma| Ok(0.9))?; // fails before any simulation
+//! let study = Study::load("studies/north_sea.toml".as_ref())?; // fails before any simulation
 //! let records = run_sweep(&study, evaluator, &SweepOptions::default())?;
 //! # Ok(()) }
 //! ```
@@ -22,6 +22,7 @@ pub mod matrix;
 pub mod occurrence;
 pub mod provenance;
 pub mod schema;
+pub mod shards;
 pub mod sweep;
 pub mod tuning;
 
@@ -30,42 +31,12 @@ use std::path::{Path, PathBuf};
 use toml::Spanned;
 
 use crate::simulation::config::{DeviceConfig, SimulationConfig};
+use crate::waves::SpectrumShape;
 use crate::{Error, Result};
 use grid::{Cell, Grid};
 use schema::{Axis, BoundScale, GridKind, Objective, StrategyKind, StudyFile};
 
 pub use sweep::{CellEvaluator, CellMetrics, CellRecord, Params, Status};
-
-/// The spectral shape of irregular sea states.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SpectrumShape {
-    /// JONSWAP with peak enhancement γ (DNV-RP-C205 form, model.md section 1).
-    Jonswap {
-        /// γ ≥ 1.
-        gamma: f64,
-    },
-    /// Pierson–Moskowitz / Bretschneider (JONSWAP with γ = 1).
-    PiersonMoskowitz,
-}
-
-impl SpectrumShape {
-    /// γ (1 for Pierson–Moskowitz).
-    pub fn gamma(&self) -> f64 {
-        match *self {
-            SpectrumShape::Jonswap { gamma } => gamma,
-            SpectrumShape::PiersonMoskowitz => 1.0,
-        }
-    }
-    /// A description for metadata.
-    pub fn describe(&self) -> String {
-        match *self {
-            SpectrumShape::Jonswap { gamma } => {
-                format!("JONSWAP gamma={gamma} (DNV-RP-C205, sigma 0.07/0.09, m0 = Hs^2/16)")
-            }
-            SpectrumShape::PiersonMoskowitz => "Pierson-Moskowitz (JONSWAP gamma=1)".to_string(),
-        }
-    }
-}
 
 pub use crate::control::ThresholdRule;
 
@@ -242,17 +213,17 @@ impl Ctx<'_> {
 }
 
 impl Study {
-    /// Reads and validates a study file. `te_over_tp(γ)` gives the spectrum's Te/Tp (the waves
-    /// module computes it numerically). Errors name the file, line and key.
-    pub fn load(path: &Path, te_over_tp: &dyn Fn(f64) -> Result<f64>) -> Result<Study> {
+    /// Reads and validates a study file (the spectrum's Te/Tp from [`crate::waves::te_over_tp`]).
+    /// Errors name the file, line and key.
+    pub fn load(path: &Path) -> Result<Study> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| Error::file(&file, format!("cannot read: {e}")))?;
-        Study::parse(&text, &file, te_over_tp)
+        Study::parse(&text, &file)
     }
 
     /// Validates a study file's text; `file` names it in errors.
-    pub fn parse(text: &str, file: &str, te_over_tp: &dyn Fn(f64) -> Result<f64>) -> Result<Study> {
+    pub fn parse(text: &str, file: &str) -> Result<Study> {
         let raw = StudyFile::parse(text, file)?;
         let cx = Ctx { text, file };
         let name = raw.study.name.get_ref().trim().to_string();
@@ -283,7 +254,7 @@ impl Study {
                         format!("must be in [1, 20], got {g}"),
                     );
                 }
-                SpectrumShape::Jonswap { gamma: g }
+                SpectrumShape::jonswap(g)
             }
             "pierson_moskowitz" => SpectrumShape::PiersonMoskowitz,
             other => {
@@ -773,7 +744,7 @@ impl Study {
 
         let has_irregular = grids.iter().any(|g| g.kind == GridKind::Irregular);
         let te_over_tp = if has_irregular {
-            te_over_tp(spectrum.gamma())?
+            crate::waves::te_over_tp(&spectrum)?
         } else {
             1.0
         };

@@ -79,6 +79,24 @@ impl SpectrumShape {
         }
     }
 
+    /// A one-line description (for the metadata of a study's files and its summary).
+    pub fn describe(&self) -> String {
+        match self {
+            SpectrumShape::Jonswap {
+                gamma,
+                sigma_low,
+                sigma_high,
+            } => format!(
+                "JONSWAP gamma={gamma} (DNV-RP-C205, sigma {sigma_low}/{sigma_high}, m0 = Hs^2/16)"
+            ),
+            SpectrumShape::PiersonMoskowitz => "Pierson-Moskowitz (JONSWAP gamma=1)".to_string(),
+            SpectrumShape::Tabulated { omega, .. } => format!(
+                "tabulated ({} points, scaled to m0 = Hs^2/16 and peak 2 pi/Tp)",
+                omega.len()
+            ),
+        }
+    }
+
     /// Checks the shape's own parameters; errors name the field.
     pub fn validate(&self) -> Result<()> {
         match self {
