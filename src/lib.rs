@@ -18,11 +18,21 @@
 //! | [`integrator`] | adaptive Dormand–Prince 4(5) with dense output and located events |
 //! | [`simulation`] | the hybrid model assembled: state, right-hand side, events, the response of one run |
 //! | [`study`] | study files, sea-state grids, tuning, parallel sweeps, occurrence tables and AEP |
-//! | [`output`] | Parquet and text output |
+//! | [`output`] | a study's result files: the `cells.parquet` schema, the matrix files, `summary.md`, the run's metadata |
+//! | [`reproduce`] | the thesis's experiments (figs. 2.6, 4.1–4.7) returning the records [`figures`] draws |
 //! | [`figures`] | the thesis's figures and power-matrix plots |
 //! | [`report`] | a study's results read back, heat maps as SVG, the self-contained report.html |
 //! | [`serve`] | the local web app (`wecstudy serve`) |
-//! | [`cli`] | the command line (the only place besides [`output`] that touches files and the terminal) |
+//! | [`mod@bench`] | timing runs of the hot paths (`wecstudy bench`) |
+//! | [`cli`] | the command line: one file per subcommand, parsing arguments, calling the library, printing |
+//!
+//! Beside them: [`error`] (the crate's `Error`: file:line, field, numerical) and [`atomic`]
+//! (a file written whole through a temporary name and a rename), which every layer may use.
+//! Imports go one way, down the table (`tests/layers.rs` holds it, docs/architecture.md has
+//! the map). Files and the terminal are touched at the edges only: [`cli`] (arguments,
+//! printing), [`output`], [`report`], [`serve`], [`figures`] and [`mod@bench`] (result, page,
+//! image and timing files), and the readers of [`hydro`] (BEM files) and [`study`] (study
+//! files, the journal, shard folders).
 //!
 //! The model itself is written out equation by equation in `docs/model.md`.
 //! Equation numbers in brackets, e.g. [2.48], are the thesis's.
@@ -40,6 +50,7 @@ pub mod integrator;
 pub mod simulation;
 pub mod study;
 pub mod output;
+pub mod reproduce;
 pub mod figures;
 pub mod report;
 pub mod serve;

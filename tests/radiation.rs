@@ -698,7 +698,7 @@ fn fit_parquet_holds_data_and_fit_and_leaves_no_temporary_file() {
     let rf = fit(&hydro, &FitOptions::default()).unwrap();
     let dir = common::temp_dir("radiation-fit-parquet");
     let path = dir.join("fit.parquet");
-    wecstudy::cli::fit::write_parquet(&rf, &path).unwrap();
+    wecstudy::output::fit::write_fit(&rf, &path).unwrap();
     let df = ParquetReader::new(std::fs::File::open(&path).unwrap())
         .finish()
         .unwrap();
@@ -721,6 +721,6 @@ fn fit_parquet_holds_data_and_fit_and_leaves_no_temporary_file() {
     assert_eq!(leftovers.len(), 1, "{leftovers:?}");
     // A directory that does not exist: an error, and nothing written.
     let bad = dir.join("missing/fit.parquet");
-    assert!(wecstudy::cli::fit::write_parquet(&rf, &bad).is_err());
+    assert!(wecstudy::output::fit::write_fit(&rf, &bad).is_err());
     assert!(!bad.exists());
 }

@@ -293,7 +293,7 @@ fn a_grid_name_that_is_not_a_plain_file_name_is_refused_at_load() {
 
 #[test]
 fn exit_codes_tell_a_scheduler_whether_cells_failed_or_were_flagged() {
-    use wecstudy::cli::sweep::{EXIT_FAILED_CELLS, EXIT_FLAGGED_CELLS, exit_status};
+    use wecstudy::cli::outcome::{EXIT_FAILED_CELLS, EXIT_FLAGGED_CELLS, exit_status};
     let dir = common::temp_dir("rel-exit");
     let f = dir.join("rel.toml");
     std::fs::write(&f, study_text(&dir, "builtin", "linear_damping", "iec")).unwrap();

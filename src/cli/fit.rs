@@ -16,7 +16,6 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::Context;
-use polars::prelude::{Column, DataFrame};
 
 use crate::hydro::{Dof, HydroData, LoadOptions};
 use crate::radiation::{FitOptions, PairSelection, RadiationFit, fit};
@@ -71,7 +70,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let rf = fit(&hydro, &opts)?;
     print!("{}", report(&hydro, &rf));
     if let Some(out) = &args.out {
-        write_parquet(&rf, Path::new(out))?;
+        crate::output::fit::write_fit(&rf, Path::new(out))?;
         println!("wrote {out}");
     }
     Ok(())
@@ -145,53 +144,4 @@ pub fn report(hydro: &HydroData, rf: &RadiationFit) -> String {
         );
     }
     s
-}
-
-/// Writes data and fit of every pair to `path` as Parquet (long format, module docs), through
-/// a temporary file in the same directory that is renamed at the end.
-pub fn write_parquet(rf: &RadiationFit, path: &Path) -> anyhow::Result<()> {
-    let (mut pair, mut domain, mut qty) = (Vec::new(), Vec::new(), Vec::new());
-    let (mut x, mut data, mut fitv): (Vec<f64>, Vec<Option<f64>>, Vec<f64>) =
-        (Vec::new(), Vec::new(), Vec::new());
-    for p in &rf.pairs {
-        let name = format!("{}-{}", rf.dofs[p.i], rf.dofs[p.j]);
-        let mut push = |d: &str, q: &str, xv: f64, dv: Option<f64>, fv: f64| {
-            pair.push(name.clone());
-            domain.push(d.to_string());
-            qty.push(q.to_string());
-            x.push(xv);
-            data.push(dv);
-            fitv.push(fv);
-        };
-        for (k, &w) in p.data.omega.iter().enumerate() {
-            push("frequency", "B", w, Some(p.data.damping[k]), p.damping(w));
-            push(
-                "frequency",
-                "A_minus_Ainf",
-                w,
-                Some(p.data.added_mass_rel[k]),
-                p.added_mass_rel(w),
-            );
-        }
-        for (k, &t) in p.t.iter().enumerate() {
-            push("time", "K", t, Some(p.k_data[k]), p.impulse(t));
-        }
-        for &w in &p.grid {
-            push("grid", "ReK", w, None, p.damping(w));
-        }
-    }
-    let height = x.len();
-    let mut df = DataFrame::new(
-        height,
-        vec![
-            Column::new("pair".into(), pair),
-            Column::new("domain".into(), domain),
-            Column::new("x".into(), x),
-            Column::new("quantity".into(), qty),
-            Column::new("data".into(), data),
-            Column::new("fit".into(), fitv),
-        ],
-    )?;
-    crate::output::write_parquet(path, &mut df, &[])?;
-    Ok(())
 }

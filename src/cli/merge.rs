@@ -22,7 +22,7 @@ pub struct Args {
     pub study: PathBuf,
 }
 
-/// Runs `wecstudy merge`; the exit status is the sweep's ([`crate::cli::sweep::exit_status`]).
+/// Runs `wecstudy merge`; the exit status is the sweep's ([`crate::cli::outcome::exit_status`]).
 pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let study = Study::load(&args.study)?;
     // The study folder's lock, taken before the shards are read: no shard can still be
@@ -31,12 +31,12 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let records = output::read_shards(&study)?;
     let mut meta = output::study_metadata(
         &study,
-        &crate::cli::sweep::now_utc(),
-        crate::cli::sweep::git_commit().as_deref(),
+        &output::metadata::now_utc(),
+        output::metadata::git_commit().as_deref(),
     );
     meta.push(("wecstudy.merged_shards".into(), "yes".into()));
     output::write_outputs(unit.staging(), &study, &records, &meta, true)?;
     let files = unit.commit()?;
-    crate::cli::sweep::report(&study, &records, &files, 0.0, 0, true);
-    crate::cli::sweep::exit_status(&records).map(std::process::ExitCode::from)
+    crate::cli::outcome::report(&study, &records, &files, 0.0, 0, true);
+    crate::cli::outcome::exit_status(&records).map(std::process::ExitCode::from)
 }

@@ -8,6 +8,7 @@ pub mod figures;
 pub mod fit;
 pub mod hydro;
 pub mod merge;
+pub mod outcome;
 pub mod plot;
 pub mod report;
 pub mod serve;

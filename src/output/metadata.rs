@@ -11,6 +11,26 @@
 
 use crate::study::Study;
 
+/// The commit of the source tree this binary was built from, when it is a git checkout.
+pub fn git_commit() -> Option<String> {
+    let out = std::process::Command::new("git")
+        .args(["-C", env!("CARGO_MANIFEST_DIR"), "rev-parse", "HEAD"])
+        .stderr(std::process::Stdio::null())
+        .output()
+        .ok()?;
+    let s = String::from_utf8(out.stdout).ok()?.trim().to_string();
+    (out.status.success() && !s.is_empty()).then_some(s)
+}
+
+/// The current UTC time, ISO 8601.
+pub fn now_utc() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    iso_utc(secs)
+}
+
 /// UTC time `secs` after the Unix epoch as `YYYY-MM-DDThh:mm:ssZ`.
 pub fn iso_utc(secs: u64) -> String {
     let days = (secs / 86_400) as i64;

@@ -18,6 +18,7 @@
 use std::path::{Path, PathBuf};
 
 pub mod cells;
+pub mod fit;
 pub mod matrices;
 pub mod metadata;
 pub mod parquet;
