@@ -348,7 +348,7 @@ fn test_consistency_of_the_run_form_with_simulate() {
     let server = Server::start(&f.results, &f.run_study);
     let free = "sea.kind=regular&sea.height=1.5&sea.period=8&control.kind=none&label=no control";
     let latched =
-        "sea.kind=regular&sea.height=1.5&sea.period=8&control.kind=latch-threshold&label=latching";
+        "sea.kind=regular&sea.height=1.5&sea.period=8&control.kind=latch_threshold&label=latching";
     let url = server.url(&run_link(&[free, latched]));
     let t0 = Instant::now();
     let page = load(&browser, &url, 60_000, None);
@@ -381,7 +381,7 @@ fn test_consistency_of_the_run_form_with_simulate() {
             "--period",
             "8",
             "--strategy",
-            "latch-threshold",
+            "latch_threshold",
         ])
         .output()
         .expect("run simulate");

@@ -423,3 +423,37 @@ fn joint_damping_and_declutching_keys_are_validated_naming_key_and_line() {
     );
     assert!(ok.is_ok());
 }
+
+#[test]
+fn the_old_kebab_case_kinds_are_refused_naming_the_snake_case_spelling() {
+    for (old, new) in [
+        ("latch-threshold", "latch_threshold"),
+        ("linear-damping", "linear_damping"),
+        ("latch-duration", "latch_duration"),
+        ("declutch-duration", "declutch_duration"),
+    ] {
+        // a [control] table (case files, `simulate --strategy`, the web app's form)
+        let e = toml::from_str::<Strategy>(&format!("kind = \"{old}\"\nduration_s = 1.0"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(&format!("spelled `{new}` now")), "{old}: {e}");
+        // a study file's [[strategy]]
+        let text = regular_study(
+            1.0,
+            6.0,
+            &format!("[[strategy]]\nname = \"s\"\nkind = \"{old}\"\nduration_s = 0.5\n"),
+        );
+        let e = Study::parse(&text, "s.toml").unwrap_err().to_string();
+        assert!(e.contains(&format!("spelled `{new}` now")), "{old}: {e}");
+    }
+    // the new spelling reads, and a field of another kind is named
+    let s: Strategy = toml::from_str("kind = \"linear_damping\"\ndamping_n_s_per_m = 2e5").unwrap();
+    assert_eq!(s.name(), "linear_damping");
+    let e = toml::from_str::<Strategy>("kind = \"none\"\nduration_s = 1.0")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`duration_s` does not apply to kind `none`"),
+        "{e}"
+    );
+}

@@ -483,7 +483,7 @@ fn simulate_resolves_device_hydro_from_the_study_files_folder_as_sweep_does() {
             "--period",
             "8",
             "--strategy",
-            "linear-damping",
+            "linear_damping",
             "--param",
             "damping_n_s_per_m=2e5",
         ])
@@ -518,7 +518,7 @@ fn a_failed_simulate_writes_no_file_and_calls_a_stiff_run_stiff() {
             "--period",
             "8",
             "--strategy",
-            "linear-damping",
+            "linear_damping",
             "--param",
             "damping_n_s_per_m=1e15",
             "--out",

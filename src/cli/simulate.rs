@@ -2,8 +2,8 @@
 //! series to Parquet and a printed summary.
 //!
 //! ```text
-//! wecstudy simulate study.toml --height 2.26 --period 8 --strategy latch-threshold --out run.parquet
-//! wecstudy simulate study.toml --hs 2.26 --te 8 --strategy linear-damping --param damping_n_s_per_m=3e5
+//! wecstudy simulate study.toml --height 2.26 --period 8 --strategy latch_threshold --out run.parquet
+//! wecstudy simulate study.toml --hs 2.26 --te 8 --strategy linear_damping --param damping_n_s_per_m=3e5
 //! wecstudy simulate study.toml --hs 2 --te 9 --param simulation.duration_s=1200 --param device.drag.cd.heave=0.4
 //! ```
 //!
@@ -50,7 +50,7 @@ pub struct Args {
     /// Period T of a regular wave, s (with --height).
     #[arg(long, requires = "height")]
     pub period: Option<f64>,
-    /// Control: none, linear-damping, latch-threshold, latch-duration (default: the file's, else latch-threshold).
+    /// Control: none, linear_damping, latch_threshold, latch_duration (default: the file's, else latch_threshold).
     #[arg(long)]
     pub strategy: Option<String>,
     /// key=value settings (bare key: the strategy's, e.g. threshold_m=0.4; or a dotted path).

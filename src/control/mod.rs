@@ -5,7 +5,7 @@
 //!
 //! ```
 //! use wecstudy::control::{Controller, ControlContext, Strategy, ThresholdRule, LatchSide};
-//! let s: Strategy = toml::from_str("kind = \"latch-threshold\"").unwrap();
+//! let s: Strategy = toml::from_str("kind = \"latch_threshold\"").unwrap();
 //! assert_eq!(s, Strategy::LatchThreshold { threshold_m: None, rule: ThresholdRule::Thesis, damping_n_s_per_m: None });
 //! let ctx = ControlContext { wave_height_m: 2.26, wave_period_s: 8.0, natural_period_s: 2.7, pto_damping_n_s_per_m: 2e5 };
 //! let c = Controller::new(&s, &ctx).unwrap();
@@ -20,9 +20,91 @@ use serde::{Deserialize, Serialize};
 
 use crate::{Error, Result};
 
+/// The control strategies a study can compare (model.md section 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StrategyKind {
+    /// PTO engaged, no latching (the thesis's figure 4.6 baseline).
+    None,
+    /// Linear damper µ_damp on the oscillator [3.12].
+    LinearDamping,
+    /// Latch at zero heave velocity, release on an elevation threshold [2.60].
+    LatchThreshold,
+    /// Latch at zero heave velocity, release after a fixed duration.
+    LatchDuration,
+    /// Switch the PTO damping off at zero heave velocity for a fixed duration (declutching).
+    DeclutchDuration,
+}
+
+impl StrategyKind {
+    /// The name used in study and case files (`kind = "latch_threshold"`) and results.
+    pub fn name(self) -> &'static str {
+        match self {
+            StrategyKind::None => "none",
+            StrategyKind::LinearDamping => "linear_damping",
+            StrategyKind::LatchThreshold => "latch_threshold",
+            StrategyKind::LatchDuration => "latch_duration",
+            StrategyKind::DeclutchDuration => "declutch_duration",
+        }
+    }
+
+    /// True for the kinds that switch at velocity zeros (latching, declutching): their
+    /// damping while engaged can be tuned jointly with their own parameter.
+    pub fn switches(self) -> bool {
+        matches!(
+            self,
+            StrategyKind::LatchThreshold
+                | StrategyKind::LatchDuration
+                | StrategyKind::DeclutchDuration
+        )
+    }
+}
+
+impl StrategyKind {
+    /// Every kind, in the order of the documentation.
+    pub const ALL: [StrategyKind; 5] = [
+        StrategyKind::None,
+        StrategyKind::LinearDamping,
+        StrategyKind::LatchThreshold,
+        StrategyKind::LatchDuration,
+        StrategyKind::DeclutchDuration,
+    ];
+
+    /// The kind named `s`; the old kebab-case spelling (`latch-threshold`) is refused with a
+    /// message naming the new one, anything else with the list of kinds.
+    pub fn parse(s: &str) -> std::result::Result<StrategyKind, String> {
+        if let Some(k) = Self::ALL.iter().find(|k| k.name() == s) {
+            return Ok(*k);
+        }
+        if let Some(k) = Self::ALL.iter().find(|k| k.name() == s.replace('-', "_")) {
+            return Err(format!(
+                "strategy kind `{s}` is spelled `{}` now (snake_case, as every value in a study file)",
+                k.name()
+            ));
+        }
+        let names: Vec<&str> = Self::ALL.iter().map(|k| k.name()).collect();
+        Err(format!(
+            "unknown strategy kind `{s}`, expected one of {}",
+            names.join(", ")
+        ))
+    }
+}
+
+impl<'de> Deserialize<'de> for StrategyKind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        StrategyKind::parse(&s).map_err(serde::de::Error::custom)
+    }
+}
+
+impl Serialize for StrategyKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
 /// Which closed form of the release threshold to use when none is given.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all = "snake_case")]
 pub enum ThresholdRule {
     /// The thesis's [2.60]: η_thres = (H/2)(1 − sin(π T_N / 2T)) (the default).
     #[default]
@@ -31,9 +113,10 @@ pub enum ThresholdRule {
     Timing,
 }
 
-/// What the controller does, tagged by `kind` in a study file.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+/// What the controller does, tagged by `kind` in a study or case file (`kind =
+/// "latch_threshold"`; its fields beside it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Strategy {
     /// No control: the PTO engaged with its own configured damping, never latched.
     None,
@@ -75,6 +158,83 @@ pub enum Strategy {
     },
 }
 
+/// A `[control]` table as written: `kind` and whichever fields it has.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StrategyTable {
+    kind: StrategyKind,
+    threshold_m: Option<f64>,
+    rule: Option<ThresholdRule>,
+    damping_n_s_per_m: Option<f64>,
+    duration_s: Option<f64>,
+}
+
+impl StrategyTable {
+    fn strategy(self) -> std::result::Result<Strategy, String> {
+        let kind = self.kind.name();
+        let not_for = |field: &str, given: bool| {
+            if given {
+                Err(format!("`{field}` does not apply to kind `{kind}`"))
+            } else {
+                Ok(())
+            }
+        };
+        let need = |field: &str, v: Option<f64>| {
+            v.ok_or_else(|| format!("missing field `{field}` (kind `{kind}`)"))
+        };
+        Ok(match self.kind {
+            StrategyKind::None => {
+                not_for("threshold_m", self.threshold_m.is_some())?;
+                not_for("rule", self.rule.is_some())?;
+                not_for("damping_n_s_per_m", self.damping_n_s_per_m.is_some())?;
+                not_for("duration_s", self.duration_s.is_some())?;
+                Strategy::None
+            }
+            StrategyKind::LinearDamping => {
+                not_for("threshold_m", self.threshold_m.is_some())?;
+                not_for("rule", self.rule.is_some())?;
+                not_for("duration_s", self.duration_s.is_some())?;
+                Strategy::LinearDamping {
+                    damping_n_s_per_m: need("damping_n_s_per_m", self.damping_n_s_per_m)?,
+                }
+            }
+            StrategyKind::LatchThreshold => {
+                not_for("duration_s", self.duration_s.is_some())?;
+                Strategy::LatchThreshold {
+                    threshold_m: self.threshold_m,
+                    rule: self.rule.unwrap_or_default(),
+                    damping_n_s_per_m: self.damping_n_s_per_m,
+                }
+            }
+            StrategyKind::LatchDuration | StrategyKind::DeclutchDuration => {
+                not_for("threshold_m", self.threshold_m.is_some())?;
+                not_for("rule", self.rule.is_some())?;
+                let duration_s = need("duration_s", self.duration_s)?;
+                let damping_n_s_per_m = self.damping_n_s_per_m;
+                if self.kind == StrategyKind::LatchDuration {
+                    Strategy::LatchDuration {
+                        duration_s,
+                        damping_n_s_per_m,
+                    }
+                } else {
+                    Strategy::DeclutchDuration {
+                        duration_s,
+                        damping_n_s_per_m,
+                    }
+                }
+            }
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for Strategy {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        StrategyTable::deserialize(d)?
+            .strategy()
+            .map_err(serde::de::Error::custom)
+    }
+}
+
 impl Default for Strategy {
     fn default() -> Self {
         Strategy::LatchThreshold {
@@ -86,15 +246,20 @@ impl Default for Strategy {
 }
 
 impl Strategy {
-    /// Short name for summaries and file names (`none`, `linear-damping`, …).
-    pub fn name(&self) -> &'static str {
+    /// The strategy's kind.
+    pub fn kind(&self) -> StrategyKind {
         match self {
-            Strategy::None => "none",
-            Strategy::LinearDamping { .. } => "linear-damping",
-            Strategy::LatchThreshold { .. } => "latch-threshold",
-            Strategy::LatchDuration { .. } => "latch-duration",
-            Strategy::DeclutchDuration { .. } => "declutch-duration",
+            Strategy::None => StrategyKind::None,
+            Strategy::LinearDamping { .. } => StrategyKind::LinearDamping,
+            Strategy::LatchThreshold { .. } => StrategyKind::LatchThreshold,
+            Strategy::LatchDuration { .. } => StrategyKind::LatchDuration,
+            Strategy::DeclutchDuration { .. } => StrategyKind::DeclutchDuration,
         }
+    }
+
+    /// Its kind's name, as in files and summaries (`none`, `linear_damping`, …).
+    pub fn name(&self) -> &'static str {
+        self.kind().name()
     }
 
     /// True for the latching strategies.
@@ -472,8 +637,8 @@ mod tests {
             damping_n_s_per_m: None,
         };
         assert_eq!(Controller::new(&s, &ctx()).unwrap().damping(), 1e5);
-        let s: Strategy = toml::from_str("kind = \"declutch-duration\"\nduration_s = 0.5").unwrap();
-        assert_eq!(s.name(), "declutch-duration");
+        let s: Strategy = toml::from_str("kind = \"declutch_duration\"\nduration_s = 0.5").unwrap();
+        assert_eq!(s.name(), "declutch_duration");
     }
 
     #[test]
@@ -493,7 +658,7 @@ mod tests {
     #[test]
     fn strategies_parse_by_kind_and_refuse_bad_values() {
         let s: Strategy =
-            toml::from_str("kind = \"latch-threshold\"\nrule = \"timing\"\nthreshold_m = 0.4")
+            toml::from_str("kind = \"latch_threshold\"\nrule = \"timing\"\nthreshold_m = 0.4")
                 .unwrap();
         assert_eq!(
             s,
@@ -505,7 +670,7 @@ mod tests {
         );
         let s: Strategy = toml::from_str("kind = \"none\"").unwrap();
         assert_eq!(s, Strategy::None);
-        assert!(toml::from_str::<Strategy>("kind = \"latch-duration\"\nduration = 1").is_err());
+        assert!(toml::from_str::<Strategy>("kind = \"latch_duration\"\nduration = 1").is_err());
         let bad = Strategy::LatchDuration {
             duration_s: -1.0,
             damping_n_s_per_m: None,

@@ -12,7 +12,7 @@
 //!     Setting::parse("threshold_m=0.3").unwrap(), // a bare key is the strategy's
 //! ];
 //! let case = Case::from_text("", "form", &settings).unwrap();
-//! assert_eq!(case.strategy.name(), "latch-threshold");
+//! assert_eq!(case.strategy.name(), "latch_threshold");
 //! assert!(case.sea.is_some());
 //! ```
 

@@ -168,45 +168,7 @@ pub struct RangeAxis {
     pub step: f64,
 }
 
-/// The control strategies a study can compare (model.md section 5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum StrategyKind {
-    /// PTO engaged, no latching (the thesis's figure 4.6 baseline).
-    None,
-    /// Linear damper µ_damp on the oscillator [3.12].
-    LinearDamping,
-    /// Latch at zero heave velocity, release on an elevation threshold [2.60].
-    LatchThreshold,
-    /// Latch at zero heave velocity, release after a fixed duration.
-    LatchDuration,
-    /// Switch the PTO damping off at zero heave velocity for a fixed duration (declutching).
-    DeclutchDuration,
-}
-
-impl StrategyKind {
-    /// The name used in the study file.
-    pub fn name(self) -> &'static str {
-        match self {
-            StrategyKind::None => "none",
-            StrategyKind::LinearDamping => "linear_damping",
-            StrategyKind::LatchThreshold => "latch_threshold",
-            StrategyKind::LatchDuration => "latch_duration",
-            StrategyKind::DeclutchDuration => "declutch_duration",
-        }
-    }
-
-    /// True for the kinds that switch at velocity zeros (latching, declutching): their
-    /// damping while engaged can be tuned jointly with their own parameter.
-    pub fn switches(self) -> bool {
-        matches!(
-            self,
-            StrategyKind::LatchThreshold
-                | StrategyKind::LatchDuration
-                | StrategyKind::DeclutchDuration
-        )
-    }
-}
+pub use crate::control::StrategyKind;
 
 /// `[[strategy]]`.
 #[derive(Debug, Clone, Deserialize)]
