@@ -966,39 +966,30 @@ fn out_report_with_one_mode_infinite_depth_and_two_headings() {
 }
 
 #[test]
-fn builtin_loads_the_embedded_buoy_or_says_clearly_that_it_is_missing() {
-    match HydroData::builtin() {
-        Ok(h) => {
-            let (rho, g, r) = (1025.0, 9.81, 4.0);
-            assert_eq!((h.rho, h.g, h.depth), (rho, g, None));
-            assert_eq!(h.dofs, vec![Dof::Surge, Dof::Heave, Dof::Pitch]);
-            // The hull: a hemisphere of radius r under 2 m of submerged cylinder, pitch about
-            // its centre of gravity 2.5 m below the waterline (tools/bem/README.md).
-            let (h_cyl, z_g) = (2.0, -2.5);
-            let (v_hemi, v_cyl) = (2.0 / 3.0 * PI * r * r * r, PI * r * r * h_cyl);
-            let v = v_hemi + v_cyl;
-            assert!((h.displaced_volume.unwrap() / v - 1.0).abs() < 1e-12);
-            let k = h.dof_index(Dof::Heave).unwrap();
-            let p = h.dof_index(Dof::Pitch).unwrap();
-            // The meshed hull's hydrostatics within 2 % of the closed forms: C33 = ρgπr² and
-            // the buoyancy moment about G, C55 = ρg (V (z_B − z_G) + π r⁴/4).
-            assert!((h.hydrostatic[(k, k)] / (rho * g * PI * r * r) - 1.0).abs() < 0.02);
-            let z_b = (v_hemi * (-h_cyl - 3.0 * r / 8.0) + v_cyl * (-h_cyl / 2.0)) / v;
-            let c55 = rho * g * (v * (z_b - z_g) + PI * r.powi(4) / 4.0);
-            assert!((h.hydrostatic[(p, p)] / c55 - 1.0).abs() < 0.02);
-            // The mass model's rigid-body mass matrix comes with the data.
-            let m = h.mass_matrix.as_ref().unwrap();
-            assert_eq!((m[(k, k)], m[(p, p)]), (25_000.0, 3.57e5));
-            assert!(h.checks.iter().all(|c| c.passed || !c.fatal));
-        }
-        Err(e) => {
-            let msg = e.to_string();
-            assert!(
-                msg.starts_with("builtin:corpower:") && msg.contains("corpower.1"),
-                "{msg}"
-            );
-        }
-    }
+fn builtin_loads_the_embedded_buoy_and_an_unknown_builtin_is_named() {
+    // The data is compiled in: a failure to load it is a failure of the test.
+    let h = HydroData::builtin().expect("the built-in buoy is compiled in");
+    let (rho, g, r) = (1025.0, 9.81, 4.0);
+    assert_eq!((h.rho, h.g, h.depth), (rho, g, None));
+    assert_eq!(h.dofs, vec![Dof::Surge, Dof::Heave, Dof::Pitch]);
+    // The hull: a hemisphere of radius r under 2 m of submerged cylinder, pitch about
+    // its centre of gravity 2.5 m below the waterline (tools/bem/README.md).
+    let (h_cyl, z_g) = (2.0, -2.5);
+    let (v_hemi, v_cyl) = (2.0 / 3.0 * PI * r * r * r, PI * r * r * h_cyl);
+    let v = v_hemi + v_cyl;
+    assert!((h.displaced_volume.unwrap() / v - 1.0).abs() < 1e-12);
+    let k = h.dof_index(Dof::Heave).unwrap();
+    let p = h.dof_index(Dof::Pitch).unwrap();
+    // The meshed hull's hydrostatics within 2 % of the closed forms: C33 = ρgπr² and
+    // the buoyancy moment about G, C55 = ρg (V (z_B − z_G) + π r⁴/4).
+    assert!((h.hydrostatic[(k, k)] / (rho * g * PI * r * r) - 1.0).abs() < 0.02);
+    let z_b = (v_hemi * (-h_cyl - 3.0 * r / 8.0) + v_cyl * (-h_cyl / 2.0)) / v;
+    let c55 = rho * g * (v * (z_b - z_g) + PI * r.powi(4) / 4.0);
+    assert!((h.hydrostatic[(p, p)] / c55 - 1.0).abs() < 0.02);
+    // The mass model's rigid-body mass matrix comes with the data.
+    let m = h.mass_matrix.as_ref().unwrap();
+    assert_eq!((m[(k, k)], m[(p, p)]), (25_000.0, 3.57e5));
+    assert!(h.checks.iter().all(|c| c.passed || !c.fatal));
     let e = HydroData::load("builtin:nope", &LoadOptions::default())
         .unwrap_err()
         .to_string();

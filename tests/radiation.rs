@@ -387,27 +387,19 @@ fn sphere_heave() -> Option<HydroData> {
     Some(hydro.select_dofs(&[Dof::Heave]).unwrap())
 }
 
-/// The built-in buoy, or `None` (with a visible SKIPPED line) while its data is not in the build.
-fn builtin_full() -> Option<HydroData> {
-    match HydroData::builtin() {
-        Ok(h) => Some(h),
-        Err(e) => {
-            eprintln!("SKIPPED: built-in buoy unavailable: {e}");
-            None
-        }
-    }
+/// The built-in buoy: its data is compiled in, so failing to load it is a failure.
+fn builtin_full() -> HydroData {
+    HydroData::builtin().expect("the built-in buoy is compiled into the crate")
 }
 
-fn builtin_heave() -> Option<HydroData> {
-    Some(builtin_full()?.select_dofs(&[Dof::Heave]).unwrap())
+fn builtin_heave() -> HydroData {
+    builtin_full().select_dofs(&[Dof::Heave]).unwrap()
 }
 
 /// Every BEM dataset at hand, full DOF set: the built-in buoy and the WAMIT hemisphere.
 fn bem_full() -> Vec<(&'static str, HydroData)> {
     let mut v = Vec::new();
-    if let Some(h) = builtin_full() {
-        v.push(("built-in buoy", h));
-    }
+    v.push(("built-in buoy", builtin_full()));
     if let Some(dir) = common::shared_data() {
         let path = dir.join("wamit/sphere_r5_h50/sphere.out");
         v.push((
@@ -456,7 +448,7 @@ fn wamit_hemisphere_heave_fit_reaches_r2_099_passive_and_stable() {
 
 #[test]
 fn builtin_buoy_heave_fit_reaches_r2_099_passive_and_stable() {
-    let Some(hydro) = builtin_heave() else { return };
+    let hydro = builtin_heave();
     assert_heave_fit_meets_the_issue("built-in buoy", &hydro);
 }
 
