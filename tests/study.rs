@@ -14,11 +14,6 @@ use wecstudy::study::sweep::{SweepOptions, merge_records, run_sweep};
 use wecstudy::study::{CellEvaluator, CellMetrics, CellRecord, Status, Study};
 use wecstudy::{Error, Result};
 
-/// Te/Tp of JONSWAP γ = 3.3 as the tests' stand-in (the product asks the waves module).
-fn ratio(_gamma: f64) -> Result<f64> {
-    Ok(0.9)
-}
-
 /// A smooth analytic device for exercising the sweep machinery: one heaving body with
 /// constant coefficients in the frequency domain. Linear damping b gives the exact
 /// P(b) = ½ b |F a|² / ((B + b)² + X²), X = ω(m + A) − C/ω, maximal at
@@ -144,7 +139,7 @@ model = "haver_nyhus"
 }
 
 fn study_in(dir: &Path) -> Study {
-    Study::parse(&study_text(dir, ""), "analytic.toml", &ratio).expect("valid study")
+    Study::parse(&study_text(dir, ""), "analytic.toml").expect("valid study")
 }
 
 fn pool(n: usize) -> rayon::ThreadPool {
@@ -155,7 +150,9 @@ fn pool(n: usize) -> rayon::ThreadPool {
 }
 
 fn values(path: &Path) -> Vec<Vec<Option<f64>>> {
-    output::read_matrix(path).expect("read matrix").1
+    output::read_matrix(path, "", "", "")
+        .expect("read matrix")
+        .values
 }
 
 #[test]
@@ -188,7 +185,7 @@ fn occurrence_hs_marginal_matches_the_lognormal_and_weibull_closed_forms() {
 #[test]
 fn north_sea_study_occurrence_covers_the_bulk_of_the_climate() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/north_sea.toml");
-    let study = Study::load(&path, &ratio).expect("north_sea.toml is valid");
+    let study = Study::load(&path).expect("north_sea.toml is valid");
     let site = study.site.as_ref().expect("north sea has a site");
     let g = &study.grids[site.grid];
     assert_eq!(
@@ -208,7 +205,7 @@ fn north_sea_study_occurrence_covers_the_bulk_of_the_climate() {
 fn tuned_damping_of_the_analytic_buoy_lands_on_b_opt() {
     let dir = common::temp_dir("study-bopt");
     let grid = "[[grid]]\nname = \"regular\"\nkind = \"regular\"\nheight_m = [2.0]\nperiod_s = [6.0, 8.0, 10.0]\n";
-    let mut study = Study::parse(&study_text(&dir, grid), "a.toml", &ratio).unwrap();
+    let mut study = Study::parse(&study_text(&dir, grid), "a.toml").unwrap();
     study.grids.remove(0);
     study.site = None;
     let recs = run_sweep(
@@ -423,7 +420,7 @@ fn shards_merged_equal_the_full_run() {
         )
         .unwrap();
         output::write_outputs(
-            &output::shard_dir(&study, shard),
+            &wecstudy::study::shards::dir(&study, shard),
             &study,
             &recs,
             &meta,
@@ -434,7 +431,7 @@ fn shards_merged_equal_the_full_run() {
     let merged = output::read_shards(&study).unwrap();
     assert_eq!(merged, full);
     // A missing shard is an error naming it.
-    std::fs::remove_dir_all(output::shard_dir(&study, Shard { k: 2, n: 3 })).unwrap();
+    std::fs::remove_dir_all(wecstudy::study::shards::dir(&study, Shard { k: 2, n: 3 })).unwrap();
     let err = output::read_shards(&study).unwrap_err().to_string();
     assert!(err.contains("shard 2 of 3"), "{err}");
     // Duplicated cells are refused too.
@@ -543,9 +540,7 @@ fn latching_threshold_is_tuned_within_its_bounds() {
 // ---------- bad study files fail before any simulation, naming key and line ----------
 
 fn parse_err(text: &str) -> String {
-    Study::parse(text, "bad.toml", &ratio)
-        .unwrap_err()
-        .to_string()
+    Study::parse(text, "bad.toml").unwrap_err().to_string()
 }
 
 fn good() -> String {
@@ -599,7 +594,7 @@ fn an_electrical_objective_for_the_thesis_ptos_damping_baseline_is_an_error() {
     );
     // The same study on the mechanical objective is fine.
     let ok = text.replace("objective = \"electrical\"", "objective = \"mechanical\"");
-    assert!(Study::parse(&ok, "ok.toml", &ratio).is_ok());
+    assert!(Study::parse(&ok, "ok.toml").is_ok());
 }
 
 #[test]
@@ -674,7 +669,7 @@ fn the_shipped_study_files_are_valid() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("studies")
             .join(f);
-        Study::load(&path, &ratio).unwrap_or_else(|e| panic!("{f}: {e}"));
+        Study::load(&path).unwrap_or_else(|e| panic!("{f}: {e}"));
     }
 }
 
@@ -819,7 +814,7 @@ tune = {{ lower = 1.0e4, upper = 5.0e6, max_evaluations = 25, tolerance = 1e-3 }
 "#,
         out = dir.display()
     );
-    let study = Study::parse(&text, "bopt.toml", &wecstudy::cli::sweep::te_over_tp).unwrap();
+    let study = Study::parse(&text, "bopt.toml").unwrap();
     let ev = SimulationEvaluator::new(&study).unwrap();
     let fd = ev.model().frequency_domain().unwrap();
     let recs = run_sweep(&study, &ev, &SweepOptions::default()).unwrap();
@@ -936,12 +931,7 @@ fn cli_sweep_shards_and_merge_write_the_documented_files_and_agree() {
 #[test]
 fn the_shared_excitation_run_equals_the_models_own_simulation() {
     let dir = common::temp_dir("study-shared-exc");
-    let study = Study::parse(
-        &tiny_study(&dir),
-        "tiny.toml",
-        &wecstudy::cli::sweep::te_over_tp,
-    )
-    .unwrap();
+    let study = Study::parse(&tiny_study(&dir), "tiny.toml").unwrap();
     let ev = SimulationEvaluator::new(&study).unwrap();
     let cells = study.cells();
     let strategies = [
@@ -987,4 +977,114 @@ fn the_shared_excitation_run_equals_the_models_own_simulation() {
             );
         }
     }
+}
+
+/// The analytic device with one seed of one sea state failing (seed 2 at Hs 1.5 m, Te 7 s):
+/// the sweep's matrix is null there although seed 1 succeeded.
+struct OneSeedFails(Analytic);
+
+impl CellEvaluator for OneSeedFails {
+    type Prepared = f64;
+    fn prepare(&self, study: &Study, cell: &Cell) -> Result<f64> {
+        if let SeaStateSpec::Irregular { hs, te, .. } = cell.sea
+            && hs == 1.5
+            && te == 7.0
+            && cell.seed == Some(2)
+        {
+            return Err(Error::numerical("seed 2 diverged"));
+        }
+        self.0.prepare(study, cell)
+    }
+    fn evaluate(&self, k: &f64, cell: &Cell, p: &Strategy) -> Result<CellMetrics> {
+        self.0.evaluate(k, cell, p)
+    }
+}
+
+/// A heat map's CSV (`y \ x` header, then one row per Hs) as values, blank as `None`.
+fn heat_map_csv(path: &Path) -> Vec<Vec<Option<f64>>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .skip(1)
+                .map(|v| (!v.is_empty()).then(|| v.parse::<f64>().expect("a number")))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn plot_draws_the_matrices_the_sweep_wrote_with_a_failed_seed_blank() {
+    let dir = common::temp_dir("study-plot");
+    // Strategy names that hint at nothing: the plot must take the ratio from the sweep.
+    let text = study_text(&dir, "")
+        .replace("name = \"phase_control\"", "name = \"alpha\"")
+        .replace("name = \"linear_damping\"", "name = \"beta\"");
+    let study = Study::parse(&text, "analytic.toml").expect("valid study");
+    let ev = OneSeedFails(Analytic { fail_above: 99.0 });
+    let records = run_sweep(&study, &ev, &SweepOptions::default()).unwrap();
+    let failed: Vec<&CellRecord> = records
+        .iter()
+        .filter(|r| r.status == Status::Failed)
+        .collect();
+    assert_eq!(failed.len(), 2, "seed 2 of one sea state, both strategies");
+    output::write_study(&study, &records, &output::study_metadata(&study, "t", None)).unwrap();
+    let res = &study.output_dir;
+    wecstudy::cli::plot::run(&wecstudy::cli::plot::Args {
+        results: res.clone(),
+        out: None,
+    })
+    .unwrap();
+    let (i, j) = (2, 1); // Hs 1.5 m, Te 7 s
+    for s in ["alpha", "beta"] {
+        let sweep = values(&res.join(format!("power_w_scatter_{s}.parquet")));
+        let drawn = heat_map_csv(&res.join(format!("plots/scatter_{s}_power.csv")));
+        assert_eq!(
+            sweep[i][j], None,
+            "{s}: the sweep's matrix is null where a seed failed"
+        );
+        assert_eq!(drawn[i][j], None, "{s}: and the heat map is blank there");
+        for (a, b) in sweep.iter().flatten().zip(drawn.iter().flatten()) {
+            match (a, b) {
+                (Some(w), Some(kw)) => assert!(
+                    (w * 1e-3 - kw).abs() <= 1e-9 * kw.abs(),
+                    "{s}: {w} W vs {kw} kW"
+                ),
+                (None, None) => {}
+                _ => panic!("{s}: the sweep has {a:?}, the heat map {b:?}"),
+            }
+        }
+        assert_eq!(
+            sweep.iter().flatten().filter(|v| v.is_some()).count(),
+            6 * 3 - 1
+        );
+        assert!(res.join(format!("plots/scatter_{s}_aep.png")).is_file());
+    }
+    // The ratio is the sweep's own file (alpha / beta from the strategies' kinds).
+    let ratio = values(&res.join("ratio_scatter_alpha_over_beta.parquet"));
+    let drawn = heat_map_csv(&res.join("plots/scatter_ratio_alpha_over_beta.csv"));
+    assert_eq!(drawn[i][j], None);
+    assert_eq!(
+        ratio.iter().flatten().filter(|v| v.is_some()).count(),
+        drawn.iter().flatten().filter(|v| v.is_some()).count()
+    );
+    // A folder without a sweep's output is named in the error.
+    let err = wecstudy::cli::plot::run(&wecstudy::cli::plot::Args {
+        results: dir.join("nothing-here"),
+        out: None,
+    })
+    .unwrap_err();
+    assert!(format!("{err:#}").contains("cells.parquet"), "{err:#}");
+}
+
+#[test]
+fn cells_parquet_reads_back_to_the_records_written() {
+    let dir = common::temp_dir("study-cells-roundtrip");
+    let study = study_in(&dir);
+    let ev = OneSeedFails(Analytic { fail_above: 2.6 });
+    let records = run_sweep(&study, &ev, &SweepOptions::default()).unwrap();
+    output::write_study(&study, &records, &output::study_metadata(&study, "t", None)).unwrap();
+    let (back, _) = output::read_cells(&study.output_dir.join("cells.parquet")).unwrap();
+    assert_eq!(back, records);
 }

@@ -15,7 +15,7 @@ use crate::report::{StudyResults, render};
 pub struct Args {
     /// A sweep's output folder (holding `cells.parquet`).
     pub results: PathBuf,
-    /// The HTML file to write [default: `<results>/report.html`].
+    /// The HTML file to write (default: `<results>/report.html`).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -28,7 +28,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| args.results.join("report.html"));
-    crate::output::write_atomic(&out, html.as_bytes())?;
+    crate::atomic::write_atomic(&out, html.as_bytes())?;
     println!(
         "{}: {} cells, {} matrices, {} flagged → {} ({} kB)",
         r.name,
