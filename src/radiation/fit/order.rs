@@ -1,0 +1,212 @@
+//! One pair at one order (the best of several starting-pole sets), and the automatic order:
+//! the smallest reaching `r2_target`, else the last that brought a significant gain.
+//!
+//! ```ignore
+//! let f = select_order(i, j, &data, &scaled, ws, fs, passive, &opts, &kernel_window(&data, &opts))?;
+//! ```
+
+use num_complex::Complex64;
+
+use super::poles::{Block, eval_blocks, impulse_blocks, start_blocks, to_state_space};
+use super::residues::{log_grid, min_re, passive_residues};
+use super::vector_fit::vector_fit;
+use super::{FitOptions, PATIENCE, PairFit, SIGNIFICANT_GAIN, Scaled, r_squared};
+use crate::radiation::kernel::{PairData, kernel_from_damping};
+use crate::{Error, Result};
+
+/// Time window for R² of K(t).
+pub(super) fn kernel_window(d: &PairData, opts: &FitOptions) -> (Vec<f64>, Vec<f64>) {
+    let wmax = d.omega[d.omega.len() - 1];
+    let dt = (std::f64::consts::PI / (4.0 * wmax)).min(0.05);
+    let t_max = match opts.t_max {
+        Some(t) => t,
+        None => {
+            let n = (200.0 / dt).ceil() as usize;
+            let t: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
+            let k = kernel_from_damping(&d.omega, &d.damping, &t, opts.kernel.tail);
+            let peak = k.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let last = k.iter().rposition(|v| v.abs() > 0.01 * peak).unwrap_or(n);
+            (1.5 * t[last]).clamp(10.0 * dt, 200.0)
+        }
+    };
+    let n = (t_max / dt).ceil() as usize;
+    let t: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
+    let k = kernel_from_damping(&d.omega, &d.damping, &t, opts.kernel.tail);
+    (t, k)
+}
+
+/// Fits one pair at a given order.
+#[allow(clippy::too_many_arguments)]
+fn fit_order(
+    i: usize,
+    j: usize,
+    d: &PairData,
+    sd: &Scaled,
+    ws: f64,
+    fs: f64,
+    order: usize,
+    passive: bool,
+    opts: &FitOptions,
+    tk: &(Vec<f64>, Vec<f64>),
+) -> Result<PairFit> {
+    let (wlo, whi) = (sd.w[0], sd.w[sd.w.len() - 1]);
+    // The band where B is above 5 % of its peak, for a second family of starting poles.
+    let bpk = sd.b.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let lo_b =
+        sd.b.iter()
+            .position(|v| v.abs() > 0.05 * bpk)
+            .map_or(wlo, |k| sd.w[k]);
+    let hi_b =
+        sd.b.iter()
+            .rposition(|v| v.abs() > 0.05 * bpk)
+            .map_or(whi, |k| sd.w[k]);
+    let mut best: Option<PairFit> = None;
+    let mut last_err = None;
+    for (lo, hi) in [(wlo, whi), (lo_b, hi_b.max(lo_b * 1.5))] {
+        for zeta0 in [0.1, 0.3, 0.6] {
+            let start = start_blocks(order, lo, hi, zeta0);
+            match fit_candidate(i, j, d, sd, ws, fs, start, passive, opts, tk) {
+                Ok(f) => {
+                    let score = |p: &PairFit| p.r2_a.min(p.r2_b).min(p.r2_k);
+                    if best.as_ref().is_none_or(|b| score(&f) > score(b)) {
+                        best = Some(f);
+                    }
+                }
+                Err(e) => last_err = Some(e),
+            }
+        }
+    }
+    best.ok_or_else(|| last_err.unwrap_or_else(|| Error::numerical("no candidate fit")))
+}
+
+/// Fits one pair from one set of starting poles.
+#[allow(clippy::too_many_arguments)]
+fn fit_candidate(
+    i: usize,
+    j: usize,
+    d: &PairData,
+    sd: &Scaled,
+    ws: f64,
+    fs: f64,
+    blocks: Vec<Block>,
+    passive: bool,
+    opts: &FitOptions,
+    tk: &(Vec<f64>, Vec<f64>),
+) -> Result<PairFit> {
+    let (wlo, whi) = (sd.w[0], sd.w[sd.w.len() - 1]);
+    let mut blocks = vector_fit(
+        blocks,
+        sd,
+        opts.vf_iterations,
+        opts.min_damping_ratio,
+        wlo * 1e-3,
+    );
+    let mut grid = log_grid(
+        wlo / opts.grid_extension,
+        whi * opts.grid_extension,
+        opts.grid_points,
+    );
+    grid.extend_from_slice(&sd.w);
+    let (certified, grid) = passive_residues(&mut blocks, sd, passive, &grid)?;
+    let blocks: Vec<Block> = blocks.iter().map(|b| b.scaled(ws, fs)).collect();
+    let grid: Vec<f64> = grid.iter().map(|w| w * ws).collect();
+    let bh: Vec<f64> = d
+        .omega
+        .iter()
+        .map(|&w| eval_blocks(&blocks, Complex64::new(0.0, w)).re)
+        .collect();
+    let ah: Vec<f64> = d
+        .omega
+        .iter()
+        .map(|&w| eval_blocks(&blocks, Complex64::new(0.0, w)).im / w)
+        .collect();
+    let kh: Vec<f64> = tk.0.iter().map(|&t| impulse_blocks(&blocks, t)).collect();
+    let mut poles = Vec::new();
+    let mut residues = Vec::new();
+    for b in &blocks {
+        poles.extend(b.poles());
+        match *b {
+            Block::Real { c, .. } => residues.push(Complex64::new(c, 0.0)),
+            Block::Pair { c1, c2, .. } => {
+                residues.push(Complex64::new(c1, c2));
+                residues.push(Complex64::new(c1, -c2));
+            }
+        }
+    }
+    let (mut k0, mut cab) = (0.0, 0.0);
+    for b in &blocks {
+        let (cb, ca, c) = (b.cb_row(), b.cab_row(), b.coeffs());
+        k0 += cb[0] * c[0] + cb[1] * c[1];
+        cab += ca[0] * c[0] + ca[1] * c[1];
+    }
+    Ok(PairFit {
+        i,
+        j,
+        order: blocks.iter().map(Block::states).sum(),
+        poles,
+        residues,
+        ss: to_state_space(&blocks),
+        r2_a: r_squared(&d.added_mass_rel, &ah),
+        r2_b: r_squared(&d.damping, &bh),
+        r2_k: r_squared(&tk.1, &kh),
+        passivity_margin: min_re(&blocks, &grid),
+        passivity_enforced: passive,
+        passivity_certified: certified,
+        k0,
+        hf_coefficient: -cab,
+        grid,
+        t: tk.0.clone(),
+        k_data: tk.1.clone(),
+        data: d.clone(),
+        blocks,
+    })
+}
+
+/// The fit at `opts.order`, or the smallest order reaching `opts.r2_target` (else the last
+/// order that brought a significant gain; module docs).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn select_order(
+    i: usize,
+    j: usize,
+    d: &PairData,
+    sd: &Scaled,
+    ws: f64,
+    fs: f64,
+    passive: bool,
+    opts: &FitOptions,
+    tk: &(Vec<f64>, Vec<f64>),
+) -> Result<PairFit> {
+    if let Some(o) = opts.order {
+        return fit_order(i, j, d, sd, ws, fs, o, passive, opts, tk);
+    }
+    let mut best: Option<PairFit> = None;
+    let mut stale = 0;
+    for o in opts.min_order..=opts.max_order {
+        let Ok(f) = fit_order(i, j, d, sd, ws, fs, o, passive, opts, tk) else {
+            continue;
+        };
+        let worst = f.r2_a.min(f.r2_b).min(f.r2_k);
+        if worst >= opts.r2_target {
+            return Ok(f);
+        }
+        let gain = best.as_ref().map_or(f64::INFINITY, |b| {
+            let misfit = 1.0 - b.r2_a.min(b.r2_b).min(b.r2_k);
+            (misfit - (1.0 - worst)) / misfit
+        });
+        if gain >= SIGNIFICANT_GAIN {
+            best = Some(f);
+            stale = 0;
+        } else {
+            stale += 1;
+            if stale >= PATIENCE {
+                break;
+            }
+        }
+    }
+    best.ok_or_else(|| {
+        Error::numerical(format!(
+            "no fit of pair ({i}, {j}) succeeded for orders {}…{}",
+            opts.min_order, opts.max_order
+        ))
+    })
+}
