@@ -724,3 +724,41 @@ fn fit_parquet_holds_data_and_fit_and_leaves_no_temporary_file() {
     assert!(wecstudy::cli::fit::write_parquet(&rf, &bad).is_err());
     assert!(!bad.exists());
 }
+
+/// `wecstudy simulate` (through `Model::load`) and `wecstudy fit` with its defaults
+/// (`FitOptions::default()`: automatic order to R² 0.9999, diagonal pairs, at most 20 states)
+/// fit a heave-only body identically: the same order, poles and residues.
+#[test]
+fn the_simulation_and_the_fit_command_choose_the_same_radiation_model() {
+    use wecstudy::simulation::Model;
+    use wecstudy::simulation::config::DeviceConfig;
+    let mut sources = vec!["builtin".to_string()];
+    if let Some(dir) = common::shared_data() {
+        sources.push(
+            dir.join("wamit/sphere_r5_h50/sphere.out")
+                .to_string_lossy()
+                .into_owned(),
+        );
+    }
+    for src in sources {
+        let model = Model::load(&DeviceConfig {
+            hydro: src.clone(),
+            ..DeviceConfig::default()
+        })
+        .unwrap();
+        let hydro = HydroData::load(&src, &LoadOptions::default())
+            .unwrap()
+            .select_dofs(&[Dof::Heave])
+            .unwrap();
+        assert_eq!(
+            FitOptions::for_body(None, wecstudy::radiation::fit::DEFAULT_R2_TARGET, 1),
+            FitOptions::default()
+        );
+        let cli = fit(&hydro, &FitOptions::default()).unwrap();
+        let (a, b) = (&model.fit.pairs[0], &cli.pairs[0]);
+        println!("{src}: simulation order {}, fit order {}", a.order, b.order);
+        assert_eq!(a.order, b.order, "{src}");
+        assert_eq!(a.poles, b.poles, "{src}");
+        assert_eq!(a.residues, b.residues, "{src}");
+    }
+}

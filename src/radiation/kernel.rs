@@ -196,16 +196,17 @@ fn refuse_negative_damping(hydro: &HydroData, k: usize, b: &[f64]) -> Result<()>
     Ok(())
 }
 
-/// ∫ₐᵇ f(ω) cos(ωt) dω for f linear from fa to fb, exactly.
+/// ∫ₐᵇ f(ω) cos(ωt) dω for f linear from fa to fb, exactly, given (sin, cos) of a·t and b·t
+/// (each node's pair is shared by the two segments that meet there).
 #[inline]
-fn segment_cos(a: f64, b: f64, fa: f64, fb: f64, t: f64) -> f64 {
+fn segment_cos(a: f64, b: f64, fa: f64, fb: f64, t: f64, at: (f64, f64), bt: (f64, f64)) -> f64 {
     let h = b - a;
     if (t * h).abs() < 1e-3 {
         // Trapezoid on the product: error ~ h³ t² |f|, negligible at t·h < 1e-3.
-        return 0.5 * h * (fa * (a * t).cos() + fb * (b * t).cos());
+        return 0.5 * h * (fa * at.1 + fb * bt.1);
     }
     let s = (fb - fa) / h;
-    (fb * (b * t).sin() - fa * (a * t).sin()) / t + s * ((b * t).cos() - (a * t).cos()) / (t * t)
+    (fb * bt.0 - fa * at.0) / t + s * (bt.1 - at.1) / (t * t)
 }
 
 /// K(t) from a damping series on ascending `omega` (already cleaned), with the
@@ -234,19 +235,13 @@ pub fn kernel_from_damping(omega: &[f64], damping: &[f64], t: &[f64], tail: Tail
     }
     t.iter()
         .map(|&tt| {
-            let mut sum = if n > 0 {
-                segment_cos(0.0, omega[0], 0.0, damping[0], tt)
-            } else {
-                0.0
-            };
-            for k in 1..n {
-                sum += segment_cos(omega[k - 1], omega[k], damping[k - 1], damping[k], tt);
-            }
-            let (mut wp, mut bp) = (omega[n - 1], damping[n - 1]);
-            for (&w, &b) in tail_w.iter().zip(&tail_b) {
-                sum += segment_cos(wp, w, bp, b, tt);
-                wp = w;
-                bp = b;
+            let sc = |w: f64| (w * tt).sin_cos();
+            let mut sum = 0.0;
+            let (mut wp, mut bp, mut scp) = (0.0, 0.0, sc(0.0));
+            for (&w, &b) in omega.iter().zip(damping).chain(tail_w.iter().zip(&tail_b)) {
+                let scw = sc(w);
+                sum += segment_cos(wp, w, bp, b, tt, scp, scw);
+                (wp, bp, scp) = (w, b, scw);
             }
             std::f64::consts::FRAC_2_PI * sum
         })

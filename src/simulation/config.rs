@@ -352,6 +352,16 @@ impl<'de> Deserialize<'de> for FitOrder {
     }
 }
 
+impl From<FitOrder> for Option<usize> {
+    /// The fixed number of states, `None` for the automatic order.
+    fn from(o: FitOrder) -> Option<usize> {
+        match o {
+            FitOrder::Auto => None,
+            FitOrder::Fixed(n) => Some(n),
+        }
+    }
+}
+
 /// The `[device.radiation]` table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -20,15 +20,13 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::buoy::{Buoy, ConvolutionMemory, Excitation, RadiationForce};
-use super::config::{DeviceConfig, FitOrder, PtoConfig, RadiationMethod, SimulationConfig};
+use super::config::{DeviceConfig, PtoConfig, RadiationMethod, SimulationConfig};
 use super::frequency_domain::FrequencyDomain;
 use super::{Calm, Response, RunInfo, prepare_hydro, run_ideal};
 use crate::body::Body;
 use crate::control::{ControlContext, Controller, Strategy};
 use crate::hydro::{HydroData, LoadOptions};
-use crate::radiation::{
-    Convolution, FitOptions, KernelOptions, PairSelection, RadiationFit, RadiationModel, fit,
-};
+use crate::radiation::{Convolution, FitOptions, KernelOptions, RadiationFit, RadiationModel, fit};
 use crate::waves::{Discretisation, Discretised, Ramp, SeaState, WaveComponents, WaveExcitation};
 use crate::{Error, Result};
 
@@ -113,19 +111,11 @@ impl Model {
         device.validate()?;
         let hydro = prepare_hydro(device, hydro)?;
         let body = Body::new(device, &hydro)?;
-        let opts = FitOptions {
-            order: match device.radiation.order {
-                FitOrder::Auto => None,
-                FitOrder::Fixed(n) => Some(n),
-            },
-            r2_target: device.radiation.r2_target,
-            pairs: if hydro.n_dofs() > 1 {
-                PairSelection::Couplings { threshold: 0.01 }
-            } else {
-                PairSelection::Diagonal
-            },
-            ..FitOptions::default()
-        };
+        let opts = FitOptions::for_body(
+            device.radiation.order.into(),
+            device.radiation.r2_target,
+            hydro.n_dofs(),
+        );
         let rf = fit(&hydro, &opts)?;
         let convolution = match device.radiation.method {
             RadiationMethod::StateSpace => None,

@@ -53,7 +53,7 @@ use crate::pto::thesis::oscillator::{Accelerations, Mode, PtoState};
 use crate::pto::thesis::wire::{WireKinematics, plastic_impact, quad};
 use crate::pto::thesis::{BuoyStatics, ThesisPto, ThesisPtoConfig, WireModel};
 use crate::radiation::{FitOptions, RadiationModel, fit};
-use crate::simulation::config::{DeviceConfig, FitOrder, RadiationMethod, SimulationConfig};
+use crate::simulation::config::{DeviceConfig, RadiationMethod, SimulationConfig};
 use crate::simulation::ideal::LatchInterval;
 use crate::simulation::response::{EnergyBalance, Series, Summary};
 use crate::waves::{Discretisation, Ramp, SeaState, WaveExcitation};
@@ -134,14 +134,11 @@ impl ThesisDevice {
         }
         let dofs = dev.dof_list()?;
         let h = hydro.select_dofs(&dofs)?;
-        let opts = FitOptions {
-            order: match dev.radiation.order {
-                FitOrder::Auto => None,
-                FitOrder::Fixed(n) => Some(n),
-            },
-            r2_target: dev.radiation.r2_target,
-            ..FitOptions::default()
-        };
+        let opts = FitOptions::for_body(
+            dev.radiation.order.into(),
+            dev.radiation.r2_target,
+            h.n_dofs(),
+        );
         let rf = fit(&h, &opts)?;
         let radiation = RadiationModel::from_fit(&rf);
         Self::from_parts(h, radiation, dev, pto_cfg)

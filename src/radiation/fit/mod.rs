@@ -20,7 +20,9 @@
 //!    After each iteration unstable poles are reflected into the left half-plane and every pole
 //!    is given a damping ratio of at least `min_damping_ratio` (no near-undamped spurious modes).
 //!    Vector fitting was chosen over fixed log-spaced poles because it reaches R² ≥ 0.99 with a
-//!    handful of states, where fixed poles need many more.
+//!    handful of states, where fixed poles need many more. Six starting sets are relocated
+//!    (two bands × three damping ratios); each is scored by the worst R² of its residues
+//!    under K̂(0) = 0 alone, and only the best goes on to the passive QP of step 2.
 //! 2. **Residues** (for those poles) by a weighted least squares solved as a QP with clarabel.
 //!    The residual rows are B̂ − B normalised by B's spread and (Im K̂/ω − (A − A∞)) normalised
 //!    by the spread of A − A∞, i.e. what the R² of A and B measure. Constraints (all linear in
@@ -142,6 +144,25 @@ impl Default for FitOptions {
             grid_extension: 100.0,
             kernel: KernelOptions::default(),
             t_max: None,
+        }
+    }
+}
+
+impl FitOptions {
+    /// The options of a simulation's fit, one for every PTO and the same as `wecstudy fit`
+    /// gives for a heave-only body: the fixed `order`, or (`None`) the smallest reaching
+    /// `r2_target`; for a body of more than one DOF also the couplings whose damping exceeds
+    /// 1 % of the diagonal's (e.g. surge–pitch); the rest as [`FitOptions::default`].
+    pub fn for_body(order: Option<usize>, r2_target: f64, n_dofs: usize) -> FitOptions {
+        FitOptions {
+            order,
+            r2_target,
+            pairs: if n_dofs > 1 {
+                PairSelection::Couplings { threshold: 0.01 }
+            } else {
+                PairSelection::Diagonal
+            },
+            ..FitOptions::default()
         }
     }
 }

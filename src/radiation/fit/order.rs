@@ -8,34 +8,51 @@
 use num_complex::Complex64;
 
 use super::poles::{Block, eval_blocks, impulse_blocks, start_blocks, to_state_space};
-use super::residues::{log_grid, min_re, passive_residues};
+use super::residues::{log_grid, min_re, passive_residues, solve_residues};
 use super::vector_fit::vector_fit;
 use super::{FitOptions, PATIENCE, PairFit, SIGNIFICANT_GAIN, Scaled, r_squared};
 use crate::radiation::kernel::{PairData, kernel_from_damping};
 use crate::{Error, Result};
 
-/// Time window for R² of K(t).
+/// Time window for R² of K(t): K from the data on t = k·dt up to `opts.t_max`, or up to where
+/// |K| has fallen below 1 % of its peak, times 1.5 (within [10 dt, 200 s]). Computed once on
+/// the longest window and cut, since the samples of the shorter one are the same.
 pub(super) fn kernel_window(d: &PairData, opts: &FitOptions) -> (Vec<f64>, Vec<f64>) {
     let wmax = d.omega[d.omega.len() - 1];
     let dt = (std::f64::consts::PI / (4.0 * wmax)).min(0.05);
-    let t_max = match opts.t_max {
-        Some(t) => t,
-        None => {
-            let n = (200.0 / dt).ceil() as usize;
-            let t: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
-            let k = kernel_from_damping(&d.omega, &d.damping, &t, opts.kernel.tail);
-            let peak = k.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            let last = k.iter().rposition(|v| v.abs() > 0.01 * peak).unwrap_or(n);
-            (1.5 * t[last]).clamp(10.0 * dt, 200.0)
-        }
+    let grid = |t_max: f64| -> Vec<f64> {
+        let n = (t_max / dt).ceil() as usize;
+        (0..=n).map(|k| k as f64 * dt).collect()
     };
-    let n = (t_max / dt).ceil() as usize;
-    let t: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
-    let k = kernel_from_damping(&d.omega, &d.damping, &t, opts.kernel.tail);
-    (t, k)
+    let kernel = |t: &[f64]| kernel_from_damping(&d.omega, &d.damping, t, opts.kernel.tail);
+    match opts.t_max {
+        Some(t_max) => {
+            let t = grid(t_max);
+            let k = kernel(&t);
+            (t, k)
+        }
+        None => {
+            let mut t = grid(200.0);
+            let mut k = kernel(&t);
+            let peak = k.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let last = k
+                .iter()
+                .rposition(|v| v.abs() > 0.01 * peak)
+                .unwrap_or(t.len() - 1);
+            let t_max = (1.5 * t[last]).clamp(10.0 * dt, 200.0);
+            let n = ((t_max / dt).ceil() as usize + 1).min(t.len());
+            t.truncate(n);
+            k.truncate(n);
+            (t, k)
+        }
+    }
 }
 
-/// Fits one pair at a given order.
+/// Fits one pair at a given order: vector fitting from each of six starting-pole sets (two
+/// bands × three damping ratios), each scored by the worst R² of its residues fitted without
+/// the passivity grid (only K̂(0) = 0), and the passive QP and its certificate on the best
+/// set only: the grid QP costs ~10× a vector fit, and the passivity constraints move the R²
+/// of a good set of poles far less than the choice of poles does.
 #[allow(clippy::too_many_arguments)]
 fn fit_order(
     i: usize,
@@ -60,26 +77,61 @@ fn fit_order(
         sd.b.iter()
             .rposition(|v| v.abs() > 0.05 * bpk)
             .map_or(whi, |k| sd.w[k]);
-    let mut best: Option<PairFit> = None;
+    let mut best: Option<(f64, Vec<Block>)> = None;
     let mut last_err = None;
     for (lo, hi) in [(wlo, whi), (lo_b, hi_b.max(lo_b * 1.5))] {
         for zeta0 in [0.1, 0.3, 0.6] {
             let start = start_blocks(order, lo, hi, zeta0);
-            match fit_candidate(i, j, d, sd, ws, fs, start, passive, opts, tk) {
-                Ok(f) => {
-                    let score = |p: &PairFit| p.r2_a.min(p.r2_b).min(p.r2_k);
-                    if best.as_ref().is_none_or(|b| score(&f) > score(b)) {
-                        best = Some(f);
+            let poles = vector_fit(
+                start,
+                sd,
+                opts.vf_iterations,
+                opts.min_damping_ratio,
+                wlo * 1e-3,
+            );
+            let mut trial = poles.clone();
+            match solve_residues(&mut trial, sd, false, &[]) {
+                Ok(_) => {
+                    let phys: Vec<Block> = trial.iter().map(|b| b.scaled(ws, fs)).collect();
+                    let score = worst_r2(&phys, d, tk);
+                    // NaN scores (a degenerate set) never win.
+                    if best.as_ref().is_none_or(|(b, _)| score > *b) {
+                        best = Some((score, poles));
                     }
                 }
                 Err(e) => last_err = Some(e),
             }
         }
     }
-    best.ok_or_else(|| last_err.unwrap_or_else(|| Error::numerical("no candidate fit")))
+    match best {
+        Some((_, poles)) => fit_candidate(i, j, d, sd, ws, fs, poles, passive, opts, tk),
+        None => Err(last_err.unwrap_or_else(|| Error::numerical("no candidate fit"))),
+    }
 }
 
-/// Fits one pair from one set of starting poles.
+/// The worst of the R² of B, A − A∞ (on the data frequencies) and K(t) (on `tk`) of a fit in
+/// physical units.
+fn worst_r2(blocks: &[Block], d: &PairData, tk: &(Vec<f64>, Vec<f64>)) -> f64 {
+    let (bh, ah) = fitted_b_a(blocks, &d.omega);
+    let kh: Vec<f64> = tk.0.iter().map(|&t| impulse_blocks(blocks, t)).collect();
+    r_squared(&d.damping, &bh)
+        .min(r_squared(&d.added_mass_rel, &ah))
+        .min(r_squared(&tk.1, &kh))
+}
+
+/// B̂(ω) = Re K̂(iω) and Â(ω) − A∞ = Im K̂(iω)/ω at the frequencies `omega`.
+fn fitted_b_a(blocks: &[Block], omega: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    omega
+        .iter()
+        .map(|&w| {
+            let k = eval_blocks(blocks, Complex64::new(0.0, w));
+            (k.re, k.im / w)
+        })
+        .unzip()
+}
+
+/// The passive residues of one pair's relocated poles `blocks`, certified, and the fit's
+/// figures.
 #[allow(clippy::too_many_arguments)]
 fn fit_candidate(
     i: usize,
@@ -88,19 +140,12 @@ fn fit_candidate(
     sd: &Scaled,
     ws: f64,
     fs: f64,
-    blocks: Vec<Block>,
+    mut blocks: Vec<Block>,
     passive: bool,
     opts: &FitOptions,
     tk: &(Vec<f64>, Vec<f64>),
 ) -> Result<PairFit> {
     let (wlo, whi) = (sd.w[0], sd.w[sd.w.len() - 1]);
-    let mut blocks = vector_fit(
-        blocks,
-        sd,
-        opts.vf_iterations,
-        opts.min_damping_ratio,
-        wlo * 1e-3,
-    );
     let mut grid = log_grid(
         wlo / opts.grid_extension,
         whi * opts.grid_extension,
@@ -110,16 +155,7 @@ fn fit_candidate(
     let (certified, grid) = passive_residues(&mut blocks, sd, passive, &grid)?;
     let blocks: Vec<Block> = blocks.iter().map(|b| b.scaled(ws, fs)).collect();
     let grid: Vec<f64> = grid.iter().map(|w| w * ws).collect();
-    let bh: Vec<f64> = d
-        .omega
-        .iter()
-        .map(|&w| eval_blocks(&blocks, Complex64::new(0.0, w)).re)
-        .collect();
-    let ah: Vec<f64> = d
-        .omega
-        .iter()
-        .map(|&w| eval_blocks(&blocks, Complex64::new(0.0, w)).im / w)
-        .collect();
+    let (bh, ah) = fitted_b_a(&blocks, &d.omega);
     let kh: Vec<f64> = tk.0.iter().map(|&t| impulse_blocks(&blocks, t)).collect();
     let mut poles = Vec::new();
     let mut residues = Vec::new();

@@ -57,8 +57,14 @@ fn dense_csc(m: &DMatrix<f64>, upper_only: bool) -> CscMatrix<f64> {
     CscMatrix::new(nr, nc, colptr, rowval, nzval)
 }
 
-/// Residues for fixed poles by the clarabel QP (module docs). `grid` is in scaled frequency.
-fn solve_residues(blocks: &mut [Block], sd: &Scaled, passive: bool, grid: &[f64]) -> Result<()> {
+/// Residues for fixed poles by the clarabel QP (module docs). `grid` is in scaled frequency;
+/// with `passive` off and an empty grid only K̂(0) = 0 (and a coupling's ω⁻² bound) constrain them.
+pub(super) fn solve_residues(
+    blocks: &mut [Block],
+    sd: &Scaled,
+    passive: bool,
+    grid: &[f64],
+) -> Result<()> {
     let m = design(blocks, sd);
     let n = m.ncols();
     let nw = sd.w.len();

@@ -54,10 +54,7 @@ pub(super) fn vector_fit(
         if m.iter().chain(rhs.iter()).any(|v| !v.is_finite()) {
             break;
         }
-        let Some(Ok(sol)) = m
-            .try_svd(true, true, f64::EPSILON, ITERATION_LIMIT)
-            .map(|svd| svd.solve(&rhs, 1e-13))
-        else {
+        let Some(sol) = least_squares(m, rhs) else {
             break;
         };
         let ct: Vec<f64> = (0..n).map(|k| sol[n + k] / norms[n + k]).collect();
@@ -85,4 +82,19 @@ pub(super) fn vector_fit(
         }
     }
     blocks
+}
+
+/// The minimum-norm least-squares solution of m x ≈ rhs with singular values below 1e-13
+/// dropped (m tall, columns of unit norm): a Householder QR first, then the SVD of the small
+/// square R, whose singular values are m's, so only R's few columns go through the SVD's
+/// iterations (≈ 4× faster than the SVD of m for the ~800 × 2n systems of a fit).
+fn least_squares(m: DMatrix<f64>, mut rhs: DVector<f64>) -> Option<DVector<f64>> {
+    let k = m.ncols().min(m.nrows());
+    let qr = m.qr();
+    qr.q_tr_mul(&mut rhs);
+    let qtb = rhs.rows(0, k).into_owned();
+    qr.r()
+        .try_svd(true, true, f64::EPSILON, ITERATION_LIMIT)?
+        .solve(&qtb, 1e-13)
+        .ok()
 }
