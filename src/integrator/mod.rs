@@ -383,6 +383,52 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
+// Step-size control (PI, as DOPRI5): fac = err^EXPO / facold^BETA, with SAFE and the floor
+// 1e-4 on facold.
+const BETA: f64 = 0.04;
+const EXPO: f64 = 0.2 - BETA * 0.75;
+const SAFE: f64 = 0.9;
+const LN_FAC_FLOOR: f64 = -9.210340371976182; // ln 1e-4
+
+/// The PI step-size controller of DOPRI5: fac = err^EXPO / facold^BETA, clamped to
+/// [0.1, 5] after the safety factor, no growth right after a rejection.
+struct Control {
+    /// ln of the previous accepted step's error, floored at 1e-4.
+    ln_facold: f64,
+    last_rejected: bool,
+}
+
+impl Control {
+    /// At the start and after every event.
+    fn new() -> Control {
+        Control {
+            ln_facold: LN_FAC_FLOOR,
+            last_rejected: false,
+        }
+    }
+
+    /// The next step after accepting one of length `h` with error `err` ≤ 1. Powers as
+    /// exponentials of logarithms: one ln and one exp instead of two powf per step (pow took
+    /// a tenth of a sweep's time).
+    fn accepted(&mut self, h: f64, err: f64) -> f64 {
+        let ln_err = err.ln();
+        let fac = ((EXPO * ln_err - BETA * self.ln_facold).exp() / SAFE).clamp(0.1, 5.0);
+        let mut hnew = h / fac;
+        if self.last_rejected {
+            hnew = hnew.min(h);
+        }
+        self.ln_facold = ln_err.max(LN_FAC_FLOOR);
+        self.last_rejected = false;
+        hnew
+    }
+
+    /// The retry after rejecting a step of length `h` with error `err` > 1.
+    fn rejected(&mut self, h: f64, err: f64) -> f64 {
+        self.last_rejected = true;
+        h / ((EXPO * err.ln()).exp() / SAFE).min(5.0)
+    }
+}
+
 /// The solver and its work space (allocated once; a run allocates nothing while stepping).
 #[derive(Debug, Clone)]
 pub struct Dopri5 {
@@ -441,6 +487,10 @@ impl Dopri5 {
     ///
     /// `observer` is called once for every accepted (sub)step, in order, with the step's
     /// dense output; it is where a caller samples output or accumulates statistics.
+    ///
+    /// Each step: [`Dopri5::stages`] (try a step), [`Dopri5::error_norm`], then for an
+    /// accepted one [`Dopri5::dense_coefficients`], [`Dopri5::scan_events`] and either
+    /// [`Dopri5::accept`] or [`Dopri5::handle_event`].
     pub fn integrate<S, O>(
         &mut self,
         sys: &mut S,
@@ -459,21 +509,13 @@ impl Dopri5 {
         let nerr = sys.error_controlled().min(n);
         let mut stats = Stats::default();
         let mut t = t0;
+        let done = |status: Status, t: f64, stats: Stats| Outcome { status, t, stats };
         if t_end.is_nan() || t_end <= t0 {
-            return Outcome {
-                status: Status::Finished,
-                t,
-                stats,
-            };
+            return done(Status::Finished, t, stats);
         }
         if y.iter().any(|v| !v.is_finite()) {
-            return Outcome {
-                status: Status::NonFinite { t },
-                t,
-                stats,
-            };
+            return done(Status::NonFinite { t }, t, stats);
         }
-        let (rtol, atol) = (self.opts.rtol, self.opts.atol);
         let h_max = self.opts.max_step.min(t_end - t0);
 
         sys.rhs(t, y, &mut self.k[0]);
@@ -488,200 +530,60 @@ impl Dopri5 {
                 h
             }
         };
-        let mut facold: f64 = 1e-4;
-        let mut last_rejected = false;
+        let mut control = Control::new();
         let mut chatter = 0usize;
         let mut last_event_t = f64::NEG_INFINITY;
         let mut nonfinite_retries = 0usize;
 
         loop {
             if stats.accepted + stats.rejected >= self.opts.max_steps {
-                return Outcome {
-                    status: Status::MaxSteps { t },
-                    t,
-                    stats,
-                };
+                return done(Status::MaxSteps { t }, t, stats);
             }
             let remaining = t_end - t;
             if remaining <= self.opts.min_step.max(1e-14 * t.abs()) {
-                return Outcome {
-                    status: Status::Finished,
-                    t,
-                    stats,
-                };
+                return done(Status::Finished, t, stats);
             }
             if h >= remaining {
                 h = remaining;
             }
             if h < self.opts.min_step {
-                return Outcome {
-                    status: Status::StepSizeTooSmall { t, h },
-                    t,
-                    stats,
-                };
+                return done(Status::StepSizeTooSmall { t, h }, t, stats);
             }
 
-            // The six new stages.
+            // Try a step.
             self.stages(sys, t, y, h);
             stats.rhs_evals += 6;
-
-            // Error estimate (Hairer's scaled RMS norm), on the error-controlled part only.
-            let mut err = 0.0;
-            let mut finite = true;
-            for i in 0..n {
-                if !self.y1[i].is_finite() || !self.k[6][i].is_finite() {
-                    finite = false;
-                    break;
-                }
-            }
-            if finite {
-                for i in 0..nerr {
-                    let e = h
-                        * (E1 * self.k[0][i]
-                            + E3 * self.k[2][i]
-                            + E4 * self.k[3][i]
-                            + E5 * self.k[4][i]
-                            + E6 * self.k[5][i]
-                            + E7 * self.k[6][i]);
-                    let sc = atol + rtol * y[i].abs().max(self.y1[i].abs());
-                    err += (e / sc) * (e / sc);
-                }
-                err = if nerr > 0 {
-                    (err / nerr as f64).sqrt()
-                } else {
-                    0.0
-                };
-                finite = err.is_finite();
-            }
-            if !finite {
+            let Some(err) = self.error_norm(y, h, nerr) else {
                 nonfinite_retries += 1;
                 stats.rejected += 1;
                 if nonfinite_retries > 60 {
-                    return Outcome {
-                        status: Status::NonFinite { t },
-                        t,
-                        stats,
-                    };
+                    return done(Status::NonFinite { t }, t, stats);
                 }
                 h *= 0.1;
-                last_rejected = true;
+                control.last_rejected = true;
                 continue;
-            }
+            };
             nonfinite_retries = 0;
-
-            const BETA: f64 = 0.04;
-            const SAFE: f64 = 0.9;
-            let fac11 = err.powf(0.2 - BETA * 0.75);
             if err > 1.0 {
                 stats.rejected += 1;
-                h /= (fac11 / SAFE).min(5.0);
-                last_rejected = true;
+                h = control.rejected(h, err);
                 continue;
             }
 
-            // Accepted: build the continuous extension.
+            // Accepted: dense output, then the events inside the step.
             stats.accepted += 1;
-            for i in 0..n {
-                let ydiff = self.y1[i] - y[i];
-                let bspl = h * self.k[0][i] - ydiff;
-                self.r[0][i] = y[i];
-                self.r[1][i] = ydiff;
-                self.r[2][i] = bspl;
-                self.r[3][i] = ydiff - h * self.k[6][i] - bspl;
-                self.r[4][i] = h
-                    * (D1 * self.k[0][i]
-                        + D3 * self.k[2][i]
-                        + D4 * self.k[3][i]
-                        + D5 * self.k[4][i]
-                        + D6 * self.k[5][i]
-                        + D7 * self.k[6][i]);
-            }
-
-            // Events within [t, t + h]?
-            let t1 = t + h;
-            let ns = sys.n_switches();
-            let mut event: Option<(usize, f64)> = None;
-            if ns > 0 {
-                sys.switches(t1, &self.y1, &mut self.g1[..ns]);
-                stats.switch_evals += 1;
-                if self.rates {
-                    self.rates = sys.switch_rates(t1, &self.y1, &self.k[6], &mut self.dg1[..ns]);
-                }
-                // A function that was at zero at the restart is armed with its sign a
-                // little way into the step, so a crossing later in this step is still seen.
-                let probe = (t + 2.0 * self.opts.event_time_tol).min(t1);
-                let mut probed = false;
-                for k in 0..ns {
-                    let mut a = t;
-                    if !self.armed[k] {
-                        if !probed {
-                            let refs = coeffs(&self.r);
-                            dense_eval(&refs, t, h, probe, &mut self.yt);
-                            sys.switches(probe, &self.yt, &mut self.gt[..ns]);
-                            stats.switch_evals += 1;
-                            probed = true;
-                        }
-                        if self.gt[k] == 0.0 || !self.gt[k].is_finite() {
-                            continue;
-                        }
-                        self.g0[k] = self.gt[k];
-                        self.armed[k] = true;
-                        a = probe;
-                    }
-                    let dir = sys.direction(k);
-                    let te = if dir.fires(self.g0[k], self.g1[k]) {
-                        Some(self.locate(
-                            sys,
-                            k,
-                            (a, self.g0[k]),
-                            (t1, self.g1[k]),
-                            t,
-                            h,
-                            &mut stats,
-                        ))
-                    } else if self.rates
-                        && dir.may_graze(self.g0[k], self.g1[k], self.dg0[k], self.dg1[k])
-                    {
-                        self.graze(sys, k, a, t, h, &mut stats)
-                    } else {
-                        None
-                    };
-                    if let Some(te) = te
-                        && event.is_none_or(|(_, tb)| te < tb)
-                    {
-                        event = Some((k, te));
-                    }
-                }
-            }
-
-            match event {
+            self.dense_coefficients(y, h);
+            match self.scan_events(sys, t, h, &mut stats) {
                 None => {
                     observer(&Step {
                         t0: t,
-                        t1,
+                        t1: t + h,
                         h,
                         r: self.step_refs(),
                     });
-                    t = t1;
-                    y.copy_from_slice(&self.y1);
-                    self.k.swap(0, 6); // FSAL
-                    for k in 0..ns {
-                        if !self.armed[k] && self.g1[k] != 0.0 && self.g1[k].is_finite() {
-                            self.armed[k] = true;
-                        }
-                        self.g0[k] = self.g1[k];
-                        self.dg0[k] = self.dg1[k];
-                    }
-                    // Step-size control (PI), as DOPRI5.
-                    let mut fac = fac11 / facold.powf(BETA);
-                    fac = (fac / SAFE).clamp(0.1, 5.0);
-                    let mut hnew = h / fac;
-                    if last_rejected {
-                        hnew = hnew.min(h);
-                    }
-                    facold = err.max(1e-4);
-                    last_rejected = false;
-                    h = hnew.min(h_max);
+                    t += h;
+                    self.accept(sys, y);
+                    h = control.accepted(h, err).min(h_max);
                 }
                 Some((k, te)) => {
                     observer(&Step {
@@ -696,43 +598,167 @@ impl Dopri5 {
                     if t - last_event_t <= self.opts.chatter_window {
                         chatter += 1;
                         if chatter >= self.opts.chatter_max_events {
-                            return Outcome {
-                                status: Status::Chattering {
-                                    t,
-                                    events: chatter + 1,
-                                },
+                            let status = Status::Chattering {
                                 t,
-                                stats,
+                                events: chatter + 1,
                             };
+                            return done(status, t, stats);
                         }
                     } else {
                         chatter = 0;
                     }
                     last_event_t = t;
-                    if sys.on_event(k, t, y) == EventAction::Stop {
-                        return Outcome {
-                            status: Status::Stopped { t, switch: k },
-                            t,
-                            stats,
-                        };
+                    if let Some(status) = self.handle_event(sys, k, t, y, &mut stats) {
+                        return done(status, t, stats);
                     }
-                    if y.iter().any(|v| !v.is_finite()) {
-                        return Outcome {
-                            status: Status::NonFinite { t },
-                            t,
-                            stats,
-                        };
-                    }
-                    // Restart in the new mode.
-                    sys.rhs(t, y, &mut self.k[0]);
-                    stats.rhs_evals += 1;
-                    self.arm_switches(sys, t, y, &mut stats);
-                    facold = 1e-4;
-                    last_rejected = false;
+                    control = Control::new();
                     h = h.min(h_max);
                 }
             }
         }
+    }
+
+    /// Hairer's scaled RMS norm of the embedded error estimate of the step just tried, on the
+    /// error-controlled part only; `None` when the step or its estimate is not finite.
+    fn error_norm(&self, y: &[f64], h: f64, nerr: usize) -> Option<f64> {
+        let (rtol, atol) = (self.opts.rtol, self.opts.atol);
+        for i in 0..self.n {
+            if !self.y1[i].is_finite() || !self.k[6][i].is_finite() {
+                return None;
+            }
+        }
+        if nerr == 0 {
+            return Some(0.0);
+        }
+        let mut err = 0.0;
+        for i in 0..nerr {
+            let e = h
+                * (E1 * self.k[0][i]
+                    + E3 * self.k[2][i]
+                    + E4 * self.k[3][i]
+                    + E5 * self.k[4][i]
+                    + E6 * self.k[5][i]
+                    + E7 * self.k[6][i]);
+            let sc = atol + rtol * y[i].abs().max(self.y1[i].abs());
+            err += (e / sc) * (e / sc);
+        }
+        let err = (err / nerr as f64).sqrt();
+        err.is_finite().then_some(err)
+    }
+
+    /// The continuous extension of the accepted step of length `h` from `y` (into `self.r`).
+    fn dense_coefficients(&mut self, y: &[f64], h: f64) {
+        for i in 0..self.n {
+            let ydiff = self.y1[i] - y[i];
+            let bspl = h * self.k[0][i] - ydiff;
+            self.r[0][i] = y[i];
+            self.r[1][i] = ydiff;
+            self.r[2][i] = bspl;
+            self.r[3][i] = ydiff - h * self.k[6][i] - bspl;
+            self.r[4][i] = h
+                * (D1 * self.k[0][i]
+                    + D3 * self.k[2][i]
+                    + D4 * self.k[3][i]
+                    + D5 * self.k[4][i]
+                    + D6 * self.k[5][i]
+                    + D7 * self.k[6][i]);
+        }
+    }
+
+    /// The earliest event inside the accepted step [t, t + h]: (switch, time), located on
+    /// the dense output (module docs: sign changes, grazes, functions armed at a restart).
+    fn scan_events<S: HybridSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        h: f64,
+        stats: &mut Stats,
+    ) -> Option<(usize, f64)> {
+        let t1 = t + h;
+        let ns = sys.n_switches();
+        let mut event: Option<(usize, f64)> = None;
+        if ns > 0 {
+            sys.switches(t1, &self.y1, &mut self.g1[..ns]);
+            stats.switch_evals += 1;
+            if self.rates {
+                self.rates = sys.switch_rates(t1, &self.y1, &self.k[6], &mut self.dg1[..ns]);
+            }
+            // A function that was at zero at the restart is armed with its sign a
+            // little way into the step, so a crossing later in this step is still seen.
+            let probe = (t + 2.0 * self.opts.event_time_tol).min(t1);
+            let mut probed = false;
+            for k in 0..ns {
+                let mut a = t;
+                if !self.armed[k] {
+                    if !probed {
+                        let refs = coeffs(&self.r);
+                        dense_eval(&refs, t, h, probe, &mut self.yt);
+                        sys.switches(probe, &self.yt, &mut self.gt[..ns]);
+                        stats.switch_evals += 1;
+                        probed = true;
+                    }
+                    if self.gt[k] == 0.0 || !self.gt[k].is_finite() {
+                        continue;
+                    }
+                    self.g0[k] = self.gt[k];
+                    self.armed[k] = true;
+                    a = probe;
+                }
+                let dir = sys.direction(k);
+                let te = if dir.fires(self.g0[k], self.g1[k]) {
+                    Some(self.locate(sys, k, (a, self.g0[k]), (t1, self.g1[k]), t, h, stats))
+                } else if self.rates
+                    && dir.may_graze(self.g0[k], self.g1[k], self.dg0[k], self.dg1[k])
+                {
+                    self.graze(sys, k, a, t, h, stats)
+                } else {
+                    None
+                };
+                if let Some(te) = te
+                    && event.is_none_or(|(_, tb)| te < tb)
+                {
+                    event = Some((k, te));
+                }
+            }
+        }
+
+        event
+    }
+
+    /// Moves to the end of an accepted step without an event: y = y1, FSAL, and the switching
+    /// functions' values there become the next step's starting values.
+    fn accept<S: HybridSystem + ?Sized>(&mut self, sys: &S, y: &mut [f64]) {
+        y.copy_from_slice(&self.y1);
+        self.k.swap(0, 6); // FSAL
+        for k in 0..sys.n_switches() {
+            if !self.armed[k] && self.g1[k] != 0.0 && self.g1[k].is_finite() {
+                self.armed[k] = true;
+            }
+            self.g0[k] = self.g1[k];
+            self.dg0[k] = self.dg1[k];
+        }
+    }
+
+    /// Switching function `k` fired at `t` (y already at the event): lets the system switch
+    /// mode and restarts there; returns the status to end the run with, if any.
+    fn handle_event<S: HybridSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        k: usize,
+        t: f64,
+        y: &mut [f64],
+        stats: &mut Stats,
+    ) -> Option<Status> {
+        if sys.on_event(k, t, y) == EventAction::Stop {
+            return Some(Status::Stopped { t, switch: k });
+        }
+        if y.iter().any(|v| !v.is_finite()) {
+            return Some(Status::NonFinite { t });
+        }
+        sys.rhs(t, y, &mut self.k[0]);
+        stats.rhs_evals += 1;
+        self.arm_switches(sys, t, y, stats);
+        None
     }
 
     fn step_refs(&self) -> [&[f64]; 5] {
