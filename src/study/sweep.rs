@@ -120,7 +120,7 @@ impl CellMetrics {
 pub trait CellEvaluator: Sync {
     /// Per-cell precomputation shared by every evaluation of the cell's tuning (the wave
     /// record and its excitation force: common random numbers).
-    type Prepared;
+    type Prepared: Sync;
 
     /// Prepares a cell (builds its sea).
     fn prepare(&self, study: &Study, cell: &Cell) -> Result<Self::Prepared>;
@@ -307,14 +307,18 @@ pub fn run_sweep<E: CellEvaluator>(
     for c in &todo {
         groups.entry(c.key.sea_state()).or_default().push(c);
     }
-    let groups: Vec<Vec<&Cell>> = groups.into_values().collect();
+    // Longest first, so that no long task starts last while the other workers idle: a run
+    // takes steps in proportion to the waves it meets, so the shortest periods go first. The
+    // strategies of a sea state run as tasks of their own on its shared preparation.
+    let mut groups: Vec<Vec<&Cell>> = groups.into_values().collect();
+    groups.sort_by(|a, b| a[0].sea.period().total_cmp(&b[0].sea.period()));
     let fresh: Vec<CellRecord> = groups
         .par_iter()
-        .flat_map_iter(|group| {
+        .flat_map(|group| {
             let prepared = evaluator.prepare(study, group[0]);
             group
-                .iter()
-                .map(move |cell| evaluate_prepared(study, evaluator, cell, &prepared))
+                .par_iter()
+                .map(|cell| evaluate_prepared(study, evaluator, cell, &prepared))
                 .collect::<Vec<_>>()
         })
         .map(|rec| {
