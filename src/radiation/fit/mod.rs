@@ -61,7 +61,7 @@ mod poles;
 mod residues;
 mod vector_fit;
 
-use order::{kernel_window, select_order};
+use order::{PairProblem, kernel_window, select_order};
 pub(crate) use poles::Block;
 pub use poles::StateSpace;
 use poles::{ITERATION_LIMIT, eval_blocks, impulse_blocks};
@@ -381,7 +381,17 @@ fn fit_pair_bounded(
     };
     let passive = opts.passivity && i == j;
     let tk = kernel_window(&d, opts);
-    let f = select_order(i, j, &d, &sd, ws, fs, passive, opts, &tk)?;
+    let f = select_order(&PairProblem {
+        i,
+        j,
+        d: &d,
+        sd: &sd,
+        ws,
+        fs,
+        passive,
+        opts,
+        tk: &tk,
+    })?;
     let worst = f.r2_a.min(f.r2_b).min(f.r2_k);
     if worst.is_nan() || worst < MIN_R2 {
         let dof = |k: usize| hydro.dofs.get(k).map_or("?", |d| d.name());

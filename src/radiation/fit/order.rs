@@ -14,6 +14,22 @@ use super::{FitOptions, PATIENCE, PairFit, SIGNIFICANT_GAIN, Scaled, r_squared};
 use crate::radiation::kernel::{PairData, kernel_from_damping};
 use crate::{Error, Result};
 
+/// One pair as the order search sees it: positions (i, j) in `hydro.dofs`, the cleaned data,
+/// the scaled data with its frequency and value scales, whether passivity is enforced, the
+/// options, and K(t) of the data on its window ([`kernel_window`]).
+#[derive(Clone, Copy)]
+pub(super) struct PairProblem<'a> {
+    pub i: usize,
+    pub j: usize,
+    pub d: &'a PairData,
+    pub sd: &'a Scaled,
+    pub ws: f64,
+    pub fs: f64,
+    pub passive: bool,
+    pub opts: &'a FitOptions,
+    pub tk: &'a (Vec<f64>, Vec<f64>),
+}
+
 /// Time window for R² of K(t): K from the data on t = k·dt up to `opts.t_max`, or up to where
 /// |K| has fallen below 1 % of its peak, times 1.5 (within [10 dt, 200 s]). Computed once on
 /// the longest window and cut, since the samples of the shorter one are the same.
@@ -53,19 +69,16 @@ pub(super) fn kernel_window(d: &PairData, opts: &FitOptions) -> (Vec<f64>, Vec<f
 /// the passivity grid (only K̂(0) = 0), and the passive QP and its certificate on the best
 /// set only: the grid QP costs ~10× a vector fit, and the passivity constraints move the R²
 /// of a good set of poles far less than the choice of poles does.
-#[allow(clippy::too_many_arguments)]
-fn fit_order(
-    i: usize,
-    j: usize,
-    d: &PairData,
-    sd: &Scaled,
-    ws: f64,
-    fs: f64,
-    order: usize,
-    passive: bool,
-    opts: &FitOptions,
-    tk: &(Vec<f64>, Vec<f64>),
-) -> Result<PairFit> {
+fn fit_order(pp: &PairProblem, order: usize) -> Result<PairFit> {
+    let PairProblem {
+        d,
+        sd,
+        ws,
+        fs,
+        opts,
+        tk,
+        ..
+    } = *pp;
     let (wlo, whi) = (sd.w[0], sd.w[sd.w.len() - 1]);
     // The band where B is above 5 % of its peak, for a second family of starting poles.
     let bpk = sd.b.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -104,7 +117,7 @@ fn fit_order(
         }
     }
     match best {
-        Some((_, poles)) => fit_candidate(i, j, d, sd, ws, fs, poles, passive, opts, tk),
+        Some((_, poles)) => fit_candidate(pp, poles),
         None => Err(last_err.unwrap_or_else(|| Error::numerical("no candidate fit"))),
     }
 }
@@ -132,19 +145,18 @@ fn fitted_b_a(blocks: &[Block], omega: &[f64]) -> (Vec<f64>, Vec<f64>) {
 
 /// The passive residues of one pair's relocated poles `blocks`, certified, and the fit's
 /// figures.
-#[allow(clippy::too_many_arguments)]
-fn fit_candidate(
-    i: usize,
-    j: usize,
-    d: &PairData,
-    sd: &Scaled,
-    ws: f64,
-    fs: f64,
-    mut blocks: Vec<Block>,
-    passive: bool,
-    opts: &FitOptions,
-    tk: &(Vec<f64>, Vec<f64>),
-) -> Result<PairFit> {
+fn fit_candidate(pp: &PairProblem, mut blocks: Vec<Block>) -> Result<PairFit> {
+    let PairProblem {
+        i,
+        j,
+        d,
+        sd,
+        ws,
+        fs,
+        passive,
+        opts,
+        tk,
+    } = *pp;
     let (wlo, whi) = (sd.w[0], sd.w[sd.w.len() - 1]);
     let mut grid = log_grid(
         wlo / opts.grid_extension,
@@ -200,25 +212,15 @@ fn fit_candidate(
 
 /// The fit at `opts.order`, or the smallest order reaching `opts.r2_target` (else the last
 /// order that brought a significant gain; module docs).
-#[allow(clippy::too_many_arguments)]
-pub(super) fn select_order(
-    i: usize,
-    j: usize,
-    d: &PairData,
-    sd: &Scaled,
-    ws: f64,
-    fs: f64,
-    passive: bool,
-    opts: &FitOptions,
-    tk: &(Vec<f64>, Vec<f64>),
-) -> Result<PairFit> {
+pub(super) fn select_order(pp: &PairProblem) -> Result<PairFit> {
+    let PairProblem { i, j, opts, .. } = *pp;
     if let Some(o) = opts.order {
-        return fit_order(i, j, d, sd, ws, fs, o, passive, opts, tk);
+        return fit_order(pp, o);
     }
     let mut best: Option<PairFit> = None;
     let mut stale = 0;
     for o in opts.min_order..=opts.max_order {
-        let Ok(f) = fit_order(i, j, d, sd, ws, fs, o, passive, opts, tk) else {
+        let Ok(f) = fit_order(pp, o) else {
             continue;
         };
         let worst = f.r2_a.min(f.r2_b).min(f.r2_k);
