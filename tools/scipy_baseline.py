@@ -69,6 +69,17 @@ def heave_data():
     return w, np.array([a[k] for k in w]), np.array([b[k] for k in w]), a_inf, c33, np.array([x[k] for k in w])
 
 
+def fitted_poles(exe):
+    """The heave poles `wecstudy fit builtin` chooses (both of each conjugate pair)."""
+    report = subprocess.run([exe, "fit", "builtin"], capture_output=True, text=True, check=True).stdout
+    line = next(l for l in report.splitlines() if "poles" in l).split(":", 1)[1]
+    poles = []
+    for m in re.finditer(r"(-?[0-9.]+)(?: ± ([0-9.]+)i)?", line):
+        re_, im = float(m.group(1)), float(m.group(2) or 0.0)
+        poles += [complex(re_, im)] if im == 0 else [complex(re_, im), complex(re_, -im)]
+    return poles
+
+
 def radiation(poles, w, a, b, a_inf):
     """Real modal state space (A, b, c) with the residues fitted by least squares."""
     s = 1j * w
@@ -120,12 +131,7 @@ def jonswap_te(w, hs, te, gamma):
 
 def main():
     exe = sys.argv[1] if len(sys.argv) > 1 else str(ROOT / "target/release/wecstudy")
-    report = subprocess.run([exe, "fit", "builtin"], capture_output=True, text=True, check=True).stdout
-    line = next(l for l in report.splitlines() if "poles" in l).split(":", 1)[1]
-    poles = []
-    for m in re.finditer(r"(-?[0-9.]+)(?: ± ([0-9.]+)i)?", line):
-        re_, im = float(m.group(1)), float(m.group(2) or 0.0)
-        poles += [complex(re_, im)] if im == 0 else [complex(re_, im), complex(re_, -im)]
+    poles = fitted_poles(exe)
     w, a, b, a_inf, c33, x = heave_data()
     A, bb, cc = radiation(poles, w, a, b, a_inf)
     dw = 2 * math.pi / T_END
