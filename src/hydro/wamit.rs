@@ -420,6 +420,79 @@ enum Table {
     Excitation { diffraction: bool },
 }
 
+/// A line of the .out header (gravity and length scale, water depth, the body's volumes, the
+/// hydrostatic coefficients) into `raw`; `false` when `s` is none of them.
+fn header_line(raw: &mut Raw, s: &str, file: &str, line: usize) -> Result<bool> {
+    if s.starts_with("Gravity:") {
+        // " Gravity:     9.81000                Length scale:        1.00000"
+        let mut it = s.split(':');
+        let _ = it.next();
+        let gtxt = it
+            .next()
+            .unwrap_or("")
+            .split_whitespace()
+            .next()
+            .unwrap_or("");
+        raw.g = Some(num(gtxt, file, line, "gravity")?);
+        let ltxt = it
+            .next()
+            .unwrap_or("")
+            .split_whitespace()
+            .next()
+            .unwrap_or("");
+        raw.ulen = Some(num(ltxt, file, line, "the length scale ULEN")?);
+        return Ok(true);
+    }
+    if let Some(v) = s.strip_prefix("Water depth:") {
+        let v = v.trim();
+        raw.depth = Some(if v.to_ascii_lowercase().starts_with("infinite") {
+            None
+        } else {
+            Some(num(
+                v.split_whitespace().next().unwrap_or(""),
+                file,
+                line,
+                "the water depth",
+            )?)
+        });
+        return Ok(true);
+    }
+    if s.starts_with("Volumes (VOLX,VOLY,VOLZ):") {
+        if raw.volume.is_some() {
+            return Err(Error::parse(
+                file,
+                line,
+                "a second body: multi-body .out reports are not supported",
+            ));
+        }
+        let v = numbers_after(s, ':', file, line, "a volume")?;
+        if v.len() != 3 {
+            return Err(Error::parse(
+                file,
+                line,
+                format!("expected 3 volumes, found {}", v.len()),
+            ));
+        }
+        raw.volume = Some(v[2]);
+        return Ok(true);
+    }
+    for (prefix, i, cols) in [
+        ("C(3,3),C(3,4),C(3,5):", 3, &[3, 4, 5][..]),
+        ("C(4,4),C(4,5),C(4,6):", 4, &[4, 5, 6][..]),
+        ("C(5,5),C(5,6):", 5, &[5, 6][..]),
+    ] {
+        if let Some(rest) = s.strip_prefix(prefix) {
+            let v = numbers_after(rest, ':', file, line, "a hydrostatic coefficient")?;
+            for (&j, c) in cols.iter().zip(v) {
+                raw.hst.insert((i, j), c);
+                raw.hst.insert((j, i), c);
+            }
+            return Ok(true);
+        }
+    }
+    Ok(false)
+}
+
 /// Parses the text of a WAMIT `.out` report (see [`read_out`]); `file` names it in errors.
 pub fn parse_out(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<HydroData> {
     opts.validate()?;
@@ -456,81 +529,7 @@ pub fn parse_out(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Resu
         if s.contains("WAMIT") {
             seen_wamit = true;
         }
-        if s.starts_with("Gravity:") {
-            // " Gravity:     9.81000                Length scale:        1.00000"
-            let mut it = s.split(':');
-            let _ = it.next();
-            let gtxt = it
-                .next()
-                .unwrap_or("")
-                .split_whitespace()
-                .next()
-                .unwrap_or("");
-            raw.g = Some(num(gtxt, file, line, "gravity")?);
-            let ltxt = it
-                .next()
-                .unwrap_or("")
-                .split_whitespace()
-                .next()
-                .unwrap_or("");
-            raw.ulen = Some(num(ltxt, file, line, "the length scale ULEN")?);
-            continue;
-        }
-        if let Some(v) = s.strip_prefix("Water depth:") {
-            let v = v.trim();
-            raw.depth = Some(if v.to_ascii_lowercase().starts_with("infinite") {
-                None
-            } else {
-                Some(num(
-                    v.split_whitespace().next().unwrap_or(""),
-                    file,
-                    line,
-                    "the water depth",
-                )?)
-            });
-            continue;
-        }
-        if s.starts_with("Volumes (VOLX,VOLY,VOLZ):") {
-            if raw.volume.is_some() {
-                return Err(Error::parse(
-                    file,
-                    line,
-                    "a second body: multi-body .out reports are not supported",
-                ));
-            }
-            let v = numbers_after(s, ':', file, line, "a volume")?;
-            if v.len() != 3 {
-                return Err(Error::parse(
-                    file,
-                    line,
-                    format!("expected 3 volumes, found {}", v.len()),
-                ));
-            }
-            raw.volume = Some(v[2]);
-            continue;
-        }
-        if let Some(rest) = s.strip_prefix("C(3,3),C(3,4),C(3,5):") {
-            let v = numbers_after(rest, ':', file, line, "a hydrostatic coefficient")?;
-            for (j, c) in [3, 4, 5].into_iter().zip(v) {
-                raw.hst.insert((3, j), c);
-                raw.hst.insert((j, 3), c);
-            }
-            continue;
-        }
-        if let Some(rest) = s.strip_prefix("C(4,4),C(4,5),C(4,6):") {
-            let v = numbers_after(rest, ':', file, line, "a hydrostatic coefficient")?;
-            for (j, c) in [4, 5, 6].into_iter().zip(v) {
-                raw.hst.insert((4, j), c);
-                raw.hst.insert((j, 4), c);
-            }
-            continue;
-        }
-        if let Some(rest) = s.strip_prefix("C(5,5),C(5,6):") {
-            let v = numbers_after(rest, ':', file, line, "a hydrostatic coefficient")?;
-            for (j, c) in [5, 6].into_iter().zip(v) {
-                raw.hst.insert((5, j), c);
-                raw.hst.insert((j, 5), c);
-            }
+        if header_line(&mut raw, s, file, line)? {
             continue;
         }
         if s.starts_with("Wave period") || s.starts_with("Wave frequency") {
