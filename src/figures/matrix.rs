@@ -117,21 +117,8 @@ pub fn plot_matrices(
             }
         }
         if let Some(occ) = of("occurrence").find(|o| o.grid == *grid) {
-            // W × probability × h/yr → MWh/yr
-            let e: Vec<Vec<f64>> = p
-                .values
-                .iter()
-                .zip(&occ.values)
-                .map(|(rp, ro)| {
-                    rp.iter()
-                        .zip(ro)
-                        .map(|(w, o)| match (w, o) {
-                            (Some(w), Some(o)) => w * o * hours_per_year / 1e6,
-                            _ => f64::NAN,
-                        })
-                        .collect()
-                })
-                .collect();
+            // Wh/yr → MWh/yr
+            let e = dense(&p.aep_contribution(occ, hours_per_year), 1e-6);
             let total: f64 = e.iter().flatten().filter(|v| v.is_finite()).sum();
             report.files.extend(
                 map(

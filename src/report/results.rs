@@ -82,7 +82,7 @@ impl StudyResults {
                 matrices
                     .iter()
                     .filter(|p| p.quantity == "power_w" && p.grid == occ.grid)
-                    .map(|p| contribution(p, occ, hours))
+                    .map(|p| p.aep_contribution(occ, hours))
                     .collect::<Vec<_>>()
             })
             .collect();
@@ -142,27 +142,6 @@ pub fn is_results_dir(dir: &Path) -> bool {
 
 fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
-}
-
-/// P × occurrence × hours per year, Wh/yr: each sea state's share of the AEP (the AEP is
-/// the sum of this matrix, as `study::matrix` computes it).
-fn contribution(p: &Matrix, occ: &Matrix, hours: f64) -> Matrix {
-    let values = p
-        .values
-        .iter()
-        .zip(&occ.values)
-        .map(|(rp, ro)| {
-            rp.iter()
-                .zip(ro)
-                .map(|(w, o)| Some((*w)? * (*o)? * hours))
-                .collect()
-        })
-        .collect();
-    Matrix {
-        quantity: "aep_contribution_wh".into(),
-        values,
-        ..p.clone()
-    }
 }
 
 /// A record's value of one tuned parameter.

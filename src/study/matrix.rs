@@ -36,6 +36,27 @@ pub struct Matrix {
 }
 
 impl Matrix {
+    /// P × occurrence × hours per year, Wh/yr, of a power matrix: each sea state's share of
+    /// the AEP (the AEP of [`Matrices::build`] is the sum of this matrix).
+    pub fn aep_contribution(&self, occ: &Matrix, hours: f64) -> Matrix {
+        let values = self
+            .values
+            .iter()
+            .zip(&occ.values)
+            .map(|(rp, ro)| {
+                rp.iter()
+                    .zip(ro)
+                    .map(|(w, o)| Some((*w)? * (*o)? * hours))
+                    .collect()
+            })
+            .collect();
+        Matrix {
+            quantity: "aep_contribution_wh".into(),
+            values,
+            ..self.clone()
+        }
+    }
+
     /// A short file-name stem, `<quantity>_<grid>[_<strategy>]`.
     pub fn stem(&self) -> String {
         if self.strategy.is_empty() {
