@@ -488,9 +488,8 @@ impl Dopri5 {
     /// `observer` is called once for every accepted (sub)step, in order, with the step's
     /// dense output; it is where a caller samples output or accumulates statistics.
     ///
-    /// Each step: [`Dopri5::stages`] (try a step), [`Dopri5::error_norm`], then for an
-    /// accepted one [`Dopri5::dense_coefficients`], [`Dopri5::scan_events`] and either
-    /// [`Dopri5::accept`] or [`Dopri5::handle_event`].
+    /// Each step: `stages` (try a step), `error_norm`, then for an accepted one
+    /// `dense_coefficients`, `scan_events` and either `accept` or `handle_event`.
     pub fn integrate<S, O>(
         &mut self,
         sys: &mut S,

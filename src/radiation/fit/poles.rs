@@ -12,7 +12,7 @@ use num_complex::Complex64;
 
 /// A SISO strictly proper state-space model ż = A z + b u, y = cᵀ z, K̂(s) = cᵀ(sI − A)⁻¹ b.
 ///
-/// Fits produced by [`fit`] are in real modal form: A block-diagonal with 1×1 blocks (real poles)
+/// Fits produced by [`fit`](super::fit) are in real modal form: A block-diagonal with 1×1 blocks (real poles)
 /// and 2×2 blocks [[α, β], [−β, α]] (pole pairs α ± iβ).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StateSpace {
