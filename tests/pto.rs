@@ -1177,3 +1177,102 @@ fn the_wire_never_pushes() {
     assert!(min > -10.0, "the wire pushed with {min} N");
     assert!(r.summary.energy_residual < 1e-4, "{:?}", r.summary.energy);
 }
+
+/// The built-in hull with the default thesis PTO in heave, its pretension T0 = (ρV − m_b) g
+/// scaled by `t0_scale` through the displaced volume (nothing else of the buoy uses V), and the
+/// upper reservoir sized so that the gas spring's stiffness at equilibrium is the default's.
+fn builtin_device_with_pretension(t0_scale: f64) -> ThesisDevice {
+    let mut hydro = wecstudy::hydro::HydroData::builtin().unwrap();
+    let dev = DeviceConfig {
+        dofs: vec!["heave".into()],
+        ..Default::default()
+    };
+    let reference = ThesisDevice::new(&hydro, &dev, &ThesisPtoConfig::default()).unwrap();
+    let (rho, g) = (hydro.rho, hydro.g);
+    hydro.displaced_volume = Some((t0_scale * reference.pto.pretension / g + dev.mass_kg) / rho);
+    let mut pto = ThesisPtoConfig::default();
+    let trial = ThesisDevice::new(&hydro, &dev, &pto).unwrap();
+    // k = γ A² (p_l/V_l + p_u/V_u) at x = 0: hold p_u/V_u by scaling the upper volume at
+    // equilibrium with its pressure.
+    let (g0, g1) = (reference.pto.gas, trial.pto.gas);
+    let (pu0, pu1) = (g0.pressures(0.0).1, g1.pressures(0.0).1);
+    let stroke_volume = g0.area * g0.l_stroke;
+    pto.v0_upper_m3 = (g0.v0_upper - stroke_volume) * pu1 / pu0 + stroke_volume;
+    let d = ThesisDevice::new(&hydro, &dev, &pto).unwrap();
+    let (k0, k1) = (g0.stiffness(0.0), d.pto.gas.stiffness(0.0));
+    assert!((k1 / k0 - 1.0).abs() < 1e-9, "gas stiffness {k1} vs {k0}");
+    assert!((d.pto.pretension / reference.pto.pretension - t0_scale).abs() < 1e-12);
+    d
+}
+
+/// Over a periodic steady state (a regular wave, whole periods after the transient) the
+/// energy delivered into the PTO — generator shafts, friction and the PTO's impact losses —
+/// is the wire's dynamic work ∫(T − T0) ẋ_osc plus its impulsive work at the retightenings:
+/// the PTO's stored energy (gas, oscillator, flywheels) returns each period. H 6 m slackens
+/// the wire at the top latches, so the impulsive part is exercised.
+#[test]
+fn test_consistency_of_mechanical_power_with_the_wires_dynamic_work_over_a_periodic_state() {
+    let dev = builtin_device_with_pretension(1.0);
+    let sim = SimulationConfig {
+        duration_s: 600.0,
+        transient_s: 300.0,
+        keep_series: false,
+        ..Default::default()
+    };
+    for h in [2.26, 6.0] {
+        let sea = SeaState::Regular {
+            height: h,
+            period: 8.0,
+        };
+        let r = run(&dev, &sea, &latching(), &sim);
+        let s = &r.summary;
+        let (mech, wire) = (s.mean_power_mech_w, s.mean_power_wire_dynamic_w);
+        eprintln!(
+            "H {h} m: mech {mech:.1} W, wire dynamic {wire:.1} W, slack {:.4}, {} retightenings \
+             (wire's own loss {:.0} J), residual {:.2e}",
+            s.slack_fraction, s.retightenings, r.energy.wire_impacts, s.energy_residual
+        );
+        assert!(s.energy_residual < 1e-4, "{:e}", s.energy_residual);
+        if h > 5.0 {
+            assert!(s.retightenings > 10 && r.energy.wire_impacts > 0.0);
+        }
+        // The two differ by the PTO's stored energy over the window, zero on a periodic orbit:
+        // what is left is integration error, held to the balance's 1e-4 (measured 5e-6).
+        assert!(
+            (mech - wire).abs() < 1e-4 * mech,
+            "H {h} m: mech {mech} W vs wire {wire} W"
+        );
+        // The generator shafts take most of it (friction the rest), the curve 92 % of that.
+        assert!(s.mean_power_gen_w < mech && s.mean_power_elec_w < s.mean_power_gen_w);
+    }
+}
+
+/// The mechanical power does not contain the static pretension: in a short irregular record,
+/// where ∫T ẋ_osc would carry T0 Δx_osc (±1–7 % of the power), T0 ± 10 % with the gas spring's
+/// stiffness held changes it only through what T0 does to the dynamics, the gas spring's
+/// nonlinearity (its pressure/volume ratio is held, not its curvature).
+#[test]
+fn the_mechanical_power_does_not_depend_on_the_static_pretension() {
+    let sim = SimulationConfig {
+        duration_s: 300.0,
+        transient_s: 50.0,
+        keep_series: false,
+        ..Default::default()
+    };
+    let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 2.26, 8.0);
+    let p = |t0: f64| {
+        let r = run(&builtin_device_with_pretension(t0), &sea, &latching(), &sim);
+        eprintln!(
+            "T0 ×{t0}: mech {:.1} W, wire dynamic {:.1} W, slack {}",
+            r.summary.mean_power_mech_w,
+            r.summary.mean_power_wire_dynamic_w,
+            r.summary.slack_fraction
+        );
+        assert_eq!(r.summary.slack_fraction, 0.0);
+        r.summary.mean_power_mech_w
+    };
+    let (p0, lo, hi) = (p(1.0), p(0.9), p(1.1));
+    for x in [lo, hi] {
+        assert!((x / p0 - 1.0).abs() < 1e-3, "{x} W vs {p0} W");
+    }
+}

@@ -21,7 +21,19 @@
 //! # State and modes
 //! y = [q, q̇, z (radiation), x_osc, ẋ_osc, ξ̇₁, ξ̇₂ | energy accumulators]. The accumulators
 //! (excitation work, radiated, drag, friction, damping, generator shaft and electrical energy,
-//! ∫F_wire ẋ_osc, impact losses, slack and latched time) are quadratures outside error control.
+//! the wire's dynamic work, impact losses, slack and latched time) are quadratures outside
+//! error control.
+//!
+//! # Mechanical power
+//! The mechanical power is the energy delivered into the PTO: generator shaft + friction +
+//! damping + the impact losses inside the PTO (clutch catches, latching). The plastic loss of
+//! the retightening impulse itself is the wire's (it is lost in the snap, before the oscillator
+//! receives anything) and is not counted. Stored energy does not enter, so the static
+//! pretension T0, whose work T0 Δx_osc is only a change of the gas spring's stored energy, has
+//! no part in it. Over a periodic steady state it equals the wire's dynamic work
+//! ∫(T − T0) ẋ_osc plus the wire's impulsive work on the PTO at events
+//! (`mean_power_wire_dynamic_w`); the two differ by the change of the PTO's stored energy
+//! over the window.
 //! The mode is (wire taut/slack, converter 1/2 engaged, latched). While the wire is taut the
 //! oscillator's position and velocity are taken from the geometry (x = d − d₀, ẋ = ḋ), and the
 //! state's copies follow; while slack or latched they are the state's own.
@@ -73,7 +85,7 @@ pub const GAP_EPS_M: f64 = 1e-9;
 pub const GAP_TOL_M: f64 = 1e-6;
 
 /// Number of energy accumulators at the end of the state vector.
-const N_ACC: usize = 12;
+const N_ACC: usize = 13;
 // accumulator offsets
 const A_EXC: usize = 0;
 const A_RAD: usize = 1;
@@ -82,12 +94,15 @@ const A_FRIC: usize = 3;
 const A_DAMP: usize = 4;
 const A_GEN: usize = 5;
 const A_ELEC: usize = 6;
-const A_MECH: usize = 7;
+/// The wire's dynamic work on the PTO: ∫(T − T0) ẋ_osc plus its impulses' work at events.
+const A_WIRE: usize = 7;
 const A_IMPACT: usize = 8;
 const A_SLACK: usize = 9;
 const A_LATCHED: usize = 10;
 /// Generator shaft energy drawn from flywheels whose clutch is free.
 const A_GEN_FREE: usize = 11;
+/// The plastic loss of the retightening impulses (the wire's; not the PTO's).
+const A_IMPACT_WIRE: usize = 12;
 
 /// The device with the thesis's PTO, ready to simulate (the radiation fit done once).
 #[derive(Debug, Clone)]
@@ -264,8 +279,12 @@ pub struct ThesisSummary {
     pub mean_power_elec_w: f64,
     /// Mean generator shaft power (both generators), W.
     pub mean_power_gen_w: f64,
-    /// Mean mechanical power P = F_wire ẋ_osc [3.14], W.
+    /// Mean mechanical power, the energy delivered into the PTO: generator shaft + friction +
+    /// damping + the PTO's impact losses (see the module docs), W.
     pub mean_power_mech_w: f64,
+    /// Mean dynamic power of the wire on the PTO, ∫(T − T0) ẋ_osc plus its impulsive work at
+    /// events, over the window, W: equal to the mechanical power over a periodic steady state.
+    pub mean_power_wire_dynamic_w: f64,
     /// Mean linear-damping power µ_damp ẋ² [3.13], W.
     pub mean_power_damping_w: f64,
     /// Mean power absorbed from the waves (excitation work rate), W.
@@ -334,7 +353,7 @@ pub struct ThesisSeries {
     pub taut: Vec<bool>,
     /// Oscillator latched.
     pub latched: Vec<bool>,
-    /// Mechanical power F_wire ẋ_osc, W.
+    /// Power into the PTO's sinks (friction, damping, generator shafts), W.
     pub power_mech: Vec<f64>,
     /// Electrical power, W.
     pub power_elec: Vec<f64>,
@@ -379,6 +398,8 @@ pub struct EnergyAccount {
     pub generator: f64,
     /// Lost in impacts.
     pub impacts: f64,
+    /// Of `impacts`, lost by the retightening impulses themselves (the wire's share).
+    pub wire_impacts: f64,
 }
 
 impl EnergyAccount {
@@ -443,6 +464,8 @@ pub struct ThesisSystem<'a> {
     pub event_log: Vec<(f64, &'static str)>,
     /// Latches so far.
     pub latches: Vec<LatchInterval>,
+    /// The retightening impulse's loss in the event being handled, J.
+    event_wire_loss: f64,
 }
 
 /// Everything evaluated at one state.
@@ -488,6 +511,7 @@ impl<'a> ThesisSystem<'a> {
             mode_log: vec![(0.0, Mode::TAUT_FREE)],
             event_log: Vec::new(),
             latches: Vec::new(),
+            event_wire_loss: 0.0,
         })
     }
 
@@ -563,15 +587,22 @@ impl<'a> ThesisSystem<'a> {
         }
     }
 
-    fn kinetic(&self, y: &[f64]) -> f64 {
+    /// Kinetic energy of the buoy, J.
+    fn buoy_kinetic(&self, y: &[f64]) -> f64 {
         let n = self.n;
-        let b = self.base();
         let mut ke = 0.0;
         for i in 0..n {
             for j in 0..n {
                 ke += 0.5 * y[n + i] * self.dev.mass[i * n + j] * y[n + j];
             }
         }
+        ke
+    }
+
+    /// Kinetic energy of the buoy, the oscillator and the flywheels, J.
+    fn kinetic(&self, y: &[f64]) -> f64 {
+        let b = self.base();
+        let mut ke = self.buoy_kinetic(y);
         ke += 0.5 * self.dev.pto.m_osc * y[b + 1] * y[b + 1];
         for j in 0..2 {
             ke += self.dev.pto.converters[j].kinetic_energy(y[b + 2 + j]);
@@ -681,7 +712,8 @@ impl<'a> ThesisSystem<'a> {
         } else {
             1.0 / self.dev.pto.effective_mass(self.mode.engaged)
         };
-        let (imp, _loss) = plastic_impact(wk.rate, y[b + 1], beta, inv_m);
+        let (imp, loss) = plastic_impact(wk.rate, y[b + 1], beta, inv_m);
+        self.event_wire_loss += loss;
         self.kick_buoy(y, &wk.w, imp);
         if !self.mode.latched {
             y[b + 1] += imp * inv_m;
@@ -780,11 +812,12 @@ impl HybridSystem for ThesisSystem<'_> {
         dy[a + A_DAMP] = self.mu_damp * xd * xd;
         dy[a + A_GEN] = pg;
         dy[a + A_ELEC] = pel;
-        dy[a + A_MECH] = e.acc.tension * xd;
+        dy[a + A_WIRE] = (e.acc.tension - self.dev.pto.pretension) * xd;
         dy[a + A_IMPACT] = 0.0;
         dy[a + A_SLACK] = if mode.taut { 0.0 } else { 1.0 };
         dy[a + A_LATCHED] = if mode.latched { 1.0 } else { 0.0 };
         dy[a + A_GEN_FREE] = pg_free;
+        dy[a + A_IMPACT_WIRE] = 0.0;
     }
 
     fn n_switches(&self) -> usize {
@@ -860,6 +893,8 @@ impl HybridSystem for ThesisSystem<'_> {
     fn on_event(&mut self, k: usize, t: f64, y: &mut [f64]) -> EventAction {
         self.sync_taut(y);
         let ke0 = self.kinetic(y);
+        let ke0_buoy = self.buoy_kinetic(y);
+        self.event_wire_loss = 0.0;
         let b = self.base();
         let before = self.mode;
         match k {
@@ -971,6 +1006,10 @@ impl HybridSystem for ThesisSystem<'_> {
         }
         let loss = ke0 - self.kinetic(y);
         y[b + 4 + A_IMPACT] += loss.max(0.0);
+        y[b + 4 + A_IMPACT_WIRE] += self.event_wire_loss;
+        // What the buoy gave up through the wire's impulses, less the wire's own loss, went
+        // into the PTO (positions do not jump, so no pretension work is done at an event).
+        y[b + 4 + A_WIRE] += ke0_buoy - self.buoy_kinetic(y) - self.event_wire_loss;
         if self.mode != before {
             self.mode_log.push((t, self.mode));
         }
@@ -1141,6 +1180,7 @@ pub fn simulate_with(
         damping: y[a + A_DAMP],
         generator: y[a + A_GEN],
         impacts: y[a + A_IMPACT],
+        wire_impacts: y[a + A_IMPACT_WIRE],
     };
     if !have_b {
         y_b.copy_from_slice(&y);
@@ -1153,7 +1193,9 @@ pub fn simulate_with(
         window_s: (t_tr, t_b),
         mean_power_elec_w: mean(A_ELEC),
         mean_power_gen_w: mean(A_GEN),
-        mean_power_mech_w: mean(A_MECH),
+        mean_power_mech_w: mean(A_FRIC) + mean(A_DAMP) + mean(A_GEN) + mean(A_IMPACT)
+            - mean(A_IMPACT_WIRE),
+        mean_power_wire_dynamic_w: mean(A_WIRE),
         mean_power_damping_w: mean(A_DAMP),
         mean_power_absorbed_w: mean(A_EXC),
         slack_fraction: mean(A_SLACK),
@@ -1246,7 +1288,15 @@ pub fn simulate_with(
             series.engaged_down.push(mode.engaged[1] && !mode.latched);
             series.taut.push(mode.taut);
             series.latched.push(mode.latched);
-            series.power_mech.push(e.acc.tension * e.s.x_dot);
+            let p_shaft: f64 = if dev.pto.flywheels {
+                (0..2)
+                    .map(|j| dev.pto.converters[j].shaft_power(ys[b + 2 + j]))
+                    .sum()
+            } else {
+                0.0
+            };
+            let p_sinks = (dev.pto.friction + mu_damp) * e.s.x_dot * e.s.x_dot + p_shaft;
+            series.power_mech.push(p_sinks);
             series.power_elec.push(pel);
             series.clutch_torque_up.push(e.acc.clutch_torque[0]);
             series.clutch_torque_down.push(e.acc.clutch_torque[1]);
