@@ -1276,3 +1276,98 @@ fn the_mechanical_power_does_not_depend_on_the_static_pretension() {
         assert!((x / p0 - 1.0).abs() < 1e-3, "{x} W vs {p0} W");
     }
 }
+
+/// One water depth: finite-depth data fix the anchor (an explicit other depth is an error
+/// naming `device.pto.depth_m`); deep-water data with a finite anchor are flagged, with the
+/// period beyond which the anchor's sea floor is felt, √(4π h/g) (8.0 s at 50 m).
+#[test]
+fn the_data_the_wave_flux_and_the_anchor_share_one_water_depth() {
+    let mut hydro = synthetic_buoy();
+    hydro.depth = Some(40.0);
+    let dev = DeviceConfig {
+        dofs: vec!["heave".into()],
+        ..Default::default()
+    };
+    let at = |depth_m: Option<f64>| {
+        let pto = ThesisPtoConfig {
+            depth_m,
+            ..Default::default()
+        };
+        ThesisDevice::new(&hydro, &dev, &pto)
+    };
+    let d = at(None).unwrap();
+    assert_eq!((d.pto.depth, d.depth_warning.clone()), (40.0, None));
+    assert!(at(Some(40.0)).is_ok());
+    let e = at(Some(60.0)).unwrap_err().to_string();
+    assert!(e.contains("device.pto.depth_m") && e.contains("40"), "{e}");
+
+    let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
+    assert_eq!(builtin.depth, None);
+    let d = ThesisDevice::new(&builtin, &dev, &ThesisPtoConfig::default()).unwrap();
+    assert_eq!(d.pto.depth, wecstudy::pto::thesis::DEFAULT_DEPTH_M);
+    let w = d.depth_warning.expect("deep-water data, 50 m anchor");
+    assert!(w.contains("8.0 s"), "{w}");
+    let model = wecstudy::simulation::Model::load(
+        &toml::from_str::<DeviceConfig>("[pto]\nkind = \"thesis\"\n").unwrap(),
+    )
+    .unwrap();
+    assert_eq!(model.warnings(), vec![w]);
+}
+
+/// After every event each wire and clutch switch starts on its own side of its crossing
+/// (a switch started past it would never fire): in the design wave, an extreme heaving sea,
+/// and an extreme pitching one, from rest (flywheels at rest: a latch that lets go with the
+/// span moving must engage the converter it already drives).
+#[test]
+fn no_switch_is_left_past_its_crossing_after_an_event() {
+    let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
+    let sim = SimulationConfig {
+        duration_s: 300.0,
+        keep_series: false,
+        ..Default::default()
+    };
+    let extreme = SeaState::irregular(SpectrumShape::jonswap(3.3), 8.0, 7.0);
+    for (dofs, sea) in [
+        (vec!["heave"], regular()),
+        (vec!["heave"], extreme.clone()),
+        (vec!["surge", "heave", "pitch"], regular()),
+        (vec!["surge", "heave", "pitch"], extreme.clone()),
+    ] {
+        let dev = DeviceConfig {
+            dofs: dofs.iter().map(|d| d.to_string()).collect(),
+            ..Default::default()
+        };
+        let d = ThesisDevice::new(&builtin, &dev, &ThesisPtoConfig::default()).unwrap();
+        let r = run(&d, &sea, &latching(), &sim);
+        eprintln!(
+            "{dofs:?}: {} events, {} retightenings, stale {}",
+            r.summary.events, r.summary.retightenings, r.stale_switches
+        );
+        assert_eq!(r.stale_switches, 0, "{dofs:?}");
+        assert!(r.summary.energy_residual < 1e-4);
+    }
+}
+
+/// A pitching run that does not converge is refused with an error, not reported: at
+/// rtol 1e-2 the design wave's balance does not close to 1e-4.
+#[test]
+fn an_unconverged_pitching_run_is_refused() {
+    let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
+    let dev = DeviceConfig {
+        dofs: vec!["surge".into(), "heave".into(), "pitch".into()],
+        ..Default::default()
+    };
+    let d = ThesisDevice::new(&builtin, &dev, &ThesisPtoConfig::default()).unwrap();
+    let sim = SimulationConfig {
+        duration_s: 300.0,
+        rtol: 1e-2,
+        atol: 1e-3,
+        keep_series: false,
+        ..Default::default()
+    };
+    let e = simulate(&d, &regular(), &latching(), &sim)
+        .unwrap_err()
+        .to_string();
+    eprintln!("{e}");
+    assert!(e.contains("did not converge") && e.contains("rtol"), "{e}");
+}

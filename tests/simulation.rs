@@ -512,32 +512,88 @@ fn velocity_error_falls_as_the_tolerance_tightens() {
     }
 }
 
-/// Surge + heave: the latch holds heave exactly while surge keeps moving (the constraint
+/// The ideal PTO has no tether: with surge or pitch the buoy would drift in surge (C11 = 0)
+/// and be held in pitch by C55 alone, so such a device is refused, naming the field.
+#[test]
+fn the_ideal_pto_refuses_surge_and_pitch_naming_device_dofs() {
+    for dofs in [vec!["surge", "heave"], vec!["heave", "pitch"]] {
+        let dev = DeviceConfig {
+            dofs: dofs.iter().map(|d| d.to_string()).collect(),
+            ..Default::default()
+        };
+        let e = Model::load(&dev).unwrap_err().to_string();
+        assert!(e.contains("device.dofs") && e.contains("tether"), "{e}");
+    }
+}
+
+/// Surge + heave on the shared buoy machinery (built directly: a study refuses the ideal PTO
+/// with surge): the latch holds heave exactly while surge keeps moving (the constraint
 /// removes only heave), and the energy balance still closes.
 #[test]
 fn surge_and_heave_latch_holds_heave_only_and_balances_energy() {
+    use std::sync::Arc;
+    use wecstudy::control::{ControlContext, Controller};
+    use wecstudy::radiation::{FitOptions, PairSelection, RadiationModel, fit};
+    use wecstudy::simulation::buoy::Buoy;
+    use wecstudy::simulation::{RunInfo, prepare_hydro, run_ideal};
+    use wecstudy::waves::{Discretisation, Ramp, WaveExcitation};
     let dev = DeviceConfig {
         dofs: vec!["surge".into(), "heave".into()],
         ..Default::default()
     };
-    let model = Model::load(&dev).unwrap();
-    assert_eq!(model.body.n_dofs(), 2);
+    let hydro = prepare_hydro(&dev, &HydroData::builtin().unwrap()).unwrap();
+    let body = wecstudy::body::Body::new(&dev, &hydro).unwrap();
+    assert_eq!(body.n_dofs(), 2);
+    let rf = fit(
+        &hydro,
+        &FitOptions {
+            pairs: PairSelection::Couplings { threshold: 0.01 },
+            ..FitOptions::default()
+        },
+    )
+    .unwrap();
     let cfg = SimulationConfig {
         duration_s: 300.0,
         rtol: 1e-5,
         atol: 1e-6,
         ..Default::default()
     };
-    let r = model
-        .simulate(
-            &SeaState::Regular {
-                height: 2.26,
-                period: 8.0,
-            },
-            &Strategy::default(),
-            &cfg,
+    let (h, t) = (2.26, 8.0);
+    let sea = SeaState::Regular {
+        height: h,
+        period: t,
+    };
+    let comps = sea
+        .components(
+            hydro.omega_range(),
+            &Discretisation::new(cfg.duration_s, cfg.seed),
         )
         .unwrap();
+    let exc = WaveExcitation::new(
+        &comps.components,
+        &hydro,
+        cfg.duration_s,
+        Ramp {
+            duration: cfg.ramp_s,
+        },
+    )
+    .unwrap();
+    let h33 = body.inertia[(body.heave, body.heave)];
+    let natural_period = TAU * (h33 / body.stiffness[(body.heave, body.heave)]).sqrt();
+    let buoy = Buoy::new(body, Arc::new(RadiationModel::from_fit(&rf)), Arc::new(exc)).unwrap();
+    let pto = IdealPtoConfig::default();
+    let ctx = ControlContext {
+        wave_height_m: h,
+        wave_period_s: t,
+        natural_period_s: natural_period,
+        pto_damping_n_s_per_m: pto.damping_n_s_per_m,
+    };
+    let ctl = Controller::new(&Strategy::default(), &ctx).unwrap();
+    let info = RunInfo {
+        regular_period: Some(t),
+        natural_period,
+    };
+    let r = run_ideal(buoy, &pto, ctl, &cfg, info, &[0.0; 2], &[0.0; 2]).unwrap();
     assert_eq!(r.summary.status, "finished");
     let s = r.series.as_ref().unwrap();
     let (t, q3, v1) = (
@@ -612,4 +668,22 @@ fn convolution_radiation_matches_the_frequency_domain() {
             r.summary.mean_power_mech_w
         );
     }
+}
+
+/// The built-in hull's default drag areas are its own projections: heave the waterplane π r²,
+/// surge the submerged side view, a half-disc π r²/2 under 2 r × 2 m of cylinder (41.1 m²;
+/// the hemisphere's ½ π r² alone was the previous, 4 m-draft hull's).
+#[test]
+fn the_builtin_drag_areas_are_the_hulls_projections() {
+    use wecstudy::hydro::Dof;
+    let h = HydroData::builtin().unwrap();
+    let d = DragConfig::default();
+    let (heave, _) = d.area(Dof::Heave, &h).unwrap();
+    let (surge, from) = d.area(Dof::Surge, &h).unwrap();
+    assert!((heave - 16.0 * PI).abs() < 1e-9, "{heave}");
+    assert!(
+        (surge - (8.0 * PI + 8.0 * 2.0)).abs() < 1e-9,
+        "{surge} ({from})"
+    );
+    assert!((surge - 41.13).abs() < 0.01);
 }

@@ -254,6 +254,9 @@ fn report(
     if !finished {
         let _ = writeln!(o, "warning     {}", failure_advice(model, sea, s));
     }
+    for w in model.warnings() {
+        let _ = writeln!(o, "warning     {w}");
+    }
     let _ = writeln!(
         o,
         "numerics    {}: {} steps ({} rejected), {} events, rtol {:e}, atol {:e}, wall {:.1} ms",

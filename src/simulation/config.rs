@@ -7,15 +7,18 @@
 //! use wecstudy::simulation::config::{DeviceConfig, SimulationConfig, PtoConfig};
 //! let dev: DeviceConfig = toml::from_str(r#"
 //!     mass_kg = 25000
-//!     dofs = ["surge", "heave"]
+//!     dofs = ["heave"]
 //!     [pto]
 //!     kind = "ideal"
 //!     damping_n_s_per_m = 3.0e5
 //! "#).unwrap();
 //! dev.validate().unwrap();
-//! assert_eq!(dev.dof_list().unwrap().len(), 2);
+//! assert_eq!(dev.dof_list().unwrap().len(), 1);
 //! let PtoConfig::Ideal(p) = &dev.pto else { unreachable!() };
 //! assert_eq!(p.damping_n_s_per_m, 3.0e5);
+//! // The ideal PTO has no tether: surge or pitch with it is refused.
+//! let surge: DeviceConfig = toml::from_str("dofs = [\"surge\", \"heave\"]").unwrap();
+//! assert!(surge.validate().unwrap_err().to_string().contains("device.dofs"));
 //! let sim = SimulationConfig::default();
 //! assert_eq!((sim.rtol, sim.atol), (1e-5, 1e-6));
 //! ```
@@ -122,6 +125,18 @@ impl DeviceConfig {
             ));
         }
         let dofs = self.dof_list()?;
+        if matches!(self.pto, PtoConfig::Ideal(_)) && dofs.len() > 1 {
+            // It has no tether: surge would drift (C11 = 0) and pitch be held by C55 alone.
+            return Err(Error::invalid(
+                "device.dofs",
+                format!(
+                    "{:?}: the ideal PTO acts on heave only and has no tether to restore surge or \
+                     pitch; model `dofs = [\"heave\"]`, or use `pto.kind = \"thesis\"`, whose taut \
+                     wire restores them",
+                    self.dofs
+                ),
+            ));
+        }
         positive("device.mass_kg", self.mass_kg)?;
         if let Some(v) = self.pitch_inertia_kg_m2 {
             positive("device.pitch_inertia_kg_m2", v)?;
@@ -178,8 +193,9 @@ impl PerDof {
 /// Defaults: C_D = 0.2 in surge and heave (the thesis's value), none in pitch (a
 /// rotational drag needs a lever arm the thesis does not give). S, when not given, comes
 /// from the body the data describe ([`DragConfig::area`]): for the built-in hull its areas,
-/// heave the waterplane π r² (50.3 m²) and surge the submerged projected half-disc π r²/2
-/// (25.1 m²), r = [`BUILTIN_HULL_RADIUS_M`]; for a user's data the heave area is the
+/// heave the waterplane π r² (50.3 m²) and surge the submerged projection, a half-disc π r²/2
+/// under 2 r × 2 m of submerged cylinder (41.1 m²), r = [`BUILTIN_HULL_RADIUS_M`]; for a
+/// user's data the heave area is the
 /// waterplane area C33/(ρg) of the data and the surge area half of it, as for a hemisphere
 /// (BEM coefficients do not tell the projected area: give it for another hull; the
 /// summaries print which was used).
@@ -218,7 +234,10 @@ impl DragConfig {
         let wp = std::f64::consts::PI * BUILTIN_HULL_RADIUS_M * BUILTIN_HULL_RADIUS_M;
         match dof {
             Dof::Heave if builtin => Ok((wp, "the built-in hull's waterplane")),
-            Dof::Surge if builtin => Ok((0.5 * wp, "the built-in hull's submerged half-disc")),
+            Dof::Surge if builtin => Ok((
+                0.5 * wp + 2.0 * BUILTIN_HULL_RADIUS_M * crate::hydro::builtin::SUBMERGED_CYLINDER,
+                "the built-in hull's submerged projection (half-disc and cylinder)",
+            )),
             Dof::Heave | Dof::Surge => {
                 let c33 = hydro
                     .dof_index(Dof::Heave)

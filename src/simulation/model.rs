@@ -173,6 +173,16 @@ impl Model {
         })
     }
 
+    /// What the device's configuration leaves doubtful without being wrong, in words: today
+    /// the thesis PTO's water depths when the data are deep water and the anchor is not (see
+    /// [`crate::pto::thesis::water_depth_warning`]).
+    pub fn warnings(&self) -> Vec<String> {
+        self.thesis
+            .iter()
+            .filter_map(|d| d.depth_warning.clone())
+            .collect()
+    }
+
     /// The frequency-domain model of the same device.
     pub fn frequency_domain(&self) -> Result<FrequencyDomain> {
         FrequencyDomain::from_parts(self.body.clone(), self.hydro.clone())

@@ -129,6 +129,9 @@ pub struct ThesisDevice {
     pub natural_period_s: f64,
     /// The body (for the wetting test of the linear model's validity).
     pub body: Body,
+    /// Set when the data's, the wave flux's and the anchor's depths are not one (deep-water
+    /// data with a finite anchor; see [`crate::pto::thesis::water_depth_warning`]).
+    pub depth_warning: Option<String>,
 }
 
 impl ThesisDevice {
@@ -140,7 +143,12 @@ impl ThesisDevice {
         dev: &DeviceConfig,
         pto_cfg: &ThesisPtoConfig,
     ) -> Result<ThesisDevice> {
-        dev.validate()?;
+        // Checked as the device it builds: this PTO on that buoy, whatever `dev.pto` says.
+        DeviceConfig {
+            pto: crate::simulation::PtoConfig::Thesis(pto_cfg.clone()),
+            ..dev.clone()
+        }
+        .validate()?;
         if dev.radiation.method != RadiationMethod::StateSpace {
             return Err(Error::invalid(
                 "device.radiation.method",
@@ -247,7 +255,10 @@ impl ThesisDevice {
             * std::f64::consts::PI
             * ((dev.mass_kg + hydro.added_mass_inf[(heave, heave)]) / c33).sqrt();
         let body = Body::new(dev, &hydro)?;
+        let depth_warning =
+            crate::pto::thesis::water_depth_warning(hydro.depth, pto.depth, hydro.g);
         Ok(ThesisDevice {
+            depth_warning,
             body,
             hydro,
             radiation,
@@ -439,6 +450,9 @@ pub struct ThesisResponse {
     pub wall_time_s: f64,
     /// The linear damping used, N·s/m (0 unless the damping baseline ran).
     pub damping_n_s_per_m: f64,
+    /// Events after which a wire or clutch switch was left on the far side of its crossing
+    /// (it would then never fire): 0 unless the event handling misses a case.
+    pub stale_switches: usize,
 }
 
 /// The hybrid system (public so that tests and benchmarks can drive it directly).
@@ -466,6 +480,8 @@ pub struct ThesisSystem<'a> {
     pub latches: Vec<LatchInterval>,
     /// The retightening impulse's loss in the event being handled, J.
     event_wire_loss: f64,
+    /// Events after which a wire or clutch switch was left on the far side of its crossing.
+    pub stale_switches: usize,
 }
 
 /// Everything evaluated at one state.
@@ -512,6 +528,7 @@ impl<'a> ThesisSystem<'a> {
             event_log: Vec::new(),
             latches: Vec::new(),
             event_wire_loss: 0.0,
+            stale_switches: 0,
         })
     }
 
@@ -648,6 +665,21 @@ impl<'a> ThesisSystem<'a> {
         }
     }
 
+    /// Makes an engaged flywheel's speed state match the oscillator's exactly, ξ̇ⱼ = s ẋ u/r
+    /// (their integrated copies drift apart by the integration error, ~1e-6 rad/s, which at a
+    /// release would start the engage switch past its crossing).
+    fn sync_engaged(&self, y: &mut [f64]) {
+        if self.mode.latched || !self.dev.pto.flywheels {
+            return;
+        }
+        let b = self.base();
+        for j in 0..2 {
+            if self.mode.engaged[j] {
+                y[b + 2 + j] = self.dev.pto.converters[j].engaged_speed(y[b + 1]);
+            }
+        }
+    }
+
     /// Applies the generalised impulse −M⁻¹ w I to the buoy's velocity.
     fn kick_buoy(&self, y: &mut [f64], w: &[f64; 3], impulse: f64) {
         let n = self.n;
@@ -730,6 +762,71 @@ impl<'a> ThesisSystem<'a> {
                 self.engage(0, y);
             }
         }
+    }
+
+    /// One pass of the checks that end an event (see [`HybridSystem::on_event`]); true when
+    /// it changed the mode.
+    fn settle(&mut self, t: f64, y: &mut [f64]) -> bool {
+        let b = self.base();
+        let slack_wire = self.dev.pto.wire_model == WireModel::Slack;
+        // A taut wire whose tension the new mode makes negative (e.g. a latch that holds the
+        // oscillator while the buoy falls) is slack now.
+        if self.mode.taut && slack_wire && self.eval(t, y, self.mode).acc.tension < 0.0 {
+            self.slacken(y);
+            self.event_log.push((t, "wire slack"));
+            return true;
+        }
+        // A slack wire at its full length whose oscillator pulls on it (e.g. released while
+        // the wire had only just slackened) is taut now: the gap would leave zero downwards at
+        // once, a crossing no sign change can show. While latched the span's rate is only the
+        // integration's drift (the latch holds it), so the tension alone decides.
+        if !self.mode.taut && slack_wire {
+            let n = self.n;
+            let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
+            let gap = self.dev.pto.wire.slack_gap(y[b], wk.length) - self.gap_offset;
+            if gap <= GAP_TOL_M {
+                let v_rel = if self.mode.latched {
+                    0.0
+                } else {
+                    wk.rate - y[b + 1]
+                };
+                let pulls = v_rel > 1e-9 || {
+                    let trial = Mode {
+                        taut: true,
+                        ..self.mode
+                    };
+                    v_rel > -1e-9 && self.eval(t, y, trial).acc.tension > 0.0
+                };
+                if pulls {
+                    self.retighten(y);
+                    self.event_log.push((t, "wire taut (impact)"));
+                    return true;
+                }
+            }
+        }
+        // An engaged converter whose clutch the new mode loads backwards (the flywheel would
+        // drive the oscillator) is free now; a free one whose flywheel the oscillator has
+        // already caught (e.g. a flywheel at rest when a latch lets go with the span moving)
+        // engages now, and lets go again on the next pass if it at once overruns.
+        if self.dev.pto.flywheels && !self.mode.latched {
+            let torque = self.eval(t, y, self.mode).acc.clutch_torque;
+            for j in 0..2 {
+                if self.mode.engaged[j] && torque[j] < 0.0 {
+                    self.mode.engaged[j] = false;
+                    return true;
+                }
+            }
+            for j in 0..2 {
+                let c = self.dev.pto.converters[j];
+                if !self.mode.engaged[j]
+                    && c.engage_function(y[b + 1], y[b + 2 + j].max(0.0)) > ENGAGE_EPS_RAD_S
+                {
+                    self.engage(j, y);
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     fn latch_now(&mut self, t: f64, y: &mut [f64], rising: bool) -> bool {
@@ -892,6 +989,7 @@ impl HybridSystem for ThesisSystem<'_> {
 
     fn on_event(&mut self, k: usize, t: f64, y: &mut [f64]) -> EventAction {
         self.sync_taut(y);
+        self.sync_engaged(y);
         let ke0 = self.kinetic(y);
         let ke0_buoy = self.buoy_kinetic(y);
         self.event_wire_loss = 0.0;
@@ -960,37 +1058,18 @@ impl HybridSystem for ThesisSystem<'_> {
                 }
             }
         }
-        // A taut wire whose tension the new mode makes negative (e.g. a latch that holds the
-        // oscillator while the buoy falls) is slack now: its tension would start below zero, on
-        // the far side of its crossing, and never fire.
-        if self.mode.taut
-            && self.dev.pto.wire_model == WireModel::Slack
-            && self.eval(t, y, self.mode).acc.tension < 0.0
-        {
-            self.slacken(y);
-            self.event_log.push((t, "wire slack"));
-        }
-        // A slack wire at its full length whose oscillator pulls on it (e.g. released while
-        // the wire had only just slackened) is taut now: the gap would leave zero downwards at
-        // once, a crossing no sign change can show.
-        if !self.mode.taut && self.dev.pto.wire_model == WireModel::Slack {
-            let n = self.n;
-            let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-            let gap = self.dev.pto.wire.slack_gap(y[b], wk.length) - self.gap_offset;
-            if gap <= GAP_TOL_M {
-                let v_rel = wk.rate - if self.mode.latched { 0.0 } else { y[b + 1] };
-                let pulls = v_rel > 1e-9 || {
-                    let trial = Mode {
-                        taut: true,
-                        ..self.mode
-                    };
-                    v_rel > -1e-9 && self.eval(t, y, trial).acc.tension > 0.0
-                };
-                if pulls {
-                    self.retighten(y);
-                    self.event_log.push((t, "wire taut (impact)"));
-                }
+        // Leave the event in a mode whose switches all start on their own side: each check
+        // below would otherwise start a switch past its crossing, where it never fires. One
+        // change can call for another (a retightening catches a flywheel), so repeat.
+        for _ in 0..8 {
+            if !self.settle(t, y) {
+                break;
             }
+        }
+        let mut g = [0.0; 4];
+        self.switches(t, y, &mut g);
+        if g[..3].iter().any(|v| *v < 0.0) {
+            self.stale_switches += 1;
         }
         for j in 0..2 {
             let handled = k == 1 + j;
@@ -1182,6 +1261,28 @@ pub fn simulate_with(
         impacts: y[a + A_IMPACT],
         wire_impacts: y[a + A_IMPACT_WIRE],
     };
+    // A run whose switches were left past their crossings, or a pitching run whose balance
+    // does not close, is not a converged answer: refuse it rather than report a number.
+    if sys.stale_switches > 0 {
+        return Err(Error::numerical(format!(
+            "thesis PTO run: after {} events a wire or clutch switch was left past its crossing \
+             (the event handling misses this case), so the mode sequence is not to be trusted",
+            sys.stale_switches
+        )));
+    }
+    let relative_residual = energy.residual() / energy.excitation.abs().max(f64::MIN_POSITIVE);
+    if dev.hydro.dof_index(Dof::Pitch).is_some()
+        && !crate::simulation::response::energy_balance_closes(relative_residual.abs())
+    {
+        return Err(Error::numerical(format!(
+            "thesis PTO run with pitch did not converge: its energy balance closes only to \
+             {relative_residual:.1e} of the excitation work (limit {:.0e}); tighten \
+             simulation.rtol and simulation.atol (now {:e}, {:e})",
+            crate::simulation::response::ENERGY_RESIDUAL_LIMIT,
+            sim.rtol,
+            sim.atol
+        )));
+    }
     if !have_b {
         y_b.copy_from_slice(&y);
     }
@@ -1212,7 +1313,7 @@ pub fn simulate_with(
         min_taut_tension_n: f64::INFINITY,
         latched_fraction: mean(A_LATCHED),
         impact_loss_j: y[a + A_IMPACT],
-        energy_residual: energy.residual() / energy.excitation.abs().max(f64::MIN_POSITIVE),
+        energy_residual: relative_residual,
         events: out.stats.events,
         steps: out.stats.accepted,
         release_threshold_m,
@@ -1336,6 +1437,7 @@ pub fn simulate_with(
         wetting_s: (submerged, emerged),
         wall_time_s,
         damping_n_s_per_m: mu_damp,
+        stale_switches: sys.stale_switches,
     })
 }
 

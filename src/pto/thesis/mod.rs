@@ -227,6 +227,8 @@ pub struct ThesisPto {
     pub wire: WireGeometry,
     /// Wire behaviour.
     pub wire_model: WireModel,
+    /// The anchor's depth, m (see [`anchor_depth`]).
+    pub depth: f64,
 }
 
 fn positive(field: &str, v: f64) -> Result<()> {
@@ -287,15 +289,7 @@ impl ThesisPto {
             cfg.p_lower_eq_pa,
             cfg.m_osc_kg * statics.g - pretension,
         )?;
-        let depth = match cfg.depth_m {
-            Some(d) => {
-                positive("device.pto.depth_m", d)?;
-                d
-            }
-            None => hydro_depth
-                .filter(|d| d.is_finite() && *d > 0.0)
-                .unwrap_or(DEFAULT_DEPTH_M),
-        };
+        let depth = anchor_depth(cfg.depth_m, hydro_depth)?;
         // The wire's geometry is measured from the body's reference point.
         let wire = WireGeometry::new(
             depth - statics.reference_depth,
@@ -335,6 +329,7 @@ impl ThesisPto {
             friction: cfg.friction_n_s_per_m,
             wire,
             wire_model: cfg.wire,
+            depth,
         })
     }
 
@@ -403,6 +398,58 @@ impl ThesisPto {
             problems,
         }
     }
+}
+
+/// Relative difference below which the anchor's depth and the data's are one depth.
+pub const DEPTH_MATCH: f64 = 1e-3;
+
+/// The wire's anchor depth, m: `depth_m` when given, else the hydrodynamic data's depth
+/// (`hydro_depth`, None for deep water), else [`DEFAULT_DEPTH_M`]. One water depth holds for
+/// the BEM data, the wave power flux (both take the data's) and the anchor: an anchor given
+/// at another depth than finite-depth data is an error naming `device.pto.depth_m`. Deep-water
+/// data with a finite anchor disagree by nature; [`water_depth_warning`] says for which waves
+/// that matters.
+pub fn anchor_depth(depth_m: Option<f64>, hydro_depth: Option<f64>) -> Result<f64> {
+    let data = hydro_depth.filter(|d| d.is_finite() && *d > 0.0);
+    match (depth_m, data) {
+        (Some(d), _) if !(d.is_finite() && d > 0.0) => Err(Error::invalid(
+            "device.pto.depth_m",
+            format!("must be finite and > 0, got {d}"),
+        )),
+        (Some(d), Some(h)) if (d - h).abs() > DEPTH_MATCH * h => Err(Error::invalid(
+            "device.pto.depth_m",
+            format!(
+                "the anchor at {d} m, but the hydrodynamic data (and so the wave power flux) are \
+                 for water {h} m deep: one sea floor for all three; leave depth_m unset to anchor \
+                 at the data's depth"
+            ),
+        )),
+        (Some(d), _) => Ok(d),
+        (None, Some(h)) => Ok(h),
+        (None, None) => Ok(DEFAULT_DEPTH_M),
+    }
+}
+
+/// The longest wave period for which water `depth` m deep is deep water (depth ≥ half the
+/// deep-water wavelength gT²/2π, so tanh kh > 0.996), s: √(4π depth / g).
+pub fn deep_water_period_limit(depth: f64, g: f64) -> f64 {
+    (4.0 * std::f64::consts::PI * depth / g).sqrt()
+}
+
+/// The warning for deep-water data (`hydro_depth` None) with the wire anchored `anchor` m
+/// down: the BEM data and the wave power flux treat waves longer than
+/// [`deep_water_period_limit`] as deeper than the anchor's sea floor is. None when the data
+/// have a depth (then [`anchor_depth`] has made the three one).
+pub fn water_depth_warning(hydro_depth: Option<f64>, anchor: f64, g: f64) -> Option<String> {
+    if hydro_depth.is_some_and(|d| d.is_finite()) {
+        return None;
+    }
+    Some(format!(
+        "the hydrodynamic data and the wave power flux are for deep water, the wire's anchor is \
+         {anchor} m down: that is deep water only for periods up to {:.1} s; longer waves feel \
+         the sea floor the data do not have (use BEM data computed at the anchor's depth)",
+        deep_water_period_limit(anchor, g)
+    ))
 }
 
 /// The outcome of [`ThesisPto::consistency`].
