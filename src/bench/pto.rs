@@ -105,8 +105,17 @@ pub fn run() -> anyhow::Result<()> {
         sim.rtol, sim.atol
     );
     println!(
-        "{:<7} {:<10} {:<15} {:>9} {:>10} {:>8} {:>7} {:>9} {:>9}",
-        "dofs", "sea", "control", "fit (s)", "exc (ms)", "run (ms)", "steps", "events", "P_el (kW)"
+        "{:<7} {:<10} {:<15} {:>9} {:>10} {:>8} {:>10} {:>7} {:>9} {:>9}",
+        "dofs",
+        "sea",
+        "control",
+        "fit (s)",
+        "exc (ms)",
+        "run (ms)",
+        "integ (ms)",
+        "steps",
+        "events",
+        "P_el (kW)"
     );
     let latch = Strategy::LatchThreshold {
         threshold_m: None,
@@ -143,12 +152,14 @@ pub fn run() -> anyhow::Result<()> {
                 ("damping 200k", &damp),
             ] {
                 let mut best = f64::INFINITY;
+                let mut best_integration = f64::INFINITY;
                 let mut last = None;
                 for _ in 0..3 {
                     let ctl = controller_for(&device, sea, strategy)?;
                     let t0 = Instant::now();
                     let r = simulate_with(&device, &exc, ctl, &sim, period)?;
                     best = best.min(t0.elapsed().as_secs_f64() * 1e3);
+                    best_integration = best_integration.min(r.wall_time_s * 1e3);
                     last = Some(r);
                 }
                 let Some(r) = last else { continue };
@@ -158,13 +169,14 @@ pub fn run() -> anyhow::Result<()> {
                     r.summary.mean_power_elec_w
                 };
                 println!(
-                    "{:<7} {:<10} {:<15} {:>9.2} {:>10.1} {:>8.1} {:>7} {:>9} {:>9.1}",
+                    "{:<7} {:<10} {:<15} {:>9.2} {:>10.1} {:>8.1} {:>10.1} {:>7} {:>9} {:>9.1}",
                     dofs.join("+"),
                     sea_name,
                     name,
                     fit_s,
                     exc_ms,
                     best,
+                    best_integration,
                     r.summary.steps,
                     r.summary.events,
                     p / 1e3

@@ -896,7 +896,7 @@ impl HybridSystem for ThesisSystem<'_> {
                 let c = &self.dev.pto.converters[j];
                 let p = c.shaft_power(e.s.xi_dot[j]);
                 pg += p;
-                pel += c.electrical_power(e.s.xi_dot[j]);
+                pel += c.generator.efficiency * p;
                 if mode.latched || !mode.engaged[j] {
                     pg_free += p;
                 }

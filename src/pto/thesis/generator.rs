@@ -99,7 +99,7 @@ impl PowerCurve {
         } else if omega >= self.rated_speed_rad_s {
             self.rated_power_w
         } else {
-            self.rated_power_w * (omega / self.rated_speed_rad_s).powf(self.exponent)
+            self.rated_power_w * ratio_pow(omega / self.rated_speed_rad_s, self.exponent)
         }
     }
 
@@ -111,12 +111,24 @@ impl PowerCurve {
             self.rated_power_w / omega
         } else {
             let r = omega / self.rated_speed_rad_s;
-            self.rated_power_w / self.rated_speed_rad_s * r.powf(self.exponent - 1.0)
+            self.rated_power_w / self.rated_speed_rad_s * ratio_pow(r, self.exponent - 1.0)
         }
     }
 
     /// Electrical power at `omega`, W: η_el · P(ω).
     pub fn electrical_power(&self, omega: f64) -> f64 {
         self.efficiency * self.power(omega)
+    }
+}
+
+/// rᵉ, with the default curve's exponents 1 and 2 as products: the same correctly rounded
+/// values as `powf` at a fraction of its cost (the right-hand side takes several per call).
+fn ratio_pow(r: f64, e: f64) -> f64 {
+    if e == 1.0 {
+        r
+    } else if e == 2.0 {
+        r * r
+    } else {
+        r.powf(e)
     }
 }
