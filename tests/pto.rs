@@ -1054,10 +1054,8 @@ fn the_linear_damping_baseline_reports_no_electrical_power() {
 }
 
 /// Surge + heave + pitch with the thesis PTO in the design wave (H 2.26 m, T 8 s), 600 s:
-/// the run converges. On the previous hull (pretension 2.2 m of heave stiffness against a
-/// 2.15 m amplitude) the wire slackened at every top latch and the mean power was 62, 50, 69,
-/// 110 and 137 kW at rtol 1e-5 … 1e-9; with the default hull's latch holding, the wire stays
-/// taut and the power is the same to < 1 % from rtol 1e-5 to 1e-8.
+/// the run converges: with the default hull's latch holding, the wire stays taut and the power
+/// is the same to < 1 % from rtol 1e-5 to 1e-8 (the history: docs/model.md section 11).
 #[test]
 fn the_pitching_design_wave_converges_with_the_tolerance_and_balances_energy() {
     use wecstudy::simulation::Model;
@@ -1106,10 +1104,9 @@ fn the_pitching_design_wave_converges_with_the_tolerance_and_balances_energy() {
 
 /// Surge + heave + pitch in an extreme sea (Hs 8 m, Te 7 s), 400 s: the wire slackens, also
 /// while latched. The latch holds the span at velocity level, so the held oscillator and the
-/// wire's length drift apart by the integration error (3.5e-5 m); a slack gap started from
-/// that drift was already closed and never fired its retightening (the oscillator fell 7 m
-/// through the wire and the balance closed only to 0.14 of W_pto). Now the gap is measured
-/// from the length at slackening and a latch that makes the tension negative slackens at once.
+/// wire's length drift apart by the integration error (3.5e-5 m): the slack gap is measured
+/// from the length at slackening, and a latch that makes the tension negative slackens at
+/// once, so every retightening fires and the balance closes (docs/model.md section 11).
 #[test]
 fn a_wire_slackening_in_an_extreme_pitching_sea_retightens_and_balances_energy() {
     use wecstudy::simulation::Model;
@@ -1140,10 +1137,7 @@ fn a_wire_slackening_in_an_extreme_pitching_sea_retightens_and_balances_energy()
 }
 
 /// A wire can only pull. In an extreme sea (Hs 8 m, Te 7 s) the latch sometimes holds the
-/// oscillator while the buoy falls: the wire must go slack then. (Before the fix a latch
-/// event could leave the wire taut in compression, down to −1.6 MN for 97 s of a 900 s
-/// record at Hs 6 m, Te 6 s on the previous, shallower hull, whose wire slackened there; the
-/// default hull's pretension holds that sea.)
+/// oscillator while the buoy falls: the wire must go slack then (docs/model.md section 11).
 #[test]
 fn the_wire_never_pushes() {
     use wecstudy::simulation::Model;

@@ -1189,8 +1189,7 @@ pub fn simulate_with(
     // rates (a brief excursion of η past the threshold is found anyway), but the wire and
     // clutch switches have none: a brief crossing and return inside one long step would show
     // no sign change. Bound the step by T/32 in regular waves, 0.25 s otherwise, when latching
-    // by threshold. (Measured, H 2.26 m, T 8 s, 1200 s: without the bound the run has 1525
-    // events instead of 1624 and 0.6 % less mean power, at rtol 1e-5 and 1e-8 alike.)
+    // by threshold (docs/model.md section 11 has what it was measured to change).
     let mut max_step = sim.max_step_s.unwrap_or(f64::INFINITY);
     if release_threshold_m.is_some() {
         let cap = regular_period.map_or(MAX_LATCHED_STEP_S, |t| (t / 32.0).min(MAX_LATCHED_STEP_S));
