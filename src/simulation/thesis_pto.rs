@@ -1192,7 +1192,9 @@ pub fn simulate_with(
     // by threshold (docs/model.md section 11 has what it was measured to change).
     let mut max_step = sim.max_step_s.unwrap_or(f64::INFINITY);
     if release_threshold_m.is_some() {
-        let cap = regular_period.map_or(MAX_LATCHED_STEP_S, |t| (t / 32.0).min(MAX_LATCHED_STEP_S));
+        let cap = regular_period.map_or(MAX_LATCHED_STEP_S, |t| {
+            (t / crate::simulation::model::MAX_STEP_PER_PERIOD).min(MAX_LATCHED_STEP_S)
+        });
         max_step = max_step.min(cap);
     }
     let opts = Options {
