@@ -1054,10 +1054,8 @@ fn the_linear_damping_baseline_reports_no_electrical_power() {
 }
 
 /// Surge + heave + pitch with the thesis PTO in the design wave (H 2.26 m, T 8 s), 600 s:
-/// the run converges. On the previous hull (pretension 2.2 m of heave stiffness against a
-/// 2.15 m amplitude) the wire slackened at every top latch and the mean power was 62, 50, 69,
-/// 110 and 137 kW at rtol 1e-5 … 1e-9; with the default hull's latch holding, the wire stays
-/// taut and the power is the same to < 1 % from rtol 1e-5 to 1e-8.
+/// the run converges: with the default hull's latch holding, the wire stays taut and the power
+/// is the same to < 1 % from rtol 1e-5 to 1e-8 (the history: docs/model.md section 11).
 #[test]
 fn the_pitching_design_wave_converges_with_the_tolerance_and_balances_energy() {
     use wecstudy::simulation::Model;
@@ -1106,10 +1104,9 @@ fn the_pitching_design_wave_converges_with_the_tolerance_and_balances_energy() {
 
 /// Surge + heave + pitch in an extreme sea (Hs 8 m, Te 7 s), 400 s: the wire slackens, also
 /// while latched. The latch holds the span at velocity level, so the held oscillator and the
-/// wire's length drift apart by the integration error (3.5e-5 m); a slack gap started from
-/// that drift was already closed and never fired its retightening (the oscillator fell 7 m
-/// through the wire and the balance closed only to 0.14 of W_pto). Now the gap is measured
-/// from the length at slackening and a latch that makes the tension negative slackens at once.
+/// wire's length drift apart by the integration error (3.5e-5 m): the slack gap is measured
+/// from the length at slackening, and a latch that makes the tension negative slackens at
+/// once, so every retightening fires and the balance closes (docs/model.md section 11).
 #[test]
 fn a_wire_slackening_in_an_extreme_pitching_sea_retightens_and_balances_energy() {
     use wecstudy::simulation::Model;
@@ -1140,10 +1137,7 @@ fn a_wire_slackening_in_an_extreme_pitching_sea_retightens_and_balances_energy()
 }
 
 /// A wire can only pull. In an extreme sea (Hs 8 m, Te 7 s) the latch sometimes holds the
-/// oscillator while the buoy falls: the wire must go slack then. (Before the fix a latch
-/// event could leave the wire taut in compression, down to −1.6 MN for 97 s of a 900 s
-/// record at Hs 6 m, Te 6 s on the previous, shallower hull, whose wire slackened there; the
-/// default hull's pretension holds that sea.)
+/// oscillator while the buoy falls: the wire must go slack then (docs/model.md section 11).
 #[test]
 fn the_wire_never_pushes() {
     use wecstudy::simulation::Model;
@@ -1176,4 +1170,198 @@ fn the_wire_never_pushes() {
     // The tension is located to zero at slackening: allow the root-finding's few newtons.
     assert!(min > -10.0, "the wire pushed with {min} N");
     assert!(r.summary.energy_residual < 1e-4, "{:?}", r.summary.energy);
+}
+
+/// The built-in hull with the default thesis PTO in heave, its pretension T0 = (ρV − m_b) g
+/// scaled by `t0_scale` through the displaced volume (nothing else of the buoy uses V), and the
+/// upper reservoir sized so that the gas spring's stiffness at equilibrium is the default's.
+fn builtin_device_with_pretension(t0_scale: f64) -> ThesisDevice {
+    let mut hydro = wecstudy::hydro::HydroData::builtin().unwrap();
+    let dev = DeviceConfig {
+        dofs: vec!["heave".into()],
+        ..Default::default()
+    };
+    let reference = ThesisDevice::new(&hydro, &dev, &ThesisPtoConfig::default()).unwrap();
+    let (rho, g) = (hydro.rho, hydro.g);
+    hydro.displaced_volume = Some((t0_scale * reference.pto.pretension / g + dev.mass_kg) / rho);
+    let mut pto = ThesisPtoConfig::default();
+    let trial = ThesisDevice::new(&hydro, &dev, &pto).unwrap();
+    // k = γ A² (p_l/V_l + p_u/V_u) at x = 0: hold p_u/V_u by scaling the upper volume at
+    // equilibrium with its pressure.
+    let (g0, g1) = (reference.pto.gas, trial.pto.gas);
+    let (pu0, pu1) = (g0.pressures(0.0).1, g1.pressures(0.0).1);
+    let stroke_volume = g0.area * g0.l_stroke;
+    pto.v0_upper_m3 = (g0.v0_upper - stroke_volume) * pu1 / pu0 + stroke_volume;
+    let d = ThesisDevice::new(&hydro, &dev, &pto).unwrap();
+    let (k0, k1) = (g0.stiffness(0.0), d.pto.gas.stiffness(0.0));
+    assert!((k1 / k0 - 1.0).abs() < 1e-9, "gas stiffness {k1} vs {k0}");
+    assert!((d.pto.pretension / reference.pto.pretension - t0_scale).abs() < 1e-12);
+    d
+}
+
+/// Over a periodic steady state (a regular wave, whole periods after the transient) the
+/// energy delivered into the PTO — generator shafts, friction and the PTO's impact losses —
+/// is the wire's dynamic work ∫(T − T0) ẋ_osc plus its impulsive work at the retightenings:
+/// the PTO's stored energy (gas, oscillator, flywheels) returns each period. H 6 m slackens
+/// the wire at the top latches, so the impulsive part is exercised.
+#[test]
+fn test_consistency_of_mechanical_power_with_the_wires_dynamic_work_over_a_periodic_state() {
+    let dev = builtin_device_with_pretension(1.0);
+    let sim = SimulationConfig {
+        duration_s: 600.0,
+        transient_s: 300.0,
+        keep_series: false,
+        ..Default::default()
+    };
+    for h in [2.26, 6.0] {
+        let sea = SeaState::Regular {
+            height: h,
+            period: 8.0,
+        };
+        let r = run(&dev, &sea, &latching(), &sim);
+        let s = &r.summary;
+        let (mech, wire) = (s.mean_power_mech_w, s.mean_power_wire_dynamic_w);
+        eprintln!(
+            "H {h} m: mech {mech:.1} W, wire dynamic {wire:.1} W, slack {:.4}, {} retightenings \
+             (wire's own loss {:.0} J), residual {:.2e}",
+            s.slack_fraction, s.retightenings, r.energy.wire_impacts, s.energy_residual
+        );
+        assert!(s.energy_residual < 1e-4, "{:e}", s.energy_residual);
+        if h > 5.0 {
+            assert!(s.retightenings > 10 && r.energy.wire_impacts > 0.0);
+        }
+        // The two differ by the PTO's stored energy over the window, zero on a periodic orbit:
+        // what is left is integration error, held to the balance's 1e-4 (measured 5e-6).
+        assert!(
+            (mech - wire).abs() < 1e-4 * mech,
+            "H {h} m: mech {mech} W vs wire {wire} W"
+        );
+        // The generator shafts take most of it (friction the rest), the curve 92 % of that.
+        assert!(s.mean_power_gen_w < mech && s.mean_power_elec_w < s.mean_power_gen_w);
+    }
+}
+
+/// The mechanical power does not contain the static pretension: in a short irregular record,
+/// where ∫T ẋ_osc would carry T0 Δx_osc (±1–7 % of the power), T0 ± 10 % with the gas spring's
+/// stiffness held changes it only through what T0 does to the dynamics, the gas spring's
+/// nonlinearity (its pressure/volume ratio is held, not its curvature).
+#[test]
+fn the_mechanical_power_does_not_depend_on_the_static_pretension() {
+    let sim = SimulationConfig {
+        duration_s: 300.0,
+        transient_s: 50.0,
+        keep_series: false,
+        ..Default::default()
+    };
+    let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 2.26, 8.0);
+    let p = |t0: f64| {
+        let r = run(&builtin_device_with_pretension(t0), &sea, &latching(), &sim);
+        eprintln!(
+            "T0 ×{t0}: mech {:.1} W, wire dynamic {:.1} W, slack {}",
+            r.summary.mean_power_mech_w,
+            r.summary.mean_power_wire_dynamic_w,
+            r.summary.slack_fraction
+        );
+        assert_eq!(r.summary.slack_fraction, 0.0);
+        r.summary.mean_power_mech_w
+    };
+    let (p0, lo, hi) = (p(1.0), p(0.9), p(1.1));
+    for x in [lo, hi] {
+        assert!((x / p0 - 1.0).abs() < 1e-3, "{x} W vs {p0} W");
+    }
+}
+
+/// One water depth: finite-depth data fix the anchor (an explicit other depth is an error
+/// naming `device.pto.depth_m`); deep-water data with a finite anchor are flagged, with the
+/// period beyond which the anchor's sea floor is felt, √(4π h/g) (8.0 s at 50 m).
+#[test]
+fn the_data_the_wave_flux_and_the_anchor_share_one_water_depth() {
+    let mut hydro = synthetic_buoy();
+    hydro.depth = Some(40.0);
+    let dev = DeviceConfig {
+        dofs: vec!["heave".into()],
+        ..Default::default()
+    };
+    let at = |depth_m: Option<f64>| {
+        let pto = ThesisPtoConfig {
+            depth_m,
+            ..Default::default()
+        };
+        ThesisDevice::new(&hydro, &dev, &pto)
+    };
+    let d = at(None).unwrap();
+    assert_eq!((d.pto.depth, d.depth_warning.clone()), (40.0, None));
+    assert!(at(Some(40.0)).is_ok());
+    let e = at(Some(60.0)).unwrap_err().to_string();
+    assert!(e.contains("device.pto.depth_m") && e.contains("40"), "{e}");
+
+    let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
+    assert_eq!(builtin.depth, None);
+    let d = ThesisDevice::new(&builtin, &dev, &ThesisPtoConfig::default()).unwrap();
+    assert_eq!(d.pto.depth, wecstudy::pto::thesis::DEFAULT_DEPTH_M);
+    let w = d.depth_warning.expect("deep-water data, 50 m anchor");
+    assert!(w.contains("8.0 s"), "{w}");
+    let model = wecstudy::simulation::Model::load(
+        &toml::from_str::<DeviceConfig>("[pto]\nkind = \"thesis\"\n").unwrap(),
+    )
+    .unwrap();
+    assert_eq!(model.warnings(), vec![w]);
+}
+
+/// After every event each wire and clutch switch starts on its own side of its crossing
+/// (a switch started past it would never fire): in the design wave, an extreme heaving sea,
+/// and an extreme pitching one, from rest (flywheels at rest: a latch that lets go with the
+/// span moving must engage the converter it already drives).
+#[test]
+fn no_switch_is_left_past_its_crossing_after_an_event() {
+    let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
+    let sim = SimulationConfig {
+        duration_s: 300.0,
+        keep_series: false,
+        ..Default::default()
+    };
+    let extreme = SeaState::irregular(SpectrumShape::jonswap(3.3), 8.0, 7.0);
+    for (dofs, sea) in [
+        (vec!["heave"], regular()),
+        (vec!["heave"], extreme.clone()),
+        (vec!["surge", "heave", "pitch"], regular()),
+        (vec!["surge", "heave", "pitch"], extreme.clone()),
+    ] {
+        let dev = DeviceConfig {
+            dofs: dofs.iter().map(|d| d.to_string()).collect(),
+            ..Default::default()
+        };
+        let d = ThesisDevice::new(&builtin, &dev, &ThesisPtoConfig::default()).unwrap();
+        let r = run(&d, &sea, &latching(), &sim);
+        eprintln!(
+            "{dofs:?}: {} events, {} retightenings, stale {}",
+            r.summary.events, r.summary.retightenings, r.stale_switches
+        );
+        assert_eq!(r.stale_switches, 0, "{dofs:?}");
+        assert!(r.summary.energy_residual < 1e-4);
+    }
+}
+
+/// A pitching run that does not converge is refused with an error, not reported: at
+/// rtol 1e-2 the design wave's balance does not close to 1e-4.
+#[test]
+fn an_unconverged_pitching_run_is_refused() {
+    let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
+    let dev = DeviceConfig {
+        dofs: vec!["surge".into(), "heave".into(), "pitch".into()],
+        ..Default::default()
+    };
+    let d = ThesisDevice::new(&builtin, &dev, &ThesisPtoConfig::default()).unwrap();
+    let sim = SimulationConfig {
+        duration_s: 300.0,
+        rtol: 1e-2,
+        atol: 1e-3,
+        keep_series: false,
+        ..Default::default()
+    };
+    let e = simulate(&d, &regular(), &latching(), &sim)
+        .unwrap_err()
+        .to_string();
+    eprintln!("{e}");
+    assert!(e.contains("did not converge") && e.contains("rtol"), "{e}");
 }

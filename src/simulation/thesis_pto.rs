@@ -21,7 +21,19 @@
 //! # State and modes
 //! y = [q, q̇, z (radiation), x_osc, ẋ_osc, ξ̇₁, ξ̇₂ | energy accumulators]. The accumulators
 //! (excitation work, radiated, drag, friction, damping, generator shaft and electrical energy,
-//! ∫F_wire ẋ_osc, impact losses, slack and latched time) are quadratures outside error control.
+//! the wire's dynamic work, impact losses, slack and latched time) are quadratures outside
+//! error control.
+//!
+//! # Mechanical power
+//! The mechanical power is the energy delivered into the PTO: generator shaft + friction +
+//! damping + the impact losses inside the PTO (clutch catches, latching). The plastic loss of
+//! the retightening impulse itself is the wire's (it is lost in the snap, before the oscillator
+//! receives anything) and is not counted. Stored energy does not enter, so the static
+//! pretension T0, whose work T0 Δx_osc is only a change of the gas spring's stored energy, has
+//! no part in it. Over a periodic steady state it equals the wire's dynamic work
+//! ∫(T − T0) ẋ_osc plus the wire's impulsive work on the PTO at events
+//! (`mean_power_wire_dynamic_w`); the two differ by the change of the PTO's stored energy
+//! over the window.
 //! The mode is (wire taut/slack, converter 1/2 engaged, latched). While the wire is taut the
 //! oscillator's position and velocity are taken from the geometry (x = d − d₀, ẋ = ḋ), and the
 //! state's copies follow; while slack or latched they are the state's own.
@@ -73,7 +85,7 @@ pub const GAP_EPS_M: f64 = 1e-9;
 pub const GAP_TOL_M: f64 = 1e-6;
 
 /// Number of energy accumulators at the end of the state vector.
-const N_ACC: usize = 12;
+const N_ACC: usize = 13;
 // accumulator offsets
 const A_EXC: usize = 0;
 const A_RAD: usize = 1;
@@ -82,12 +94,15 @@ const A_FRIC: usize = 3;
 const A_DAMP: usize = 4;
 const A_GEN: usize = 5;
 const A_ELEC: usize = 6;
-const A_MECH: usize = 7;
+/// The wire's dynamic work on the PTO: ∫(T − T0) ẋ_osc plus its impulses' work at events.
+const A_WIRE: usize = 7;
 const A_IMPACT: usize = 8;
 const A_SLACK: usize = 9;
 const A_LATCHED: usize = 10;
 /// Generator shaft energy drawn from flywheels whose clutch is free.
 const A_GEN_FREE: usize = 11;
+/// The plastic loss of the retightening impulses (the wire's; not the PTO's).
+const A_IMPACT_WIRE: usize = 12;
 
 /// The device with the thesis's PTO, ready to simulate (the radiation fit done once).
 #[derive(Debug, Clone)]
@@ -114,6 +129,9 @@ pub struct ThesisDevice {
     pub natural_period_s: f64,
     /// The body (for the wetting test of the linear model's validity).
     pub body: Body,
+    /// Set when the data's, the wave flux's and the anchor's depths are not one (deep-water
+    /// data with a finite anchor; see [`crate::pto::thesis::water_depth_warning`]).
+    pub depth_warning: Option<String>,
 }
 
 impl ThesisDevice {
@@ -125,7 +143,12 @@ impl ThesisDevice {
         dev: &DeviceConfig,
         pto_cfg: &ThesisPtoConfig,
     ) -> Result<ThesisDevice> {
-        dev.validate()?;
+        // Checked as the device it builds: this PTO on that buoy, whatever `dev.pto` says.
+        DeviceConfig {
+            pto: crate::simulation::PtoConfig::Thesis(pto_cfg.clone()),
+            ..dev.clone()
+        }
+        .validate()?;
         if dev.radiation.method != RadiationMethod::StateSpace {
             return Err(Error::invalid(
                 "device.radiation.method",
@@ -229,7 +252,10 @@ impl ThesisDevice {
             * std::f64::consts::PI
             * ((dev.mass_kg + hydro.added_mass_inf[(heave, heave)]) / c33).sqrt();
         let body = Body::new(dev, &hydro)?;
+        let depth_warning =
+            crate::pto::thesis::water_depth_warning(hydro.depth, pto.depth, hydro.g);
         Ok(ThesisDevice {
+            depth_warning,
             body,
             hydro,
             radiation,
@@ -261,8 +287,12 @@ pub struct ThesisSummary {
     pub mean_power_elec_w: f64,
     /// Mean generator shaft power (both generators), W.
     pub mean_power_gen_w: f64,
-    /// Mean mechanical power P = F_wire ẋ_osc [3.14], W.
+    /// Mean mechanical power, the energy delivered into the PTO: generator shaft + friction +
+    /// damping + the PTO's impact losses (see the module docs), W.
     pub mean_power_mech_w: f64,
+    /// Mean dynamic power of the wire on the PTO, ∫(T − T0) ẋ_osc plus its impulsive work at
+    /// events, over the window, W: equal to the mechanical power over a periodic steady state.
+    pub mean_power_wire_dynamic_w: f64,
     /// Mean linear-damping power µ_damp ẋ² [3.13], W.
     pub mean_power_damping_w: f64,
     /// Mean power absorbed from the waves (excitation work rate), W.
@@ -331,7 +361,7 @@ pub struct ThesisSeries {
     pub taut: Vec<bool>,
     /// Oscillator latched.
     pub latched: Vec<bool>,
-    /// Mechanical power F_wire ẋ_osc, W.
+    /// Power into the PTO's sinks (friction, damping, generator shafts), W.
     pub power_mech: Vec<f64>,
     /// Electrical power, W.
     pub power_elec: Vec<f64>,
@@ -376,6 +406,8 @@ pub struct EnergyAccount {
     pub generator: f64,
     /// Lost in impacts.
     pub impacts: f64,
+    /// Of `impacts`, lost by the retightening impulses themselves (the wire's share).
+    pub wire_impacts: f64,
 }
 
 impl EnergyAccount {
@@ -415,6 +447,9 @@ pub struct ThesisResponse {
     pub wall_time_s: f64,
     /// The linear damping used, N·s/m (0 unless the damping baseline ran).
     pub damping_n_s_per_m: f64,
+    /// Events after which a wire or clutch switch was left on the far side of its crossing
+    /// (it would then never fire): 0 unless the event handling misses a case.
+    pub stale_switches: usize,
 }
 
 /// The hybrid system (public so that tests and benchmarks can drive it directly).
@@ -440,6 +475,10 @@ pub struct ThesisSystem<'a> {
     pub event_log: Vec<(f64, &'static str)>,
     /// Latches so far.
     pub latches: Vec<LatchInterval>,
+    /// The retightening impulse's loss in the event being handled, J.
+    event_wire_loss: f64,
+    /// Events after which a wire or clutch switch was left on the far side of its crossing.
+    pub stale_switches: usize,
 }
 
 /// Everything evaluated at one state.
@@ -485,6 +524,8 @@ impl<'a> ThesisSystem<'a> {
             mode_log: vec![(0.0, Mode::TAUT_FREE)],
             event_log: Vec::new(),
             latches: Vec::new(),
+            event_wire_loss: 0.0,
+            stale_switches: 0,
         })
     }
 
@@ -560,15 +601,22 @@ impl<'a> ThesisSystem<'a> {
         }
     }
 
-    fn kinetic(&self, y: &[f64]) -> f64 {
+    /// Kinetic energy of the buoy, J.
+    fn buoy_kinetic(&self, y: &[f64]) -> f64 {
         let n = self.n;
-        let b = self.base();
         let mut ke = 0.0;
         for i in 0..n {
             for j in 0..n {
                 ke += 0.5 * y[n + i] * self.dev.mass[i * n + j] * y[n + j];
             }
         }
+        ke
+    }
+
+    /// Kinetic energy of the buoy, the oscillator and the flywheels, J.
+    fn kinetic(&self, y: &[f64]) -> f64 {
+        let b = self.base();
+        let mut ke = self.buoy_kinetic(y);
         ke += 0.5 * self.dev.pto.m_osc * y[b + 1] * y[b + 1];
         for j in 0..2 {
             ke += self.dev.pto.converters[j].kinetic_energy(y[b + 2 + j]);
@@ -611,6 +659,21 @@ impl<'a> ThesisSystem<'a> {
             let b = self.base();
             y[b] = wk.length - self.dev.pto.wire.rest_length();
             y[b + 1] = wk.rate;
+        }
+    }
+
+    /// Makes an engaged flywheel's speed state match the oscillator's exactly, ξ̇ⱼ = s ẋ u/r
+    /// (their integrated copies drift apart by the integration error, ~1e-6 rad/s, which at a
+    /// release would start the engage switch past its crossing).
+    fn sync_engaged(&self, y: &mut [f64]) {
+        if self.mode.latched || !self.dev.pto.flywheels {
+            return;
+        }
+        let b = self.base();
+        for j in 0..2 {
+            if self.mode.engaged[j] {
+                y[b + 2 + j] = self.dev.pto.converters[j].engaged_speed(y[b + 1]);
+            }
         }
     }
 
@@ -678,7 +741,8 @@ impl<'a> ThesisSystem<'a> {
         } else {
             1.0 / self.dev.pto.effective_mass(self.mode.engaged)
         };
-        let (imp, _loss) = plastic_impact(wk.rate, y[b + 1], beta, inv_m);
+        let (imp, loss) = plastic_impact(wk.rate, y[b + 1], beta, inv_m);
+        self.event_wire_loss += loss;
         self.kick_buoy(y, &wk.w, imp);
         if !self.mode.latched {
             y[b + 1] += imp * inv_m;
@@ -695,6 +759,71 @@ impl<'a> ThesisSystem<'a> {
                 self.engage(0, y);
             }
         }
+    }
+
+    /// One pass of the checks that end an event (see [`HybridSystem::on_event`]); true when
+    /// it changed the mode.
+    fn settle(&mut self, t: f64, y: &mut [f64]) -> bool {
+        let b = self.base();
+        let slack_wire = self.dev.pto.wire_model == WireModel::Slack;
+        // A taut wire whose tension the new mode makes negative (e.g. a latch that holds the
+        // oscillator while the buoy falls) is slack now.
+        if self.mode.taut && slack_wire && self.eval(t, y, self.mode).acc.tension < 0.0 {
+            self.slacken(y);
+            self.event_log.push((t, "wire slack"));
+            return true;
+        }
+        // A slack wire at its full length whose oscillator pulls on it (e.g. released while
+        // the wire had only just slackened) is taut now: the gap would leave zero downwards at
+        // once, a crossing no sign change can show. While latched the span's rate is only the
+        // integration's drift (the latch holds it), so the tension alone decides.
+        if !self.mode.taut && slack_wire {
+            let n = self.n;
+            let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
+            let gap = self.dev.pto.wire.slack_gap(y[b], wk.length) - self.gap_offset;
+            if gap <= GAP_TOL_M {
+                let v_rel = if self.mode.latched {
+                    0.0
+                } else {
+                    wk.rate - y[b + 1]
+                };
+                let pulls = v_rel > 1e-9 || {
+                    let trial = Mode {
+                        taut: true,
+                        ..self.mode
+                    };
+                    v_rel > -1e-9 && self.eval(t, y, trial).acc.tension > 0.0
+                };
+                if pulls {
+                    self.retighten(y);
+                    self.event_log.push((t, "wire taut (impact)"));
+                    return true;
+                }
+            }
+        }
+        // An engaged converter whose clutch the new mode loads backwards (the flywheel would
+        // drive the oscillator) is free now; a free one whose flywheel the oscillator has
+        // already caught (e.g. a flywheel at rest when a latch lets go with the span moving)
+        // engages now, and lets go again on the next pass if it at once overruns.
+        if self.dev.pto.flywheels && !self.mode.latched {
+            let torque = self.eval(t, y, self.mode).acc.clutch_torque;
+            for j in 0..2 {
+                if self.mode.engaged[j] && torque[j] < 0.0 {
+                    self.mode.engaged[j] = false;
+                    return true;
+                }
+            }
+            for j in 0..2 {
+                let c = self.dev.pto.converters[j];
+                if !self.mode.engaged[j]
+                    && c.engage_function(y[b + 1], y[b + 2 + j].max(0.0)) > ENGAGE_EPS_RAD_S
+                {
+                    self.engage(j, y);
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     fn latch_now(&mut self, t: f64, y: &mut [f64], rising: bool) -> bool {
@@ -764,7 +893,7 @@ impl HybridSystem for ThesisSystem<'_> {
                 let c = &self.dev.pto.converters[j];
                 let p = c.shaft_power(e.s.xi_dot[j]);
                 pg += p;
-                pel += c.electrical_power(e.s.xi_dot[j]);
+                pel += c.generator.efficiency * p;
                 if mode.latched || !mode.engaged[j] {
                     pg_free += p;
                 }
@@ -777,11 +906,12 @@ impl HybridSystem for ThesisSystem<'_> {
         dy[a + A_DAMP] = self.mu_damp * xd * xd;
         dy[a + A_GEN] = pg;
         dy[a + A_ELEC] = pel;
-        dy[a + A_MECH] = e.acc.tension * xd;
+        dy[a + A_WIRE] = (e.acc.tension - self.dev.pto.pretension) * xd;
         dy[a + A_IMPACT] = 0.0;
         dy[a + A_SLACK] = if mode.taut { 0.0 } else { 1.0 };
         dy[a + A_LATCHED] = if mode.latched { 1.0 } else { 0.0 };
         dy[a + A_GEN_FREE] = pg_free;
+        dy[a + A_IMPACT_WIRE] = 0.0;
     }
 
     fn n_switches(&self) -> usize {
@@ -856,7 +986,10 @@ impl HybridSystem for ThesisSystem<'_> {
 
     fn on_event(&mut self, k: usize, t: f64, y: &mut [f64]) -> EventAction {
         self.sync_taut(y);
+        self.sync_engaged(y);
         let ke0 = self.kinetic(y);
+        let ke0_buoy = self.buoy_kinetic(y);
+        self.event_wire_loss = 0.0;
         let b = self.base();
         let before = self.mode;
         match k {
@@ -922,37 +1055,18 @@ impl HybridSystem for ThesisSystem<'_> {
                 }
             }
         }
-        // A taut wire whose tension the new mode makes negative (e.g. a latch that holds the
-        // oscillator while the buoy falls) is slack now: its tension would start below zero, on
-        // the far side of its crossing, and never fire.
-        if self.mode.taut
-            && self.dev.pto.wire_model == WireModel::Slack
-            && self.eval(t, y, self.mode).acc.tension < 0.0
-        {
-            self.slacken(y);
-            self.event_log.push((t, "wire slack"));
-        }
-        // A slack wire at its full length whose oscillator pulls on it (e.g. released while
-        // the wire had only just slackened) is taut now: the gap would leave zero downwards at
-        // once, a crossing no sign change can show.
-        if !self.mode.taut && self.dev.pto.wire_model == WireModel::Slack {
-            let n = self.n;
-            let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-            let gap = self.dev.pto.wire.slack_gap(y[b], wk.length) - self.gap_offset;
-            if gap <= GAP_TOL_M {
-                let v_rel = wk.rate - if self.mode.latched { 0.0 } else { y[b + 1] };
-                let pulls = v_rel > 1e-9 || {
-                    let trial = Mode {
-                        taut: true,
-                        ..self.mode
-                    };
-                    v_rel > -1e-9 && self.eval(t, y, trial).acc.tension > 0.0
-                };
-                if pulls {
-                    self.retighten(y);
-                    self.event_log.push((t, "wire taut (impact)"));
-                }
+        // Leave the event in a mode whose switches all start on their own side: each check
+        // below would otherwise start a switch past its crossing, where it never fires. One
+        // change can call for another (a retightening catches a flywheel), so repeat.
+        for _ in 0..8 {
+            if !self.settle(t, y) {
+                break;
             }
+        }
+        let mut g = [0.0; 4];
+        self.switches(t, y, &mut g);
+        if g[..3].iter().any(|v| *v < 0.0) {
+            self.stale_switches += 1;
         }
         for j in 0..2 {
             let handled = k == 1 + j;
@@ -968,6 +1082,10 @@ impl HybridSystem for ThesisSystem<'_> {
         }
         let loss = ke0 - self.kinetic(y);
         y[b + 4 + A_IMPACT] += loss.max(0.0);
+        y[b + 4 + A_IMPACT_WIRE] += self.event_wire_loss;
+        // What the buoy gave up through the wire's impulses, less the wire's own loss, went
+        // into the PTO (positions do not jump, so no pretension work is done at an event).
+        y[b + 4 + A_WIRE] += ke0_buoy - self.buoy_kinetic(y) - self.event_wire_loss;
         if self.mode != before {
             self.mode_log.push((t, self.mode));
         }
@@ -1068,11 +1186,12 @@ pub fn simulate_with(
     // rates (a brief excursion of η past the threshold is found anyway), but the wire and
     // clutch switches have none: a brief crossing and return inside one long step would show
     // no sign change. Bound the step by T/32 in regular waves, 0.25 s otherwise, when latching
-    // by threshold. (Measured, H 2.26 m, T 8 s, 1200 s: without the bound the run has 1525
-    // events instead of 1624 and 0.6 % less mean power, at rtol 1e-5 and 1e-8 alike.)
+    // by threshold (docs/model.md section 11 has what it was measured to change).
     let mut max_step = sim.max_step_s.unwrap_or(f64::INFINITY);
     if release_threshold_m.is_some() {
-        let cap = regular_period.map_or(MAX_LATCHED_STEP_S, |t| (t / 32.0).min(MAX_LATCHED_STEP_S));
+        let cap = regular_period.map_or(MAX_LATCHED_STEP_S, |t| {
+            (t / crate::simulation::model::MAX_STEP_PER_PERIOD).min(MAX_LATCHED_STEP_S)
+        });
         max_step = max_step.min(cap);
     }
     let opts = Options {
@@ -1138,7 +1257,30 @@ pub fn simulate_with(
         damping: y[a + A_DAMP],
         generator: y[a + A_GEN],
         impacts: y[a + A_IMPACT],
+        wire_impacts: y[a + A_IMPACT_WIRE],
     };
+    // A run whose switches were left past their crossings, or a pitching run whose balance
+    // does not close, is not a converged answer: refuse it rather than report a number.
+    if sys.stale_switches > 0 {
+        return Err(Error::numerical(format!(
+            "thesis PTO run: after {} events a wire or clutch switch was left past its crossing \
+             (the event handling misses this case), so the mode sequence is not to be trusted",
+            sys.stale_switches
+        )));
+    }
+    let relative_residual = energy.residual() / energy.excitation.abs().max(f64::MIN_POSITIVE);
+    if dev.hydro.dof_index(Dof::Pitch).is_some()
+        && !crate::simulation::response::energy_balance_closes(relative_residual.abs())
+    {
+        return Err(Error::numerical(format!(
+            "thesis PTO run with pitch did not converge: its energy balance closes only to \
+             {relative_residual:.1e} of the excitation work (limit {:.0e}); tighten \
+             simulation.rtol and simulation.atol (now {:e}, {:e})",
+            crate::simulation::response::ENERGY_RESIDUAL_LIMIT,
+            sim.rtol,
+            sim.atol
+        )));
+    }
     if !have_b {
         y_b.copy_from_slice(&y);
     }
@@ -1150,7 +1292,9 @@ pub fn simulate_with(
         window_s: (t_tr, t_b),
         mean_power_elec_w: mean(A_ELEC),
         mean_power_gen_w: mean(A_GEN),
-        mean_power_mech_w: mean(A_MECH),
+        mean_power_mech_w: mean(A_FRIC) + mean(A_DAMP) + mean(A_GEN) + mean(A_IMPACT)
+            - mean(A_IMPACT_WIRE),
+        mean_power_wire_dynamic_w: mean(A_WIRE),
         mean_power_damping_w: mean(A_DAMP),
         mean_power_absorbed_w: mean(A_EXC),
         slack_fraction: mean(A_SLACK),
@@ -1167,7 +1311,7 @@ pub fn simulate_with(
         min_taut_tension_n: f64::INFINITY,
         latched_fraction: mean(A_LATCHED),
         impact_loss_j: y[a + A_IMPACT],
-        energy_residual: energy.residual() / energy.excitation.abs().max(f64::MIN_POSITIVE),
+        energy_residual: relative_residual,
         events: out.stats.events,
         steps: out.stats.accepted,
         release_threshold_m,
@@ -1243,7 +1387,15 @@ pub fn simulate_with(
             series.engaged_down.push(mode.engaged[1] && !mode.latched);
             series.taut.push(mode.taut);
             series.latched.push(mode.latched);
-            series.power_mech.push(e.acc.tension * e.s.x_dot);
+            let p_shaft: f64 = if dev.pto.flywheels {
+                (0..2)
+                    .map(|j| dev.pto.converters[j].shaft_power(ys[b + 2 + j]))
+                    .sum()
+            } else {
+                0.0
+            };
+            let p_sinks = (dev.pto.friction + mu_damp) * e.s.x_dot * e.s.x_dot + p_shaft;
+            series.power_mech.push(p_sinks);
             series.power_elec.push(pel);
             series.clutch_torque_up.push(e.acc.clutch_torque[0]);
             series.clutch_torque_down.push(e.acc.clutch_torque[1]);
@@ -1283,6 +1435,7 @@ pub fn simulate_with(
         wetting_s: (submerged, emerged),
         wall_time_s,
         damping_n_s_per_m: mu_damp,
+        stale_switches: sys.stale_switches,
     })
 }
 
