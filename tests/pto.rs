@@ -1343,7 +1343,8 @@ fn no_switch_is_left_past_its_crossing_after_an_event() {
 }
 
 /// A pitching run that does not converge is refused with an error, not reported: at
-/// rtol 1e-2 the design wave's balance does not close to 1e-4.
+/// rtol 1e-2 the design wave's balance, uncontrolled (latching would bound the step at
+/// `MAX_LATCHED_STEP_S` and so converge anyway), closes only to ~8e-3, not 1e-4.
 #[test]
 fn an_unconverged_pitching_run_is_refused() {
     let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
@@ -1359,7 +1360,7 @@ fn an_unconverged_pitching_run_is_refused() {
         keep_series: false,
         ..Default::default()
     };
-    let e = simulate(&d, &regular(), &latching(), &sim)
+    let e = simulate(&d, &regular(), &Strategy::None, &sim)
         .unwrap_err()
         .to_string();
     eprintln!("{e}");
