@@ -192,7 +192,7 @@ fn report(
     );
     let _ = writeln!(
         o,
-        "mean power  {:.2} kW mechanical [3.14], {}",
+        "mean power  {:.2} kW mechanical (into the PTO), {}",
         s.mean_power_mech_w / 1e3,
         match s.mean_power_elec_w {
             None => "no generator modelled (linear-damping baseline: flywheels off)".to_string(),
