@@ -36,6 +36,33 @@ fn heave_case(
     Ok((case, r))
 }
 
+/// The regular and the irregular design sea (H or Hs = 2.26 m, T or Te = 8 s) on one model
+/// and strategy: the two cases figs. 4.1 and 4.2 draw, each with its response.
+fn design_cases(
+    model: &Model,
+    strategy: &Strategy,
+    cfg: &SimulationConfig,
+) -> Result<([HeaveCase; 2], [Response; 2])> {
+    let (reg, rr) = heave_case(
+        model,
+        &regular(H_DESIGN, T_DESIGN),
+        strategy,
+        cfg,
+        format!("Regular wave H = {H_DESIGN} m, T = {T_DESIGN} s"),
+    )?;
+    let (irr, ri) = heave_case(
+        model,
+        &irregular(H_DESIGN, T_DESIGN),
+        strategy,
+        cfg,
+        format!(
+            "Irregular sea (JONSWAP) Hs = {H_DESIGN} m, Te = {T_DESIGN} s, seed {}",
+            cfg.seed
+        ),
+    )?;
+    Ok(([reg, irr], [rr, ri]))
+}
+
 /// Fig. 4.1: the buoy alone (no PTO force, no control) in the design sea states.
 pub fn fig_4_1(opts: &Options, ctx: &Context) -> Result<Reproduced<Vec<HeaveCase>>> {
     let alone = with_pto(
@@ -47,24 +74,8 @@ pub fn fig_4_1(opts: &Options, ctx: &Context) -> Result<Reproduced<Vec<HeaveCase
     );
     let d = record_length(opts);
     let cfg = run_config(d, d / 2.0, true);
-    let (reg, rr) = heave_case(
-        &alone,
-        &regular(H_DESIGN, T_DESIGN),
-        &Strategy::None,
-        &cfg,
-        format!("Regular wave H = {H_DESIGN} m, T = {T_DESIGN} s"),
-    )?;
-    let (irr, ri) = heave_case(
-        &alone,
-        &irregular(H_DESIGN, T_DESIGN),
-        &Strategy::None,
-        &cfg,
-        format!(
-            "Irregular sea (JONSWAP) Hs = {H_DESIGN} m, Te = {T_DESIGN} s, seed {}",
-            cfg.seed
-        ),
-    )?;
-    let record = vec![reg, irr];
+    let (record, [rr, ri]) = design_cases(&alone, &Strategy::None, &cfg)?;
+    let record = Vec::from(record);
     Ok(Reproduced {
         record,
         headline: format!(
@@ -83,24 +94,8 @@ pub fn fig_4_2(opts: &Options, ctx: &Context) -> Result<Reproduced<Vec<HeaveCase
     let model = ctx.model()?;
     let d = record_length(opts);
     let cfg = run_config(d, d / 2.0, true);
-    let (reg, rr) = heave_case(
-        model,
-        &regular(H_DESIGN, T_DESIGN),
-        &latching(),
-        &cfg,
-        format!("Regular wave H = {H_DESIGN} m, T = {T_DESIGN} s"),
-    )?;
-    let (irr, ri) = heave_case(
-        model,
-        &irregular(H_DESIGN, T_DESIGN),
-        &latching(),
-        &cfg,
-        format!(
-            "Irregular sea (JONSWAP) Hs = {H_DESIGN} m, Te = {T_DESIGN} s, seed {}",
-            cfg.seed
-        ),
-    )?;
-    let record = vec![reg, irr];
+    let (record, [rr, ri]) = design_cases(model, &latching(), &cfg)?;
+    let record = Vec::from(record);
     Ok(Reproduced {
         record,
         headline: format!(
