@@ -27,11 +27,7 @@ const ORDER: &[&str] = &[
 /// Leaves any module may use: they import nothing of the crate but `error`.
 const LEAVES: &[&str] = &["error", "atomic"];
 /// Known upward edges, each with the reason it is still there. Empty is the goal.
-const KNOWN: &[(&str, &str, &str)] = &[(
-    "body",
-    "simulation",
-    "Body::new reads simulation::config::DeviceConfig (issue 12 owns body/ and simulation/)",
-)];
+const KNOWN: &[(&str, &str, &str)] = &[];
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for e in std::fs::read_dir(dir).expect("src/ is readable").flatten() {

@@ -812,13 +812,8 @@ fn the_latched_oscillator_does_not_creep() {
 /// peak velocity 3.2 vs 0.8 m/s; the numbers here are printed for the report.
 #[test]
 fn thesis_case_phase_control_raises_power_amplitude_and_velocity() {
-    let hydro = match HydroData::builtin() {
-        Ok(h) => h,
-        Err(e) => {
-            eprintln!("SKIPPED: built-in buoy not loadable ({e}); using the synthetic buoy");
-            synthetic_buoy()
-        }
-    };
+    // The built-in data are compiled in: failing to load them is a failure, not a skip.
+    let hydro = HydroData::builtin().expect("the built-in buoy loads");
     let dev = ThesisDevice::new(
         &hydro,
         &DeviceConfig::default(),
@@ -921,7 +916,7 @@ fn without_flywheels_taut_wire_and_massless_oscillator_it_is_the_ideal_linear_pt
         dofs: vec!["heave".into()],
         ..Default::default()
     };
-    let body = wecstudy::body::Body::new(&dcfg, &dev.hydro).unwrap();
+    let body = dcfg.body(&dev.hydro).unwrap();
     let exc = excitation_for(&dev, &sea, &sim).unwrap();
     let buoy = wecstudy::simulation::buoy::Buoy::new(
         body,

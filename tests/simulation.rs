@@ -542,7 +542,7 @@ fn surge_and_heave_latch_holds_heave_only_and_balances_energy() {
         ..Default::default()
     };
     let hydro = prepare_hydro(&dev, &HydroData::builtin().unwrap()).unwrap();
-    let body = wecstudy::body::Body::new(&dev, &hydro).unwrap();
+    let body = dev.body(&hydro).unwrap();
     assert_eq!(body.n_dofs(), 2);
     let rf = fit(
         &hydro,
@@ -686,4 +686,30 @@ fn the_builtin_drag_areas_are_the_hulls_projections() {
         "{surge} ({from})"
     );
     assert!((surge - 41.13).abs() < 0.01);
+}
+
+/// `device.radiation.method` is snake_case like every study-file value: `state_space` and
+/// `convolution` read, the old `state-space` is refused naming the new spelling.
+#[test]
+fn the_radiation_method_is_snake_case_and_the_old_spelling_is_refused_by_name() {
+    use wecstudy::simulation::config::{DeviceConfig, RadiationMethod};
+    for (text, method) in [
+        ("state_space", RadiationMethod::StateSpace),
+        ("convolution", RadiationMethod::Convolution),
+    ] {
+        let dev: DeviceConfig =
+            toml::from_str(&format!("[radiation]\nmethod = \"{text}\"")).unwrap();
+        assert_eq!(dev.radiation.method, method);
+    }
+    let e = toml::from_str::<DeviceConfig>("[radiation]\nmethod = \"state-space\"")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("is spelled `state_space` now"), "{e}");
+    let e = toml::from_str::<DeviceConfig>("[radiation]\nmethod = \"prony\"")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("expected one of state_space, convolution"),
+        "{e}"
+    );
 }

@@ -19,8 +19,7 @@
 
 use nalgebra::DMatrix;
 
-use crate::hydro::{Dof, HydroData};
-use crate::simulation::config::DeviceConfig;
+use crate::hydro::Dof;
 use crate::{Error, Result};
 
 /// Where the hull is relative to the local free surface (model.md section 3, last item).
@@ -59,58 +58,6 @@ pub struct Body {
 }
 
 impl Body {
-    /// The body of `device` on `hydro`, which must already be reduced to the device's DOFs
-    /// (and carry the ρ, g the run uses).
-    pub fn new(device: &DeviceConfig, hydro: &HydroData) -> Result<Body> {
-        let dofs = device.dof_list()?;
-        if hydro.dofs != dofs {
-            return Err(Error::invalid(
-                "device.dofs",
-                format!(
-                    "the hydrodynamic data holds {:?}, the device models {:?}",
-                    hydro.dofs, dofs
-                ),
-            ));
-        }
-        let n = dofs.len();
-        let mut mass = DMatrix::zeros(n, n);
-        for (k, &d) in dofs.iter().enumerate() {
-            mass[(k, k)] = match d {
-                Dof::Pitch => match device.pitch_inertia_kg_m2 {
-                    Some(i) => i,
-                    None => hydro
-                        .mass_matrix
-                        .as_ref()
-                        .map(|m| m[(k, k)])
-                        .filter(|i| *i > 0.0)
-                        .ok_or_else(|| {
-                            Error::invalid(
-                                "device.pitch_inertia_kg_m2",
-                                format!(
-                                    "pitch is modelled but {} has no mass matrix: give the inertia",
-                                    hydro.source
-                                ),
-                            )
-                        })?,
-                },
-                _ => device.mass_kg,
-            };
-        }
-        let drag = dofs
-            .iter()
-            .map(|&d| Ok(0.5 * hydro.rho * device.drag.cd_area(d, hydro)?))
-            .collect::<Result<Vec<f64>>>()?;
-        Body::from_parts(
-            dofs,
-            mass,
-            hydro.added_mass_inf.clone(),
-            hydro.hydrostatic.clone(),
-            drag,
-            device.draft_m,
-            device.freeboard_m,
-        )
-    }
-
     /// A body from its matrices (all n×n, n = `dofs.len()`); heave must be among `dofs`
     /// and M + A∞ must be positive definite.
     pub fn from_parts(

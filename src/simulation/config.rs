@@ -25,6 +25,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use nalgebra::DMatrix;
+
+use crate::body::Body;
 use crate::hydro::{Dof, HydroData};
 use crate::{Error, Result};
 
@@ -87,6 +90,59 @@ impl Default for DeviceConfig {
 }
 
 impl DeviceConfig {
+    /// The rigid body ([`Body`]) of this device on `hydro`, which must already be reduced to the device's DOFs
+    /// (and carry the ρ, g the run uses).
+    pub fn body(&self, hydro: &HydroData) -> Result<Body> {
+        let device = self;
+        let dofs = device.dof_list()?;
+        if hydro.dofs != dofs {
+            return Err(Error::invalid(
+                "device.dofs",
+                format!(
+                    "the hydrodynamic data holds {:?}, the device models {:?}",
+                    hydro.dofs, dofs
+                ),
+            ));
+        }
+        let n = dofs.len();
+        let mut mass = DMatrix::zeros(n, n);
+        for (k, &d) in dofs.iter().enumerate() {
+            mass[(k, k)] = match d {
+                Dof::Pitch => match device.pitch_inertia_kg_m2 {
+                    Some(i) => i,
+                    None => hydro
+                        .mass_matrix
+                        .as_ref()
+                        .map(|m| m[(k, k)])
+                        .filter(|i| *i > 0.0)
+                        .ok_or_else(|| {
+                            Error::invalid(
+                                "device.pitch_inertia_kg_m2",
+                                format!(
+                                    "pitch is modelled but {} has no mass matrix: give the inertia",
+                                    hydro.source
+                                ),
+                            )
+                        })?,
+                },
+                _ => device.mass_kg,
+            };
+        }
+        let drag = dofs
+            .iter()
+            .map(|&d| Ok(0.5 * hydro.rho * device.drag.cd_area(d, hydro)?))
+            .collect::<Result<Vec<f64>>>()?;
+        Body::from_parts(
+            dofs,
+            mass,
+            hydro.added_mass_inf.clone(),
+            hydro.hydrostatic.clone(),
+            drag,
+            device.draft_m,
+            device.freeboard_m,
+        )
+    }
+
     /// The modelled DOFs in the order given, checked: known names, no repeats, heave present,
     /// only surge, heave and pitch (the buoy's plane of motion).
     pub fn dof_list(&self) -> Result<Vec<Dof>> {
@@ -322,9 +378,10 @@ impl DragConfig {
     }
 }
 
-/// How the radiation memory µrad is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+/// How the radiation memory µrad is computed (`device.radiation.method`: `"state_space"` or
+/// `"convolution"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RadiationMethod {
     /// The fitted state-space model [2.40–2.41] (fast; the default).
     #[default]
@@ -332,6 +389,31 @@ pub enum RadiationMethod {
     /// Direct convolution of K(t) with the velocity history [2.37], sampled every
     /// `convolution_dt_s` at located events (slow: the ground truth the fit is checked against).
     Convolution,
+}
+
+impl RadiationMethod {
+    /// The method named `s`; the old kebab-case `state-space` is refused with a message
+    /// naming `state_space`, as the strategy kinds are.
+    pub fn parse(s: &str) -> std::result::Result<RadiationMethod, String> {
+        match s {
+            "state_space" => Ok(RadiationMethod::StateSpace),
+            "convolution" => Ok(RadiationMethod::Convolution),
+            "state-space" => Err(
+                "radiation method `state-space` is spelled `state_space` now (snake_case, as every value in a study file)"
+                    .to_string(),
+            ),
+            _ => Err(format!(
+                "unknown radiation method `{s}`, expected one of state_space, convolution"
+            )),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for RadiationMethod {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        RadiationMethod::parse(&s).map_err(serde::de::Error::custom)
+    }
 }
 
 /// The state-space order per fitted pair: chosen to reach `r2_target`, or fixed.

@@ -68,7 +68,7 @@ impl FrequencyDomain {
     pub fn new(device: &DeviceConfig, hydro: &HydroData) -> Result<FrequencyDomain> {
         device.validate()?;
         let hydro = super::prepare_hydro(device, hydro)?;
-        let body = Body::new(device, &hydro)?;
+        let body = device.body(&hydro)?;
         Ok(FrequencyDomain { body, hydro })
     }
 

@@ -110,7 +110,7 @@ impl Model {
     pub fn new(device: &DeviceConfig, hydro: &HydroData) -> Result<Model> {
         device.validate()?;
         let hydro = prepare_hydro(device, hydro)?;
-        let body = Body::new(device, &hydro)?;
+        let body = device.body(&hydro)?;
         let opts = FitOptions::for_body(
             device.radiation.order.into(),
             device.radiation.r2_target,

@@ -251,7 +251,7 @@ impl ThesisDevice {
         let natural_period_s = 2.0
             * std::f64::consts::PI
             * ((dev.mass_kg + hydro.added_mass_inf[(heave, heave)]) / c33).sqrt();
-        let body = Body::new(dev, &hydro)?;
+        let body = dev.body(&hydro)?;
         let depth_warning =
             crate::pto::thesis::water_depth_warning(hydro.depth, pto.depth, hydro.g);
         Ok(ThesisDevice {
