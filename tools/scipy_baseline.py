@@ -172,7 +172,7 @@ def main():
         best = math.inf
         for _ in range(5):
             out = subprocess.run([exe, "simulate", str(study), "--hs", str(HS), "--te", str(TE),
-                                  "--strategy", "linear-damping", "--param", "damping_n_s_per_m=2e5"],
+                                  "--strategy", "linear_damping", "--param", "damping_n_s_per_m=2e5"],
                                  capture_output=True, text=True, check=True).stdout
             num = next(l for l in out.splitlines() if l.startswith("numerics"))
             best = min(best, float(re.search(r"wall ([0-9.]+) ms", num).group(1)))
