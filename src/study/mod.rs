@@ -140,6 +140,9 @@ struct Ctx<'a> {
     file: &'a str,
 }
 
+/// The engaged-damping range `[lower, upper]` of a joint tuning, N·s/m.
+type DampingBounds = (f64, f64);
+
 impl Ctx<'_> {
     /// `[[grid]]`: each grid's heights and periods, checked.
     fn grids(&self, raw: &StudyFile) -> Result<Vec<Grid>> {
@@ -244,6 +247,79 @@ impl Ctx<'_> {
         let span = s.span();
         let s = s.get_ref();
         let key = |k: &str| format!("strategy[{i}].{k}");
+        cx.strategy_name(i, span.clone(), s, earlier)?;
+        let value = cx.fixed_value(i, s)?;
+        let rule = cx.threshold_rule(i, s)?;
+        let (tuned, joint_damping) = cx.tuning(i, s, device)?;
+        if s.kind == StrategyKind::DeclutchDuration
+            && matches!(device.pto, crate::simulation::PtoConfig::Thesis(_))
+        {
+            return cx.err(
+                span,
+                &key("kind"),
+                "declutch_duration is modelled with the ideal PTO only \
+                     (`device.pto.kind = \"ideal\"`)",
+            );
+        }
+        let given = value.is_some() as u8 + rule.is_some() as u8 + tuned.is_some() as u8;
+        if given > 1 {
+            return cx.err(
+                span,
+                &key("tune"),
+                "give one of a fixed value, `rule` or `tune`",
+            );
+        }
+        let param = match (s.kind, value, rule, tuned) {
+            (StrategyKind::None, ..) => ParamSpec::Nothing,
+            (_, Some(v), _, _) => ParamSpec::Fixed(v),
+            (_, _, Some(r), _) => ParamSpec::Rule(r),
+            (_, _, _, Some(t)) => t,
+            (StrategyKind::LatchThreshold, None, None, None) => {
+                ParamSpec::Rule(ThresholdRule::Thesis)
+            }
+            (k, ..) => {
+                let which = if k == StrategyKind::LinearDamping {
+                    "damping_n_s_per_m"
+                } else {
+                    "duration_s"
+                };
+                return cx.err(
+                    span,
+                    &key("tune"),
+                    format!("kind `{}` needs `{which}` or `tune`", k.name()),
+                );
+            }
+        };
+        if raw.study.objective == Objective::Electrical
+            && s.kind == StrategyKind::LinearDamping
+            && matches!(device.pto, crate::simulation::PtoConfig::Thesis(_))
+        {
+            return cx.err(
+                span,
+                &key("kind"),
+                "linear_damping runs the thesis PTO with its flywheels off (mechanical \
+                     power [3.13]), so it has no electrical power to tune on \
+                     `study.objective = \"electrical\"`: use \"mechanical\"",
+            );
+        }
+        Ok(StrategySpec {
+            name: s.name.clone(),
+            kind: s.kind,
+            param,
+            joint_damping,
+        })
+    }
+
+    /// A strategy's `name`: file-safe and not used by an earlier one.
+    fn strategy_name(
+        &self,
+        i: usize,
+        span: std::ops::Range<usize>,
+        s: &schema::StrategySection,
+        earlier: &[StrategySpec],
+    ) -> Result<()> {
+        let cx = self;
+        let key = |k: &str| format!("strategy[{i}].{k}");
         if s.name.is_empty()
             || !s
                 .name
@@ -263,6 +339,14 @@ impl Ctx<'_> {
                 format!("`{}` is used by two strategies", s.name),
             );
         }
+        Ok(())
+    }
+
+    /// The fixed value of a strategy's parameter (`damping_n_s_per_m`, `threshold_m` or
+    /// `duration_s`), refused on a kind it does not apply to.
+    fn fixed_value(&self, i: usize, s: &schema::StrategySection) -> Result<Option<f64>> {
+        let cx = self;
+        let key = |k: &str| format!("strategy[{i}].{k}");
         // Which fixed-value key each kind takes, and which ones it must not have.
         type Fixed<'a> = (&'a str, &'a Option<Spanned<f64>>, &'a [StrategyKind]);
         let fixed: [Fixed; 3] = [
@@ -304,7 +388,18 @@ impl Ctx<'_> {
                 });
             }
         }
-        let rule = match &s.rule {
+        Ok(value)
+    }
+
+    /// The latching threshold's `rule` (`thesis` or `timing`), for `latch_threshold` only.
+    fn threshold_rule(
+        &self,
+        i: usize,
+        s: &schema::StrategySection,
+    ) -> Result<Option<ThresholdRule>> {
+        let cx = self;
+        let key = |k: &str| format!("strategy[{i}].{k}");
+        Ok(match &s.rule {
             None => None,
             Some(r) => {
                 if s.kind != StrategyKind::LatchThreshold {
@@ -326,7 +421,19 @@ impl Ctx<'_> {
                     }
                 }
             }
-        };
+        })
+    }
+
+    /// A strategy's `[strategy.tune]`: the searched parameter's bounds and budget, and the
+    /// engaged damping searched jointly with it (`tune.damping_n_s_per_m`).
+    fn tuning(
+        &self,
+        i: usize,
+        s: &schema::StrategySection,
+        device: &DeviceConfig,
+    ) -> Result<(Option<ParamSpec>, Option<DampingBounds>)> {
+        let cx = self;
+        let key = |k: &str| format!("strategy[{i}].{k}");
         let mut joint_damping = None;
         let tuned = match &s.tune {
             None => None,
@@ -425,63 +532,7 @@ impl Ctx<'_> {
                 })
             }
         };
-        if s.kind == StrategyKind::DeclutchDuration
-            && matches!(device.pto, crate::simulation::PtoConfig::Thesis(_))
-        {
-            return cx.err(
-                span,
-                &key("kind"),
-                "declutch_duration is modelled with the ideal PTO only \
-                     (`device.pto.kind = \"ideal\"`)",
-            );
-        }
-        let given = value.is_some() as u8 + rule.is_some() as u8 + tuned.is_some() as u8;
-        if given > 1 {
-            return cx.err(
-                span,
-                &key("tune"),
-                "give one of a fixed value, `rule` or `tune`",
-            );
-        }
-        let param = match (s.kind, value, rule, tuned) {
-            (StrategyKind::None, ..) => ParamSpec::Nothing,
-            (_, Some(v), _, _) => ParamSpec::Fixed(v),
-            (_, _, Some(r), _) => ParamSpec::Rule(r),
-            (_, _, _, Some(t)) => t,
-            (StrategyKind::LatchThreshold, None, None, None) => {
-                ParamSpec::Rule(ThresholdRule::Thesis)
-            }
-            (k, ..) => {
-                let which = if k == StrategyKind::LinearDamping {
-                    "damping_n_s_per_m"
-                } else {
-                    "duration_s"
-                };
-                return cx.err(
-                    span,
-                    &key("tune"),
-                    format!("kind `{}` needs `{which}` or `tune`", k.name()),
-                );
-            }
-        };
-        if raw.study.objective == Objective::Electrical
-            && s.kind == StrategyKind::LinearDamping
-            && matches!(device.pto, crate::simulation::PtoConfig::Thesis(_))
-        {
-            return cx.err(
-                span,
-                &key("kind"),
-                "linear_damping runs the thesis PTO with its flywheels off (mechanical \
-                     power [3.13]), so it has no electrical power to tune on \
-                     `study.objective = \"electrical\"`: use \"mechanical\"",
-            );
-        }
-        Ok(StrategySpec {
-            name: s.name.clone(),
-            kind: s.kind,
-            param,
-            joint_damping,
-        })
+        Ok((tuned, joint_damping))
     }
 
     /// `[site]`: the occurrence model on one irregular grid, or none.
