@@ -8,11 +8,11 @@ use std::f64::consts::{PI, TAU};
 
 use wecstudy::control::{Strategy, ThresholdRule, classical_latch_duration, threshold_thesis};
 use wecstudy::hydro::{HydroData, LoadOptions};
+use wecstudy::reproduce::tolerance_study::tolerance_study;
 use wecstudy::simulation::Model;
 use wecstudy::simulation::config::{
     DeviceConfig, DragConfig, FitOrder, IdealPtoConfig, PerDof, PtoConfig, SimulationConfig,
 };
-use wecstudy::simulation::tolerance::tolerance_study;
 use wecstudy::waves::{SeaState, SpectrumShape, power_flux_regular};
 
 fn no_drag(mut d: DeviceConfig) -> DeviceConfig {

@@ -11,7 +11,7 @@
 //! # Ok::<(), wecstudy::Error>(())
 //! ```
 //!
-//! [`waves`]: fig. 2.6; [`heave`]: figs. 4.1, 4.2, 4.3, 4.6; [`tolerance`]: fig. 4.4;
+//! [`waves`]: fig. 2.6; [`heave`]: figs. 4.1, 4.2, 4.3, 4.6; [`tolerance`]: fig. 4.4 (on the convergence study of [`tolerance_study`]);
 //! [`radiation`]: fig. 4.5; [`power`]: fig. 4.7.
 
 pub mod heave;
@@ -19,6 +19,7 @@ pub mod power;
 pub mod radiation;
 pub mod records;
 pub mod tolerance;
+pub mod tolerance_study;
 pub mod waves;
 
 use crate::control::{Strategy, ThresholdRule};

@@ -12,7 +12,7 @@ use super::{
 };
 use crate::Result;
 use crate::reproduce::records::ToleranceStudy;
-use crate::simulation::tolerance::tolerance_study;
+use crate::reproduce::tolerance_study::tolerance_study;
 
 /// Fig. 4.4: the tolerance study (phase control, regular and irregular), reference atol 1e-10.
 pub fn fig_4_4(opts: &Options, ctx: &Context) -> Result<Reproduced<ToleranceStudy>> {
@@ -43,14 +43,14 @@ pub fn fig_4_4(opts: &Options, ctx: &Context) -> Result<Reproduced<ToleranceStud
         reference: format!("atol {reference:.0e}, rtol {:.0e}", reference / 10.0),
         duration: d,
     };
-    let at = |pts: &[crate::simulation::tolerance::TolerancePoint], a: f64| {
+    let at = |pts: &[crate::reproduce::tolerance_study::TolerancePoint], a: f64| {
         pts.iter()
             .find(|p| (p.atol / a - 1.0).abs() < 1e-9)
             .copied()
     };
     let thesis_point = at(&reg, 1e-5).or_else(|| reg.first().copied());
     // The same switching sequence at every tolerance (the integrator's switch rates)?
-    let same_events = |pts: &[crate::simulation::tolerance::TolerancePoint]| {
+    let same_events = |pts: &[crate::reproduce::tolerance_study::TolerancePoint]| {
         pts.iter().all(|p| p.events == pts[0].events)
     };
     let headline = match thesis_point {

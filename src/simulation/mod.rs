@@ -17,7 +17,6 @@ pub mod ideal;
 pub mod model;
 pub mod response;
 pub mod thesis_pto;
-pub mod tolerance;
 
 use std::time::Instant;
 

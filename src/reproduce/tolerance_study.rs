@@ -4,7 +4,8 @@
 //!
 //! ```no_run
 //! use wecstudy::control::Strategy;
-//! use wecstudy::simulation::{Model, config::{DeviceConfig, SimulationConfig}, tolerance::tolerance_study};
+//! use wecstudy::reproduce::tolerance_study::tolerance_study;
+//! use wecstudy::simulation::{Model, config::{DeviceConfig, SimulationConfig}};
 //! use wecstudy::waves::SeaState;
 //! # fn main() -> wecstudy::Result<()> {
 //! let model = Model::load(&DeviceConfig::default())?;
@@ -17,7 +18,7 @@
 
 use serde::Serialize;
 
-use super::{Response, SimulationConfig};
+use crate::simulation::{Response, SimulationConfig};
 use crate::{Error, Result};
 
 /// One tolerance of the study.
