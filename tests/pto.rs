@@ -1361,3 +1361,71 @@ fn an_unconverged_pitching_run_is_refused() {
     eprintln!("{e}");
     assert!(e.contains("did not converge") && e.contains("rtol"), "{e}");
 }
+
+/// A ρ and g override and a surge–heave–pitch coupled fit reach the thesis PTO the way they
+/// reach every PTO: `ThesisDevice::new` and `Model` (ideal PTO in heave, thesis PTO in all
+/// three DOFs) hold the same A∞, A(ω), B(ω), C, F̂exc(ω) and the same radiation model, and the
+/// override scales them (A, B, A∞ by ρ; C, F̂ by ρg), so the pretension and the hydrostatics
+/// see one fluid.
+#[test]
+fn test_consistency_of_the_hydrodynamics_and_radiation_model_across_pto_kinds() {
+    use wecstudy::simulation::config::PtoConfig;
+    use wecstudy::simulation::{IdealPtoConfig, Model};
+    let builtin = HydroData::builtin().unwrap();
+    let (rho, g) = (1000.0, 9.78);
+    let sm = rho / builtin.rho;
+    let sf = rho * g / (builtin.rho * builtin.g);
+    for (dofs, pto_kind) in [
+        (vec!["heave"], "ideal"),
+        (vec!["surge", "heave", "pitch"], "thesis"),
+    ] {
+        let dev = DeviceConfig {
+            dofs: dofs.iter().map(|d| d.to_string()).collect(),
+            rho: Some(rho),
+            g: Some(g),
+            pto: if pto_kind == "ideal" {
+                PtoConfig::Ideal(IdealPtoConfig::default())
+            } else {
+                PtoConfig::Thesis(ThesisPtoConfig::default())
+            },
+            ..Default::default()
+        };
+        let model = Model::new(&dev, &builtin).unwrap();
+        let thesis = ThesisDevice::new(&builtin, &dev, &ThesisPtoConfig::default()).unwrap();
+        let (a, b) = (&model.hydro, &thesis.hydro);
+        assert_eq!((a.rho, a.g), (rho, g), "{dofs:?}");
+        assert_eq!((b.rho, b.g), (rho, g), "{dofs:?}");
+        assert_eq!(a.added_mass_inf, b.added_mass_inf, "{dofs:?}");
+        assert_eq!(a.added_mass, b.added_mass, "{dofs:?}");
+        assert_eq!(a.damping, b.damping, "{dofs:?}");
+        assert_eq!(a.hydrostatic, b.hydrostatic, "{dofs:?}");
+        assert_eq!(a.excitation, b.excitation, "{dofs:?}");
+        assert_eq!(*model.radiation, thesis.radiation, "{dofs:?}");
+        if let Some(t) = &model.thesis {
+            assert_eq!(t.radiation, thesis.radiation, "{dofs:?}");
+            assert_eq!(t.pto.pretension, thesis.pto.pretension, "{dofs:?}");
+        }
+        // ... and the override did scale the data (heave's entries against the file's).
+        let h = b.require_dof(wecstudy::hydro::Dof::Heave).unwrap();
+        let h0 = builtin.require_dof(wecstudy::hydro::Dof::Heave).unwrap();
+        let rel = |x: f64, y: f64| ((x - y) / y).abs();
+        assert!(
+            rel(
+                b.added_mass_inf[(h, h)],
+                sm * builtin.added_mass_inf[(h0, h0)]
+            ) < 1e-12
+        );
+        assert!(rel(b.hydrostatic[(h, h)], sf * builtin.hydrostatic[(h0, h0)]) < 1e-12);
+        assert!(
+            rel(
+                b.excitation[10][h].norm(),
+                sf * builtin.excitation[10][h0].norm()
+            ) < 1e-12
+        );
+        // In surge–heave–pitch the surge–pitch coupling is fitted (three diagonal pairs and
+        // one coupled), and the equal radiation models above say both paths carry it.
+        if dofs.len() == 3 {
+            assert_eq!(model.fit.pairs.len(), 4, "{dofs:?}");
+        }
+    }
+}

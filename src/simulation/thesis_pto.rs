@@ -155,8 +155,10 @@ impl ThesisDevice {
                 "the thesis PTO runs with the state-space radiation model only",
             ));
         }
-        let dofs = dev.dof_list()?;
-        let h = hydro.select_dofs(&dofs)?;
+        // The same preparation as every PTO's `Model`: the DOFs selected, and a ρ or g
+        // override applied to A, B, A∞, C and F̂ before the fit, so the pretension and the drag
+        // (from `from_parts`) see the same fluid as the hydrodynamics.
+        let h = crate::simulation::prepare_hydro(dev, hydro)?;
         let opts = FitOptions::for_body(
             dev.radiation.order.into(),
             dev.radiation.r2_target,
@@ -194,8 +196,18 @@ impl ThesisDevice {
         let heave = hydro.require_dof(Dof::Heave)?;
         let surge = hydro.dof_index(Dof::Surge);
         let pitch = hydro.dof_index(Dof::Pitch);
-        let rho = dev.rho.unwrap_or(hydro.rho);
-        let g = dev.g.unwrap_or(hydro.g);
+        if dev.rho.is_some_and(|r| r != hydro.rho) || dev.g.is_some_and(|g| g != hydro.g) {
+            return Err(Error::invalid(
+                "device.rho",
+                format!(
+                    "the data are for ρ = {} kg/m³, g = {} m/s² but the device sets {:?}, {:?}: \
+                     prepare them with simulation::prepare_hydro (ThesisDevice::new does)",
+                    hydro.rho, hydro.g, dev.rho, dev.g
+                ),
+            ));
+        }
+        let rho = hydro.rho;
+        let g = hydro.g;
         let volume = hydro.displaced_volume.ok_or_else(|| {
             Error::file(
                 &hydro.source,
