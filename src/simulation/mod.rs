@@ -17,6 +17,7 @@ pub mod ideal;
 pub mod model;
 pub mod response;
 pub mod thesis_pto;
+pub mod thesis_response;
 
 use std::time::Instant;
 
