@@ -960,7 +960,7 @@ fn without_flywheels_taut_wire_and_massless_oscillator_it_is_the_ideal_linear_pt
 
 #[test]
 fn a_thesis_pto_table_runs_through_the_core_response() {
-    use wecstudy::simulation::thesis_pto::run_thesis;
+    use wecstudy::simulation::Model;
     let dev: DeviceConfig =
         toml::from_str("dofs = [\"heave\"]\n[pto]\nkind = \"thesis\"\nm_osc_kg = 1500.0\n")
             .unwrap();
@@ -975,7 +975,10 @@ fn a_thesis_pto_table_runs_through_the_core_response() {
         transient_s: 50.0,
         ..Default::default()
     };
-    let r = run_thesis(&synthetic_buoy(), &dev, &regular(), &latching(), &sim).unwrap();
+    let r = Model::new(&dev, &synthetic_buoy())
+        .unwrap()
+        .simulate(&regular(), &latching(), &sim)
+        .unwrap();
     let s = &r.summary;
     eprintln!("{s:#?}");
     assert_eq!(s.status, "finished");
@@ -1029,7 +1032,7 @@ fn a_thesis_pto_table_runs_through_the_core_response() {
 /// compare it on an electrical objective by mistake.
 #[test]
 fn the_linear_damping_baseline_reports_no_electrical_power() {
-    use wecstudy::simulation::thesis_pto::run_thesis;
+    use wecstudy::simulation::Model;
     let dev: DeviceConfig =
         toml::from_str("dofs = [\"heave\"]\n[pto]\nkind = \"thesis\"\n").unwrap();
     let sim = SimulationConfig {
@@ -1041,10 +1044,16 @@ fn the_linear_damping_baseline_reports_no_electrical_power() {
     let damping = Strategy::LinearDamping {
         damping_n_s_per_m: 2e5,
     };
-    let r = run_thesis(&synthetic_buoy(), &dev, &regular(), &damping, &sim).unwrap();
+    let r = Model::new(&dev, &synthetic_buoy())
+        .unwrap()
+        .simulate(&regular(), &damping, &sim)
+        .unwrap();
     assert!(r.summary.mean_power_mech_w > 0.0);
     assert_eq!(r.summary.mean_power_elec_w, None);
-    let latch = run_thesis(&synthetic_buoy(), &dev, &regular(), &latching(), &sim).unwrap();
+    let latch = Model::new(&dev, &synthetic_buoy())
+        .unwrap()
+        .simulate(&regular(), &latching(), &sim)
+        .unwrap();
     assert!(latch.summary.mean_power_elec_w.is_some_and(|p| p > 0.0));
 }
 

@@ -1275,25 +1275,3 @@ pub fn simulate_with(
         stale_switches: sys.stale_switches,
     })
 }
-
-/// Runs the device of `dev` (whose `pto` must be `kind = "thesis"`) on `hydro` in `sea`
-/// under `strategy`, and returns the core's [`crate::simulation::Response`]: the entry point
-/// for studies (`PtoConfig::Thesis`). Fits the radiation model each call; sweeps that reuse a
-/// device should build a [`ThesisDevice`] once and call [`simulate`].
-pub fn run_thesis(
-    hydro: &HydroData,
-    dev: &DeviceConfig,
-    sea: &SeaState,
-    strategy: &Strategy,
-    sim: &SimulationConfig,
-) -> Result<crate::simulation::Response> {
-    let crate::simulation::PtoConfig::Thesis(pto) = &dev.pto else {
-        return Err(Error::invalid(
-            "device.pto.kind",
-            "run_thesis needs `kind = \"thesis\"`",
-        ));
-    };
-    let device = ThesisDevice::new(hydro, dev, pto)?;
-    let r = simulate(&device, sea, strategy, sim)?;
-    Ok(r.to_core(device.natural_period_s))
-}
