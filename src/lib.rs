@@ -28,7 +28,7 @@
 //!
 //! Beside them: [`error`] (the crate's `Error`: file:line, field, numerical) and [`atomic`]
 //! (a file written whole through a temporary name and a rename), which every layer may use.
-//! Imports go one way, down the table (`tests/layers.rs` holds it, docs/architecture.md has
+//! Imports go one way, down the table (`tests/suite/layers.rs` holds it, docs/architecture.md has
 //! the map). Files and the terminal are touched at the edges only: [`cli`] (arguments,
 //! printing), [`output`], [`report`], [`serve`], [`figures`] and [`mod@bench`] (result, page,
 //! image and timing files), and the readers of [`hydro`] (BEM files) and [`study`] (study

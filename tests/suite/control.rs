@@ -2,8 +2,6 @@
 //! orbit of the linear switching problem, the joint (threshold, damping) tuning against a
 //! grid scan, and the physical bounds of every cell (a deliberately wrong run is flagged).
 
-mod common;
-
 use std::f64::consts::TAU;
 
 use nalgebra::{DMatrix, DVector};

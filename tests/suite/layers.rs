@@ -113,7 +113,7 @@ fn no_module_imports_one_above_it_in_the_layer_order() {
     for (m, deps) in &map {
         if rank(m).is_none() && !LEAVES.contains(&m.as_str()) {
             bad.push(format!(
-                "src/{m}: not in the layer order (tests/layers.rs, docs/architecture.md)"
+                "src/{m}: not in the layer order (tests/suite/layers.rs, docs/architecture.md)"
             ));
         }
         for (x, files) in deps {

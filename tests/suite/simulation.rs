@@ -2,7 +2,7 @@
 //! balance, free decay against the linear eigenvalues, latching's event logic and
 //! limits, and the tolerance study.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::{PI, TAU};
 

@@ -2,7 +2,7 @@
 //! a lock, invalid cells failed, exit codes, truncated BEM files, resource limits, journal
 //! checksums, and the one resolution of `device.hydro`.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 
@@ -620,7 +620,7 @@ fn wamit_numeric_files_are_read_in_linear_time() {
 
 #[test]
 fn a_range_too_long_to_count_is_an_error_not_an_overflow() {
-    // Found by tests/fuzz.rs: `te_s` stop edited to 13.0e30 overflowed the value count.
+    // Found by tests/suite/fuzz.rs: `te_s` stop edited to 13.0e30 overflowed the value count.
     let dir = common::temp_dir("rel-range");
     let text = study_text(&dir, "builtin", "linear_damping", "iec").replace(
         "te_s = [6.0, 8.0]",

@@ -4,7 +4,7 @@
 //! K̂(s) = Σ kₙ s/(s² + 2ζₙωₙ s + ωₙ²) (4 states, K̂(0) = 0, Re K̂(iω) ≥ 0), so that
 //! A(ω) − A∞ = Im K̂/ω, B(ω) = Re K̂ and K(t) are known exactly.
 
-mod common;
+use crate::common;
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;

@@ -2,7 +2,7 @@
 //! body read to the same coefficients, and damaged or non-physical files refused with an error
 //! naming the file.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -3,7 +3,7 @@
 //! copies (written to a temporary folder, never into the repository) give errors
 //! naming the file and line.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::FRAC_PI_2;
 use std::path::{Path, PathBuf};
@@ -125,7 +125,7 @@ fn nemoh_3_folder_with_lower_case_results_reads_like_nemoh_2() {
     assert_eq!(v3.depth, Some(3.0));
     let k = v3.dof_index(Dof::Heave).unwrap();
     // Same mesh: the same stiffness and volume (A, B and F̂ differ by the Green
-    // function NEMOH 3 rewrote: tests/consistency.rs compares them).
+    // function NEMOH 3 rewrote: tests/suite/consistency.rs compares them).
     assert!(
         (v2.hydrostatic[(k, k)] - v3.hydrostatic[(k, k)]).abs() < 1e-6 * v2.hydrostatic[(k, k)]
     );

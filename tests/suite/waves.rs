@@ -1,6 +1,6 @@
 //! Sea states, spectra, discretisation and the excitation force in time (issue 4).
 
-mod common;
+use crate::common;
 
 use std::f64::consts::{PI, TAU};
 

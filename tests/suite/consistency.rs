@@ -3,7 +3,7 @@
 //! each reader, the same dimensional A(ω), B(ω), F̂exc(ω), C33, displaced volume and
 //! optimal-damping power, to within the solvers' own differences.
 //!
-//! Run `cargo test --test consistency -- --nocapture` to print the table of
+//! Run `cargo test --release --test suite consistency:: -- --nocapture` to print the table of
 //! maximum deviations per quantity and format pair.
 //!
 //! Everything is scaled to ρ = 1000 kg/m³ and g = 9.81 m/s² (A, B ∝ ρ; F̂, C ∝ ρg).
@@ -50,7 +50,7 @@
 //! relative differences grow to ~1 % in the decaying tail while the peak-relative
 //! ones stay below 1 %: 3 %.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::TAU;
 use std::path::Path;

@@ -1,6 +1,6 @@
 //! Studies: schema errors, occurrence, tuning, sweeps (resume, shards, threads), Parquet output.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -7,9 +7,9 @@
 //!
 //! The cases are seeded (a failure prints the seed and the mutation, and is reproduced by
 //! `WECSTUDY_FUZZ_SEED`). `cargo test` runs a few per input (seconds); a longer run:
-//! `WECSTUDY_FUZZ_CASES=2000 cargo test --release --test fuzz -- --nocapture`.
+//! `WECSTUDY_FUZZ_CASES=2000 cargo test --release --test suite fuzz:: -- --nocapture`.
 
-mod common;
+use crate::common;
 
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};

@@ -7,7 +7,7 @@
 //! Without a browser these tests print SKIPPED; `WECSTUDY_REQUIRE_BROWSER=1` (CI) makes its
 //! absence a failure. `WECSTUDY_SCREENSHOTS=<dir>` keeps the screenshots there (the README's).
 
-mod common;
+use crate::common;
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;

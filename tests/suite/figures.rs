@@ -1,6 +1,6 @@
 //! The plotting layer, `wecstudy plot` and `wecstudy figures` write decodable images and their data.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

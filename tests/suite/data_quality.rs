@@ -1,7 +1,7 @@
 //! Data quality on load and before a radiation fit: the Haskind relation of heave, damping
 //! that is not physical, and fits too poor to stand for the data.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::{Command, Stdio};

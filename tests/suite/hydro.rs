@@ -1,7 +1,7 @@
 //! Hydrodynamic database readers: WAMIT `.out` and numeric files, Capytaine NetCDF,
 //! the physics of the shared hemisphere, and errors on malformed input.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 use std::path::Path;
