@@ -222,15 +222,16 @@ fn dof_of(name: &str, file: &str) -> Result<Dof> {
     })
 }
 
-/// Reads a Capytaine NetCDF dataset (see the module docs). `opts.rho` and
-/// `opts.g`, when given, must agree with the file's (the data are dimensional);
-/// `opts.depth` overrides the file's depth only where the file has none.
-pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
-    opts.validate()?;
-    let file = path;
-    let ds = open(path)?;
+/// The body's DOFs in our order, and their positions on the file's `radiating_dof` and
+/// `influenced_dof` coordinates.
+struct DofIndex {
+    dofs: Vec<Dof>,
+    radiating: Vec<usize>,
+    influenced: Vec<usize>,
+}
 
-    let omega = ds.require("omega")?.data;
+fn dof_index(ds: &Dataset<'_>) -> Result<DofIndex> {
+    let file = ds.file;
     let radiating = ds.strings("radiating_dof")?;
     let influenced = ds.strings("influenced_dof")?;
     let rad_dofs: Vec<Dof> = radiating
@@ -250,7 +251,6 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
             format!("repeated DOFs in `influenced_dof` {influenced:?}: one body only"),
         ));
     }
-    let n = dofs.len();
     // Positions of our DOF order in the file's two DOF coordinates.
     let pos = |list: &[Dof], d: Dof, coord: &str| -> Result<usize> {
         list.iter().position(|&x| x == d).ok_or_else(|| {
@@ -260,28 +260,32 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
             )
         })
     };
-    let ri: Vec<usize> = dofs
+    let radiating: Vec<usize> = dofs
         .iter()
         .map(|&d| pos(&rad_dofs, d, "radiating_dof"))
         .collect::<Result<_>>()?;
-    let ii: Vec<usize> = dofs
+    let influenced_at: Vec<usize> = dofs
         .iter()
         .map(|&d| pos(&inf_dofs, d, "influenced_dof"))
         .collect::<Result<_>>()?;
 
-    let am = ds.require("added_mass")?;
-    let bm = ds.require("radiation_damping")?;
-    for v in [&am, &bm] {
-        if !v.has_dims(&["omega", "radiating_dof", "influenced_dof"]) {
-            return Err(Error::file(
-                file,
-                format!(
-                    "`{}` has dimensions {:?}, expected omega × radiating_dof × influenced_dof",
-                    v.name, v.dims
-                ),
-            ));
-        }
-    }
+    Ok(DofIndex {
+        dofs,
+        radiating,
+        influenced: influenced_at,
+    })
+}
+
+/// The excitation (or diffraction + Froude–Krylov) variables, and the positions of the real
+/// and imaginary parts on their `complex` dimension.
+struct ExcitationVars {
+    exc: Var,
+    fk: Option<Var>,
+    re_im: (usize, usize),
+}
+
+fn excitation_vars(ds: &Dataset<'_>) -> Result<ExcitationVars> {
+    let file = ds.file;
     let (exc, fk) = match ds.var("excitation_force")? {
         Some(e) => (e, None),
         None => {
@@ -325,6 +329,12 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
             ),
         ));
     }
+    Ok(ExcitationVars { exc, fk, re_im })
+}
+
+/// The wave directions and the index of the requested heading among them.
+fn heading_index(ds: &Dataset<'_>, opts: &LoadOptions) -> Result<(Vec<f64>, usize)> {
+    let file = ds.file;
     let dirs = ds.require("wave_direction")?.data;
     let want = opts.heading_deg.to_radians();
     let di = dirs
@@ -344,11 +354,13 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
             )
         })?;
 
-    let c_var = ds.var("hydrostatic_stiffness")?.ok_or_else(|| {
-        Error::file(file, "no `hydrostatic_stiffness`: compute it in Capytaine (body.compute_hydrostatics()) before saving")
-    })?;
-    let mass_var = ds.var("inertia_matrix")?;
+    Ok((dirs, di))
+}
 
+/// ρ, g and the depth: the file's, which a user value must agree with (the data are
+/// dimensional); the user's depth only where the file has none.
+fn constants(ds: &Dataset<'_>, opts: &LoadOptions) -> Result<(f64, f64, Option<f64>)> {
+    let file = ds.file;
     let rho_f = ds.positive_scalar("rho", false)?;
     let g_f = ds.positive_scalar("g", false)?;
     let depth_f = ds.positive_scalar("water_depth", true)?;
@@ -372,6 +384,45 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         None => opts.depth.filter(|d| d.is_finite()),
     };
 
+    Ok((rho, g, depth))
+}
+
+/// Reads a Capytaine NetCDF dataset (see the module docs). `opts.rho` and
+/// `opts.g`, when given, must agree with the file's (the data are dimensional);
+/// `opts.depth` overrides the file's depth only where the file has none.
+pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
+    opts.validate()?;
+    let file = path;
+    let ds = open(path)?;
+
+    let omega = ds.require("omega")?.data;
+    let DofIndex {
+        dofs,
+        radiating: ri,
+        influenced: ii,
+    } = dof_index(&ds)?;
+    let n = dofs.len();
+    let am = ds.require("added_mass")?;
+    let bm = ds.require("radiation_damping")?;
+    for v in [&am, &bm] {
+        if !v.has_dims(&["omega", "radiating_dof", "influenced_dof"]) {
+            return Err(Error::file(
+                file,
+                format!(
+                    "`{}` has dimensions {:?}, expected omega × radiating_dof × influenced_dof",
+                    v.name, v.dims
+                ),
+            ));
+        }
+    }
+    let ExcitationVars { exc, fk, re_im } = excitation_vars(&ds)?;
+    let (dirs, di) = heading_index(&ds, opts)?;
+    let c_var = ds.var("hydrostatic_stiffness")?.ok_or_else(|| {
+        Error::file(file, "no `hydrostatic_stiffness`: compute it in Capytaine (body.compute_hydrostatics()) before saving")
+    })?;
+    let mass_var = ds.var("inertia_matrix")?;
+
+    let (rho, g, depth) = constants(&ds, opts)?;
     let mat = |v: &Var, k: usize| -> DMatrix<f64> {
         // Element (i, j): force on mode i due to motion of mode j.
         DMatrix::from_fn(n, n, |i, j| {
