@@ -582,30 +582,18 @@ pub fn looks_like_cal(head: &str) -> bool {
     first.starts_with("---") && first.to_ascii_lowercase().contains("environment")
 }
 
-/// Reads a NEMOH run (see the module docs) from its folder or its `Nemoh.cal`.
-/// `opts.rho` and `opts.g`, when given, must agree with `Nemoh.cal` (the results
-/// are dimensional), as must `opts.depth`.
-pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
-    opts.validate()?;
-    let dir = run_folder(path);
-    let cal_path = if Path::new(path).is_file() {
-        PathBuf::from(path)
-    } else {
-        dir.join("Nemoh.cal")
-    };
-    if !cal_path.is_file() {
-        return Err(Error::file(
-            path,
-            "not a NEMOH run folder: expected a `Nemoh.cal` in it (and `Results/`, `Mesh/` beside)",
-        ));
-    }
-    let cal_file = cal_path.display().to_string();
-    let cal = parse_cal(&cal_file, &read_text(&cal_path)?)?;
-    let results = subfolder(&dir, &["Results", "results"], "results")?;
-    let mesh = subfolder(&dir, &["Mesh", "mesh"], "mesh")?;
-    let n = cal.dofs.len();
+/// Radiation coefficients of RadiationCoefficients.tec (zone j: the motion of the j-th DOF
+/// of Nemoh.cal), in the file's DOF and frequency order, checked against Nemoh.cal's
+/// frequencies.
+struct Radiation {
+    file: String,
+    omega: Vec<f64>,
+    added_mass: Vec<DMatrix<f64>>,
+    damping: Vec<DMatrix<f64>>,
+}
 
-    // Radiation: zone j is the motion of the j-th DOF of Nemoh.cal.
+fn read_radiation(results: &Path, cal: &Cal, cal_file: &str) -> Result<Radiation> {
+    let n = cal.dofs.len();
     let rad_path = results.join("RadiationCoefficients.tec");
     let rad_file = rad_path.display().to_string();
     let rad = parse_tec(&rad_file, &read_text(&rad_path)?)?;
@@ -641,7 +629,7 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         .fold((f64::INFINITY, 0.0f64), |(a, b), &w| (a.min(w), b.max(w)));
     if omega_file.len() != n_cal || (flo - lo).abs() > 1e-4 * lo || (fhi - hi).abs() > 1e-4 * hi {
         return Err(Error::parse(
-            &cal_file,
+            cal_file,
             cal_line,
             format!(
                 "{n_cal} frequencies from {lo:.6} to {hi:.6} rad/s here, but {} from {flo:.6} to {fhi:.6} rad/s in {rad_file}: results of another run, or a wrong frequency unit",
@@ -684,18 +672,26 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         }
     }
 
-    // NEMOH 3 repeats A and B in CM.dat and CA.dat: a check that both say the same.
-    let mut notes = vec![];
-    for (name, what, tec) in [("CM.dat", "A", &a), ("CA.dat", "B", &b)] {
-        let p = results.join(name);
-        if p.is_file() {
-            let f = p.display().to_string();
-            let blocks = parse_per_frequency(&f, &read_text(&p)?, n)?;
-            notes.push(repeat_check(name, what, &blocks, &omega_file, tec, &f)?);
-        }
-    }
+    Ok(Radiation {
+        file: rad_file,
+        omega: omega_file,
+        added_mass: a,
+        damping: b,
+    })
+}
 
-    // Excitation at the requested heading: ExcitationForce.tec, else diffraction + FK.
+/// The excitation at the requested heading (ExcitationForce.tec, else diffraction +
+/// Froude–Krylov), in the file's DOF and frequency order (checked against the radiation
+/// file's frequencies `omega_file` of `rad_file`), and the heading found (°).
+fn read_excitation(
+    results: &Path,
+    n: usize,
+    omega_file: &[f64],
+    rad_file: &str,
+    cal_file: &str,
+    opts: &LoadOptions,
+) -> Result<(Vec<DVector<Complex64>>, f64)> {
+    let nw = omega_file.len();
     let exc_path = results.join("ExcitationForce.tec");
     let parts: Vec<PathBuf> = if exc_path.is_file() {
         vec![exc_path]
@@ -734,7 +730,7 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         let zi = find_heading(&betas, opts.heading_deg, &f)?;
         heading = betas[zi];
         let z = &tec.zones[zi];
-        same_frequencies(&zone_omega(z, tec.unit, &f)?, &omega_file, z, &f, &rad_file)?;
+        same_frequencies(&zone_omega(z, tec.unit, &f)?, omega_file, z, &f, rad_file)?;
         for (k, (_, r)) in z.rows.iter().enumerate() {
             for i in 0..n {
                 // e^{−iωt} → e^{+iωt}: the phase changes sign.
@@ -743,6 +739,51 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         }
     }
 
+    Ok((x, heading))
+}
+
+/// Reads a NEMOH run (see the module docs) from its folder or its `Nemoh.cal`.
+/// `opts.rho` and `opts.g`, when given, must agree with `Nemoh.cal` (the results
+/// are dimensional), as must `opts.depth`.
+pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
+    opts.validate()?;
+    let dir = run_folder(path);
+    let cal_path = if Path::new(path).is_file() {
+        PathBuf::from(path)
+    } else {
+        dir.join("Nemoh.cal")
+    };
+    if !cal_path.is_file() {
+        return Err(Error::file(
+            path,
+            "not a NEMOH run folder: expected a `Nemoh.cal` in it (and `Results/`, `Mesh/` beside)",
+        ));
+    }
+    let cal_file = cal_path.display().to_string();
+    let cal = parse_cal(&cal_file, &read_text(&cal_path)?)?;
+    let results = subfolder(&dir, &["Results", "results"], "results")?;
+    let mesh = subfolder(&dir, &["Mesh", "mesh"], "mesh")?;
+    let n = cal.dofs.len();
+
+    let Radiation {
+        file: rad_file,
+        omega: omega_file,
+        added_mass: a,
+        damping: b,
+    } = read_radiation(&results, &cal, &cal_file)?;
+    let nw = omega_file.len();
+    // NEMOH 3 repeats A and B in CM.dat and CA.dat: a check that both say the same.
+    let mut notes = vec![];
+    for (name, what, tec) in [("CM.dat", "A", &a), ("CA.dat", "B", &b)] {
+        let p = results.join(name);
+        if p.is_file() {
+            let f = p.display().to_string();
+            let blocks = parse_per_frequency(&f, &read_text(&p)?, n)?;
+            notes.push(repeat_check(name, what, &blocks, &omega_file, tec, &f)?);
+        }
+    }
+
+    let (x, heading) = read_excitation(&results, n, &omega_file, &rad_file, &cal_file, opts)?;
     // Hydrostatics: KH.dat is 6×6 whatever the DOFs.
     let kh_path = mesh.join("KH.dat");
     let kh_file = kh_path.display().to_string();
