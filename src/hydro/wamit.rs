@@ -721,13 +721,14 @@ fn reconcile(
     }
 }
 
-/// Dimensionalises and orders the raw blocks (model.md section 2).
-fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<HydroData> {
-    let ulen = reconcile(opts.ulen, raw.ulen, 1.0, "ulen", &raw.rad_file)?;
-    let g = reconcile(opts.g, raw.g, DEFAULT_G, "g", &raw.rad_file)?;
-    let rho = opts.rho.unwrap_or(DEFAULT_RHO);
-    // The report's depth wins; the user's fills in for the numeric files (which have none).
-    let depth = match (opts.depth, raw.depth) {
+/// The depth: the report's wins; the user's fills in for the numeric files (which have none).
+/// `file_depth` is `Some(None)` for an infinite depth in the report.
+fn reconcile_depth(
+    user: Option<f64>,
+    file_depth: Option<Option<f64>>,
+    file: &str,
+) -> Result<Option<f64>> {
+    Ok(match (user, file_depth) {
         (Some(u), Some(f)) => {
             let same = match f {
                 Some(f) => (u - f).abs() <= 1e-6 * f,
@@ -736,10 +737,7 @@ fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<Hy
             if !same {
                 return Err(Error::invalid(
                     "depth",
-                    format!(
-                        "{u} m conflicts with the depth in {} ({f:?} m)",
-                        raw.rad_file
-                    ),
+                    format!("{u} m conflicts with the depth in {file} ({f:?} m)"),
                 ));
             }
             f
@@ -747,7 +745,36 @@ fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<Hy
         (Some(u), None) => u.is_finite().then_some(u),
         (None, Some(f)) => f,
         (None, None) => None,
+    })
+}
+
+/// The heading of the excitation blocks within 1e-6° of the requested one, modulo 360°.
+fn choose_heading(raw: &Raw, want: f64) -> Result<f64> {
+    let mut headings: Vec<f64> = raw.exc.iter().map(|b| b.heading).collect();
+    headings.sort_by(f64::total_cmp);
+    headings.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let same = |h: f64| {
+        let d = (h - want).rem_euclid(360.0);
+        d.min(360.0 - d) < 1e-6
     };
+    let Some(&heading) = headings.iter().find(|&&h| same(h)) else {
+        return Err(Error::invalid(
+            "heading",
+            format!(
+                "{want}° is not in {} (headings there: {headings:?}°)",
+                raw.exc_file
+            ),
+        ));
+    };
+    Ok(heading)
+}
+
+/// Dimensionalises and orders the raw blocks (model.md section 2).
+fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<HydroData> {
+    let ulen = reconcile(opts.ulen, raw.ulen, 1.0, "ulen", &raw.rad_file)?;
+    let g = reconcile(opts.g, raw.g, DEFAULT_G, "g", &raw.rad_file)?;
+    let rho = opts.rho.unwrap_or(DEFAULT_RHO);
+    let depth = reconcile_depth(opts.depth, raw.depth, &raw.rad_file)?;
 
     // Modes: every mode with a diagonal entry anywhere.
     let mut modes: Vec<usize> = raw
@@ -814,24 +841,7 @@ fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<Hy
         }
     }
 
-    // The heading: the one within 1e-6° of the requested, modulo 360°.
-    let mut headings: Vec<f64> = raw.exc.iter().map(|b| b.heading).collect();
-    headings.sort_by(f64::total_cmp);
-    headings.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
-    let want = opts.heading_deg;
-    let same = |h: f64| {
-        let d = (h - want).rem_euclid(360.0);
-        d.min(360.0 - d) < 1e-6
-    };
-    let Some(&heading) = headings.iter().find(|&&h| same(h)) else {
-        return Err(Error::invalid(
-            "heading",
-            format!(
-                "{want}° is not in {} (headings there: {headings:?}°)",
-                raw.exc_file
-            ),
-        ));
-    };
+    let heading = choose_heading(&raw, opts.heading_deg)?;
 
     // The excitation blocks of the heading by period, for a lookup in O(log N) per period
     // (a scan per period made reading 100 000 periods take seconds).
