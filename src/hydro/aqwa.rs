@@ -211,17 +211,9 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     parse(&name, path, &text, opts)
 }
 
-/// Parses the text of an `.AH1` (see [`read`]); `file` names it in errors.
-pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<HydroData> {
-    opts.validate()?;
-    if !looks_like_ah1(text) {
-        return Err(Error::parse(
-            file,
-            1,
-            "expected the `*` header of an AQWA .AH1 naming AQWA-LINE",
-        ));
-    }
-    let (lhfr, header, secs) = split(file, text)?;
+/// The header `NB NH NF headings frequencies`: the headings (°) and the frequencies
+/// (rad/s, increasing), of a single body.
+fn parse_header(file: &str, header: &Rows) -> Result<(Vec<f64>, Vec<f64>)> {
     let head_line = header.first().map_or(1, |h| h.0);
     let toks: Vec<f64> = header.iter().flat_map(|(_, v)| v.iter().copied()).collect();
     let count = |i: usize, what: &str| -> Result<usize> {
@@ -256,7 +248,7 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
             ),
         ));
     }
-    let headings = &toks[3..3 + nh];
+    let headings = toks[3..3 + nh].to_vec();
     let omega = toks[3 + nh..].to_vec();
     if let Some(w) = omega
         .windows(2)
@@ -278,6 +270,79 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
             format!("a frequency of {} rad/s must be > 0", omega[0]),
         ));
     }
+    Ok((headings, omega))
+}
+
+/// The excitation at heading number `hi` (0-based) from `FORCERAO`, one vector per frequency.
+fn excitation_at(
+    secs: &[Section],
+    hi: usize,
+    headings: &[f64],
+    nf: usize,
+    file: &str,
+) -> Result<Vec<DVector<Complex64>>> {
+    let force = section(secs, "FORCERAO", file)?;
+    let mut excitation = vec![None; nf];
+    for p in 0..force.rows.len() / 2 {
+        let first = row(force, 2 * p, 9, "`1 h k` and six moduli", file)?;
+        body_one(force, 2 * p, 1, file)?;
+        if first[1] != (hi + 1) as f64 {
+            continue;
+        }
+        let k = first[2];
+        let line = force.rows[2 * p].0;
+        if !(k >= 1.0 && k <= nf as f64 && k.fract() == 0.0) {
+            return Err(Error::parse(
+                file,
+                line,
+                format!("frequency number {k}: expected 1…{nf}"),
+            ));
+        }
+        let phase = row(force, 2 * p + 1, 6, "six phases in degrees", file)?;
+        // A lag φ in degrees: F(t) = |F| cos(ωt − φ) = Re[|F| e^{−iφ} e^{iωt}].
+        let x = DVector::from_fn(6, |i, _| {
+            Complex64::from_polar(first[3 + i], -phase[i].to_radians())
+        });
+        if excitation[k as usize - 1].replace(x).is_some() {
+            return Err(Error::parse(
+                file,
+                line,
+                format!("frequency {k} of heading {} is given twice", hi + 1),
+            ));
+        }
+    }
+    if force.rows.len() % 2 == 1 {
+        let _ = row(force, force.rows.len(), 6, "six phases in degrees", file)?;
+    }
+    let missing: Vec<usize> = (0..nf).filter(|&k| excitation[k].is_none()).collect();
+    if !missing.is_empty() {
+        return Err(Error::parse(
+            file,
+            force.line,
+            format!(
+                "`FORCERAO` lacks heading {} ({}°) at frequency number(s) {:?} (truncated file?)",
+                hi + 1,
+                headings[hi],
+                missing.iter().map(|k| k + 1).collect::<Vec<_>>()
+            ),
+        ));
+    }
+    Ok(excitation.into_iter().flatten().collect())
+}
+
+/// Parses the text of an `.AH1` (see [`read`]); `file` names it in errors.
+pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<HydroData> {
+    opts.validate()?;
+    if !looks_like_ah1(text) {
+        return Err(Error::parse(
+            file,
+            1,
+            "expected the `*` header of an AQWA .AH1 naming AQWA-LINE",
+        ));
+    }
+    let (lhfr, header, secs) = split(file, text)?;
+    let (headings, omega) = parse_header(file, &header)?;
+    let nf = omega.len();
 
     let general = section(&secs, "GENERAL", file)?;
     let skip = usize::from(lhfr);
@@ -345,54 +410,8 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
     let a0 = limit("ADDEDMASS_LF")?;
     let a_hf = limit("ADDEDMASS_HF")?;
 
-    let hi = find_heading(headings, opts.heading_deg, file)?;
-    let force = section(&secs, "FORCERAO", file)?;
-    let mut excitation = vec![None; nf];
-    for p in 0..force.rows.len() / 2 {
-        let first = row(force, 2 * p, 9, "`1 h k` and six moduli", file)?;
-        body_one(force, 2 * p, 1, file)?;
-        if first[1] != (hi + 1) as f64 {
-            continue;
-        }
-        let k = first[2];
-        let line = force.rows[2 * p].0;
-        if !(k >= 1.0 && k <= nf as f64 && k.fract() == 0.0) {
-            return Err(Error::parse(
-                file,
-                line,
-                format!("frequency number {k}: expected 1…{nf}"),
-            ));
-        }
-        let phase = row(force, 2 * p + 1, 6, "six phases in degrees", file)?;
-        // A lag φ in degrees: F(t) = |F| cos(ωt − φ) = Re[|F| e^{−iφ} e^{iωt}].
-        let x = DVector::from_fn(6, |i, _| {
-            Complex64::from_polar(first[3 + i], -phase[i].to_radians())
-        });
-        if excitation[k as usize - 1].replace(x).is_some() {
-            return Err(Error::parse(
-                file,
-                line,
-                format!("frequency {k} of heading {} is given twice", hi + 1),
-            ));
-        }
-    }
-    if force.rows.len() % 2 == 1 {
-        let _ = row(force, force.rows.len(), 6, "six phases in degrees", file)?;
-    }
-    let missing: Vec<usize> = (0..nf).filter(|&k| excitation[k].is_none()).collect();
-    if !missing.is_empty() {
-        return Err(Error::parse(
-            file,
-            force.line,
-            format!(
-                "`FORCERAO` lacks heading {} ({}°) at frequency number(s) {:?} (truncated file?)",
-                hi + 1,
-                headings[hi],
-                missing.iter().map(|k| k + 1).collect::<Vec<_>>()
-            ),
-        ));
-    }
-    let excitation: Vec<DVector<Complex64>> = excitation.into_iter().flatten().collect();
+    let hi = find_heading(&headings, opts.heading_deg, file)?;
+    let excitation = excitation_at(&secs, hi, &headings, nf, file)?;
 
     let mut notes = Vec::new();
     let (ainf, estimated) = match a_hf {
