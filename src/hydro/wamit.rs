@@ -493,6 +493,91 @@ fn header_line(raw: &mut Raw, s: &str, file: &str, line: usize) -> Result<bool> 
     Ok(false)
 }
 
+/// The period (s) of a `Wave period = …` or `Wave frequency = …` line: −1 for an infinite
+/// period (A(0)), 0 for a zero period (A∞).
+fn block_period(s: &str, file: &str, line: usize) -> Result<f64> {
+    let lower = s.to_ascii_lowercase();
+    Ok(if lower.starts_with("wave period = infinite") {
+        -1.0
+    } else if lower.starts_with("wave period = zero") {
+        0.0
+    } else {
+        let first = s
+            .split('=')
+            .nth(1)
+            .unwrap_or("")
+            .split_whitespace()
+            .next()
+            .unwrap_or("");
+        let v = num(first, file, line, "the wave period or frequency")?;
+        if v <= 0.0 {
+            return Err(Error::parse(
+                file,
+                line,
+                format!("a wave period/frequency of {v} must be > 0"),
+            ));
+        }
+        if s.starts_with("Wave frequency") {
+            TAU / v
+        } else {
+            v
+        }
+    })
+}
+
+/// One `I J A [B]` row of an added-mass and damping table, into the last period block.
+fn radiation_row(
+    raw: &mut Raw,
+    per: Option<f64>,
+    toks: &[&str],
+    file: &str,
+    line: usize,
+) -> Result<()> {
+    let p = per.unwrap_or(f64::NAN);
+    let want = if p <= 0.0 { 3 } else { 4 };
+    if toks.len() != want {
+        return Err(Error::parse(
+            file,
+            line,
+            format!(
+                "expected {want} columns (I J A{}), found {}",
+                if want == 4 { " B" } else { "" },
+                toks.len()
+            ),
+        ));
+    }
+    let (i, j) = (mode(toks[0], file, line)?, mode(toks[1], file, line)?);
+    let a = num(toks[2], file, line, "added mass A(I,J)")?;
+    let blk = raw
+        .rad
+        .last_mut()
+        .ok_or_else(|| Error::parse(file, line, "a table row outside a period block"))?;
+    blk.a.insert((i, j), a);
+    if want == 4 {
+        blk.b
+            .insert((i, j), num(toks[3], file, line, "damping B(I,J)")?);
+    }
+    Ok(())
+}
+
+/// One `I Mod Pha` row of an excitation table, into the last block of `list`.
+fn excitation_row(list: &mut [ExcBlock], toks: &[&str], file: &str, line: usize) -> Result<()> {
+    if toks.len() != 3 {
+        return Err(Error::parse(
+            file,
+            line,
+            format!("expected 3 columns (I Mod Pha), found {}", toks.len()),
+        ));
+    }
+    let i = mode(toks[0], file, line)?;
+    let m = num(toks[1], file, line, "the excitation modulus")?;
+    let ph = num(toks[2], file, line, "the excitation phase")?;
+    if let Some(b) = list.last_mut() {
+        b.x.insert(i, Complex64::from_polar(m, ph.to_radians()));
+    }
+    Ok(())
+}
+
 /// Parses the text of a WAMIT `.out` report (see [`read_out`]); `file` names it in errors.
 pub fn parse_out(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<HydroData> {
     opts.validate()?;
@@ -535,33 +620,7 @@ pub fn parse_out(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Resu
         if s.starts_with("Wave period") || s.starts_with("Wave frequency") {
             flush(&mut raw, &mut exc_diff, &mut exc_hask);
             table = Table::None;
-            let lower = s.to_ascii_lowercase();
-            let p = if lower.starts_with("wave period = infinite") {
-                -1.0
-            } else if lower.starts_with("wave period = zero") {
-                0.0
-            } else {
-                let first = s
-                    .split('=')
-                    .nth(1)
-                    .unwrap_or("")
-                    .split_whitespace()
-                    .next()
-                    .unwrap_or("");
-                let v = num(first, file, line, "the wave period or frequency")?;
-                if v <= 0.0 {
-                    return Err(Error::parse(
-                        file,
-                        line,
-                        format!("a wave period/frequency of {v} must be > 0"),
-                    ));
-                }
-                if s.starts_with("Wave frequency") {
-                    TAU / v
-                } else {
-                    v
-                }
-            };
+            let p = block_period(s, file, line)?;
             if !periods_seen.insert(p.to_bits()) {
                 return Err(Error::parse(
                     file,
@@ -624,49 +683,15 @@ pub fn parse_out(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Resu
         let starts_with_int = toks.first().is_some_and(|t| t.parse::<usize>().is_ok());
         match table {
             Table::Radiation if starts_with_int => {
-                let p = per.unwrap_or(f64::NAN);
-                let want = if p <= 0.0 { 3 } else { 4 };
-                if toks.len() != want {
-                    return Err(Error::parse(
-                        file,
-                        line,
-                        format!(
-                            "expected {want} columns (I J A{}), found {}",
-                            if want == 4 { " B" } else { "" },
-                            toks.len()
-                        ),
-                    ));
-                }
-                let (i, j) = (mode(toks[0], file, line)?, mode(toks[1], file, line)?);
-                let a = num(toks[2], file, line, "added mass A(I,J)")?;
-                let blk = raw.rad.last_mut().ok_or_else(|| {
-                    Error::parse(file, line, "a table row outside a period block")
-                })?;
-                blk.a.insert((i, j), a);
-                if want == 4 {
-                    blk.b
-                        .insert((i, j), num(toks[3], file, line, "damping B(I,J)")?);
-                }
+                radiation_row(&mut raw, per, &toks, file, line)?;
             }
             Table::Excitation { diffraction } if starts_with_int && heading.is_some() => {
-                if toks.len() != 3 {
-                    return Err(Error::parse(
-                        file,
-                        line,
-                        format!("expected 3 columns (I Mod Pha), found {}", toks.len()),
-                    ));
-                }
-                let i = mode(toks[0], file, line)?;
-                let m = num(toks[1], file, line, "the excitation modulus")?;
-                let ph = num(toks[2], file, line, "the excitation phase")?;
                 let list = if diffraction {
                     &mut exc_diff
                 } else {
                     &mut exc_hask
                 };
-                if let Some(b) = list.last_mut() {
-                    b.x.insert(i, Complex64::from_polar(m, ph.to_radians()));
-                }
+                excitation_row(list, &toks, file, line)?;
             }
             Table::Radiation | Table::Excitation { .. } => {
                 // Column headers and blank lines inside a table are skipped; any
