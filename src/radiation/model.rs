@@ -20,15 +20,11 @@
 use super::fit::{RadiationFit, StateSpace};
 use crate::{Error, Result};
 
-/// A 1×1 or 2×2 modal block of one pair, driven by q̇_input, feeding µ_output.
+/// A 1×1 or 2×2 modal block of one pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct ModalBlock {
     /// First state.
     offset: usize,
-    /// Velocity index j.
-    input: usize,
-    /// Force index k.
-    output: usize,
     /// 1 or 2 states.
     two: bool,
     /// Real block: a = [p]; pair: [[α, β], [−β, α]] stored as (α, β).
@@ -38,22 +34,33 @@ struct ModalBlock {
     c: [f64; 2],
 }
 
+/// The consecutive blocks of one fitted pair: driven by q̇_input, feeding µ_output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Group {
+    /// Velocity index j.
+    input: usize,
+    /// Force index k.
+    output: usize,
+    /// Its blocks, `blocks[start..end]`.
+    start: usize,
+    end: usize,
+    /// The first group feeding its output: µ_output starts from 0 there.
+    first: bool,
+}
+
 /// All radiation states of a body: µrad,k = −Σⱼ yₖⱼ, yₖⱼ = K̂ₖⱼ ∗ q̇ⱼ [2.40–2.41, B.15–B.20].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RadiationModel {
     blocks: Vec<ModalBlock>,
+    groups: Vec<Group>,
+    /// DOFs no group feeds (their µ is 0).
+    unfed: Vec<usize>,
     n_states: usize,
     n_dofs: usize,
     max_rate: f64,
 }
 
-fn split_blocks(
-    ss: &StateSpace,
-    input: usize,
-    output: usize,
-    offset: &mut usize,
-    out: &mut Vec<ModalBlock>,
-) {
+fn split_blocks(ss: &StateSpace, offset: &mut usize, out: &mut Vec<ModalBlock>) {
     let n = ss.n_states();
     let mut k = 0;
     while k < n {
@@ -61,8 +68,6 @@ fn split_blocks(
         if two {
             out.push(ModalBlock {
                 offset: *offset,
-                input,
-                output,
                 two: true,
                 alpha: ss.a[(k, k)],
                 beta: ss.a[(k, k + 1)],
@@ -74,8 +79,6 @@ fn split_blocks(
         } else {
             out.push(ModalBlock {
                 offset: *offset,
-                input,
-                output,
                 two: false,
                 alpha: ss.a[(k, k)],
                 beta: 0.0,
@@ -88,16 +91,63 @@ fn split_blocks(
     }
 }
 
+impl ModalBlock {
+    /// ż of this block into `dz` for the input `u`; returns its output C̃ z.
+    #[inline(always)]
+    fn step(&self, z: &[f64], u: f64, dz: &mut [f64]) -> f64 {
+        let o = self.offset;
+        if self.two {
+            let (z0, z1) = (z[o], z[o + 1]);
+            dz[o] = self.alpha * z0 + self.beta * z1 + self.b[0] * u;
+            dz[o + 1] = -self.beta * z0 + self.alpha * z1 + self.b[1] * u;
+            self.c[0] * z0 + self.c[1] * z1
+        } else {
+            let z0 = z[o];
+            dz[o] = self.alpha * z0 + self.b[0] * u;
+            self.c[0] * z0
+        }
+    }
+
+    /// Its output C̃ z alone.
+    #[inline(always)]
+    fn output(&self, z: &[f64]) -> f64 {
+        let o = self.offset;
+        if self.two {
+            self.c[0] * z[o] + self.c[1] * z[o + 1]
+        } else {
+            self.c[0] * z[o]
+        }
+    }
+}
+
 impl RadiationModel {
     /// Stacks every pair of `fit` (a coupling (i, j), i ≠ j, appears twice: driven by q̇ⱼ into
     /// µᵢ and by q̇ᵢ into µⱼ, since K_ij = K_ji).
     pub fn from_fit(fit: &RadiationFit) -> RadiationModel {
+        let n_dofs = fit.dofs.len();
         let mut blocks = Vec::new();
+        let mut groups: Vec<Group> = Vec::new();
         let mut offset = 0;
+        let mut fed = vec![false; n_dofs];
         for p in &fit.pairs {
-            split_blocks(&p.ss, p.j, p.i, &mut offset, &mut blocks);
+            let mut directions = vec![(p.j, p.i)];
             if p.i != p.j {
-                split_blocks(&p.ss, p.i, p.j, &mut offset, &mut blocks);
+                directions.push((p.i, p.j));
+            }
+            for (input, output) in directions {
+                let start = blocks.len();
+                split_blocks(&p.ss, &mut offset, &mut blocks);
+                let first = output >= n_dofs || !fed[output];
+                if let Some(f) = fed.get_mut(output) {
+                    *f = true;
+                }
+                groups.push(Group {
+                    input,
+                    output,
+                    start,
+                    end: blocks.len(),
+                    first,
+                });
             }
         }
         let max_rate = blocks
@@ -106,8 +156,10 @@ impl RadiationModel {
             .fold(0.0, f64::max);
         RadiationModel {
             blocks,
+            groups,
+            unfed: (0..n_dofs).filter(|&k| !fed[k]).collect(),
             n_states: offset,
-            n_dofs: fit.dofs.len(),
+            n_dofs,
             max_rate,
         }
     }
@@ -130,15 +182,10 @@ impl RadiationModel {
     /// ż = Ã z + B̃ q̇ [2.40]: writes `dz` (length [`RadiationModel::n_states`]). Allocation-free.
     #[inline]
     pub fn derivatives(&self, z: &[f64], qdot: &[f64], dz: &mut [f64]) {
-        for b in &self.blocks {
-            let u = qdot[b.input];
-            let o = b.offset;
-            if b.two {
-                let (z0, z1) = (z[o], z[o + 1]);
-                dz[o] = b.alpha * z0 + b.beta * z1 + b.b[0] * u;
-                dz[o + 1] = -b.beta * z0 + b.alpha * z1 + b.b[1] * u;
-            } else {
-                dz[o] = b.alpha * z[o] + b.b[0] * u;
+        for g in &self.groups {
+            let u = qdot[g.input];
+            for b in &self.blocks[g.start..g.end] {
+                b.step(z, u, dz);
             }
         }
     }
@@ -147,15 +194,33 @@ impl RadiationModel {
     /// (length [`RadiationModel::n_dofs`]). Allocation-free.
     #[inline]
     pub fn force(&self, z: &[f64], _qdot: &[f64], f: &mut [f64]) {
-        f.iter_mut().for_each(|x| *x = 0.0);
-        for b in &self.blocks {
-            let o = b.offset;
-            let y = if b.two {
-                b.c[0] * z[o] + b.c[1] * z[o + 1]
-            } else {
-                b.c[0] * z[o]
-            };
-            f[b.output] -= y;
+        for g in &self.groups {
+            let mut mu = if g.first { 0.0 } else { f[g.output] };
+            for b in &self.blocks[g.start..g.end] {
+                mu -= b.output(z);
+            }
+            f[g.output] = mu;
+        }
+        for &k in &self.unfed {
+            f[k] = 0.0;
+        }
+    }
+
+    /// Both at once, in one pass over the blocks: `dz` as [`RadiationModel::derivatives`] and
+    /// `f` as [`RadiationModel::force`] write them (the same arithmetic), what a right-hand
+    /// side needs. Allocation-free.
+    #[inline(always)]
+    pub fn eval(&self, z: &[f64], qdot: &[f64], dz: &mut [f64], f: &mut [f64]) {
+        for g in &self.groups {
+            let u = qdot[g.input];
+            let mut mu = if g.first { 0.0 } else { f[g.output] };
+            for b in &self.blocks[g.start..g.end] {
+                mu -= b.step(z, u, dz);
+            }
+            f[g.output] = mu;
+        }
+        for &k in &self.unfed {
+            f[k] = 0.0;
         }
     }
 

@@ -47,17 +47,22 @@
 // Index loops over parallel per-DOF slices read more clearly than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
 
+use std::any::Any;
 use std::sync::Arc;
 
 use nalgebra::DMatrix;
 
 use crate::body::Body;
-use crate::radiation::Convolution;
+use crate::radiation::{Convolution, RadiationModel};
+use crate::waves::WaveExcitation;
 use crate::{Error, Result};
 
 /// The radiation memory µrad as a linear system with n_r internal states (a fitted
 /// state-space model [2.40–2.41]); `&self` methods, allocation-free.
-pub trait RadiationForce: Send + Sync {
+///
+/// A [`RadiationModel`] given to [`Buoy::new`] is called directly, not through this trait
+/// (so that its loops inline into the right-hand side); any other implementation through it.
+pub trait RadiationForce: Any + Send + Sync {
     /// Number of internal states n_r.
     fn n_states(&self) -> usize;
     /// ż = Ã z + B̃ q̇ into `dz`.
@@ -67,7 +72,10 @@ pub trait RadiationForce: Send + Sync {
 }
 
 /// The incident wave at the body: excitation force per DOF and elevation at x = 0.
-pub trait Excitation: Send + Sync {
+///
+/// A [`WaveExcitation`] given to a [`Buoy`] is called directly, not through this trait (as
+/// a [`RadiationModel`] is); any other implementation through it.
+pub trait Excitation: Any + Send + Sync {
     /// Fills τexc,k(t) (N or N·m) and returns η(t) (m).
     fn eval(&self, t: f64, force: &mut [f64]) -> f64;
     /// η(t) at the body, m.
@@ -134,6 +142,9 @@ impl ConvolutionMemory {
 }
 
 enum Memory {
+    /// The crate's modal state-space model, called directly.
+    Modal(Arc<RadiationModel>),
+    /// Any other state-space model, through its trait.
     StateSpace(Arc<dyn RadiationForce>),
     Convolution(Box<ConvolutionMemory>),
 }
@@ -144,6 +155,8 @@ pub struct Buoy {
     body: Body,
     radiation: Memory,
     excitation: Arc<dyn Excitation>,
+    /// The same excitation when it is the crate's grid, to call it directly.
+    grid: Option<Arc<WaveExcitation>>,
     n: usize,
     nr: usize,
     /// (M + A∞)⁻¹, row-major n×n.
@@ -173,7 +186,12 @@ impl Buoy {
         excitation: Arc<dyn Excitation>,
     ) -> Result<Buoy> {
         let nr = radiation.n_states();
-        Buoy::with_memory(body, Memory::StateSpace(radiation), nr, excitation)
+        let any: Arc<dyn Any + Send + Sync> = radiation.clone();
+        let memory = match any.downcast::<RadiationModel>() {
+            Ok(model) => Memory::Modal(model),
+            Err(_) => Memory::StateSpace(radiation),
+        };
+        Buoy::with_memory(body, memory, nr, excitation)
     }
 
     /// A buoy whose radiation force is the direct convolution `memory` (no radiation states).
@@ -209,6 +227,8 @@ impl Buoy {
             })?
         };
         let inv_held: Vec<f64> = (0..m * m).map(|k| held_inv[(k / m, k % m)]).collect();
+        let any: Arc<dyn Any + Send + Sync> = excitation.clone();
+        let grid = any.downcast::<WaveExcitation>().ok();
         let z = vec![0.0; n];
         let parts = ForceParts {
             excitation: z.clone(),
@@ -221,6 +241,7 @@ impl Buoy {
             body,
             radiation,
             excitation,
+            grid,
             n,
             nr,
             inv_free,
@@ -239,6 +260,24 @@ impl Buoy {
     /// The excitation.
     pub fn excitation(&self) -> &Arc<dyn Excitation> {
         &self.excitation
+    }
+
+    /// η(t) at the body, m: [`Excitation::elevation`] of [`Buoy::excitation`].
+    #[inline]
+    pub fn elevation(&self, t: f64) -> f64 {
+        match &self.grid {
+            Some(w) => w.elevation(t),
+            None => self.excitation.elevation(t),
+        }
+    }
+
+    /// dη/dt at the body, m/s: [`Excitation::elevation_rate`] of [`Buoy::excitation`].
+    #[inline]
+    pub fn elevation_rate(&self, t: f64) -> f64 {
+        match &self.grid {
+            Some(w) => w.elevation_rate(t),
+            None => self.excitation.elevation_rate(t),
+        }
     }
 
     /// Number of DOFs n.
@@ -269,54 +308,138 @@ impl Buoy {
     /// Evaluates every force at (t, y) into [`Buoy::parts`] (`ext` the PTO's, per DOF);
     /// returns η(t). `y` is the buoy's part of the state (length [`Buoy::dim`]).
     pub fn forces(&mut self, t: f64, y: &[f64], ext: &[f64]) -> f64 {
-        let n = self.n;
-        let (q, rest) = y.split_at(n);
-        let (v, z) = rest.split_at(n);
-        let eta = self.excitation.eval(t, &mut self.parts.excitation);
-        self.body.hydrostatic_force(q, &mut self.parts.hydrostatic);
-        match &self.radiation {
-            Memory::StateSpace(r) => r.force(&z[..self.nr], v, &mut self.parts.radiation),
-            Memory::Convolution(c) => {
-                let dt = t - c.t_k;
-                for k in 0..n {
-                    self.parts.radiation[k] = c.mu_k[k] + c.slope[k] * dt;
-                }
-            }
-        }
-        self.body.drag_force(v, &mut self.parts.drag);
-        self.parts.external.copy_from_slice(&ext[..n]);
-        eta
+        self.load::<0>(t, y, |k| ext[k], None)
     }
 
     /// The buoy's derivatives at (t, y) into `dy` (both length [`Buoy::dim`]), with the
     /// external (PTO) forces `ext` per DOF and heave `held` or free. Allocation-free.
     pub fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64], ext: &[f64], held: bool) -> BuoyRates {
-        let n = self.n;
-        let eta = self.forces(t, y, ext);
+        self.dynamics(t, y, dy, |k| ext[k], held)
+    }
+
+    /// [`Buoy::rhs`] with one external force, `f` on heave (a PTO's): the same arithmetic,
+    /// without a per-DOF slice to fill at every call.
+    #[inline]
+    pub fn rhs_heave(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+        f: f64,
+        held: bool,
+    ) -> BuoyRates {
+        let h = self.body.heave;
+        self.dynamics(t, y, dy, |k| if k == h { f } else { 0.0 }, held)
+    }
+
+    /// The number of DOFs, as the constant `N` where one is given (1 for a heave-only buoy:
+    /// every per-DOF loop then unrolls), else at run time (`N` = 0).
+    #[inline(always)]
+    fn dofs<const N: usize>(&self) -> usize {
+        if N == 0 { self.n } else { N }
+    }
+
+    /// Every force into [`Buoy::parts`] (`ext(k)` the external force on DOF k), and with
+    /// `dz` the radiation states' derivatives in the same pass; returns η(t).
+    #[inline(always)]
+    fn load<const N: usize>(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        ext: impl Fn(usize) -> f64,
+        dz: Option<&mut [f64]>,
+    ) -> f64 {
+        let (n, nr) = (self.dofs::<N>(), self.nr);
+        let (q, rest) = y.split_at(n);
+        let (v, z) = rest.split_at(n);
+        let z = &z[..nr];
+        let p = &mut self.parts;
+        let eta = match &self.grid {
+            Some(w) => w.eval(t, &mut p.excitation[..n]),
+            None => self.excitation.eval(t, &mut p.excitation),
+        };
+        self.body.hydrostatic_force(q, &mut p.hydrostatic[..n]);
+        match &self.radiation {
+            Memory::Modal(m) => match dz {
+                Some(dz) => m.eval(z, v, &mut dz[..nr], &mut p.radiation),
+                None => m.force(z, v, &mut p.radiation),
+            },
+            Memory::StateSpace(r) => {
+                r.force(z, v, &mut p.radiation);
+                if let Some(dz) = dz {
+                    r.derivatives(z, v, &mut dz[..nr]);
+                }
+            }
+            Memory::Convolution(c) => {
+                let dt = t - c.t_k;
+                for k in 0..n {
+                    p.radiation[k] = c.mu_k[k] + c.slope[k] * dt;
+                }
+            }
+        }
+        self.body.drag_force(v, &mut p.drag[..n]);
+        for (k, e) in p.external[..n].iter_mut().enumerate() {
+            *e = ext(k);
+        }
+        eta
+    }
+
+    /// The equations of motion behind [`Buoy::rhs`] and [`Buoy::rhs_heave`], with the DOF
+    /// count a constant for a heave-only buoy.
+    #[inline]
+    fn dynamics(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+        ext: impl Fn(usize) -> f64,
+        held: bool,
+    ) -> BuoyRates {
+        if self.n == 1 {
+            self.dynamics_n::<1>(t, y, dy, ext, held)
+        } else {
+            self.dynamics_n::<0>(t, y, dy, ext, held)
+        }
+    }
+
+    #[inline(always)]
+    fn dynamics_n<const N: usize>(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+        ext: impl Fn(usize) -> f64,
+        held: bool,
+    ) -> BuoyRates {
+        let n = self.dofs::<N>();
+        let (own, dz) = dy.split_at_mut(2 * n);
+        let eta = self.load::<N>(t, y, ext, Some(dz));
         let v = &y[n..2 * n];
         let mut r = BuoyRates {
             eta,
             ..BuoyRates::default()
         };
+        let p = &self.parts;
+        let (exc, hst, rad) = (&p.excitation[..n], &p.hydrostatic[..n], &p.radiation[..n]);
+        let (drag, ext) = (&p.drag[..n], &p.external[..n]);
+        let total = &mut self.total[..n];
         for k in 0..n {
-            let p = &self.parts;
-            self.total[k] =
-                p.excitation[k] + p.hydrostatic[k] + p.radiation[k] + p.drag[k] + p.external[k];
-            r.p_exc += p.excitation[k] * v[k];
-            r.p_rad -= p.radiation[k] * v[k];
-            r.p_drag -= p.drag[k] * v[k];
+            total[k] = exc[k] + hst[k] + rad[k] + drag[k] + ext[k];
+            r.p_exc += exc[k] * v[k];
+            r.p_rad -= rad[k] * v[k];
+            r.p_drag -= drag[k] * v[k];
         }
-        dy[..n].copy_from_slice(v);
-        let acc = &mut dy[n..2 * n];
+        let (dq, acc) = own.split_at_mut(n);
+        dq.copy_from_slice(v);
         if held {
             let h = self.body.heave;
             let m = self.others.len();
             acc[h] = 0.0;
-            let mut lambda = -self.total[h];
+            let mut lambda = -total[h];
             for (i, &oi) in self.others.iter().enumerate() {
                 let mut s = 0.0;
                 for (j, &oj) in self.others.iter().enumerate() {
-                    s += self.inv_held[i * m + j] * self.total[oj];
+                    s += self.inv_held[i * m + j] * total[oj];
                 }
                 acc[oi] = s;
             }
@@ -325,17 +448,14 @@ impl Buoy {
             }
             r.constraint = lambda;
         } else {
+            let inv = &self.inv_free[..n * n];
             for i in 0..n {
                 let mut s = 0.0;
                 for j in 0..n {
-                    s += self.inv_free[i * n + j] * self.total[j];
+                    s += inv[i * n + j] * total[j];
                 }
                 acc[i] = s;
             }
-        }
-        if let Memory::StateSpace(rad) = &self.radiation {
-            let (vv, dz) = (&y[n..2 * n], &mut dy[2 * n..2 * n + self.nr]);
-            rad.derivatives(&y[2 * n..2 * n + self.nr], vv, dz);
         }
         r
     }
@@ -345,7 +465,7 @@ impl Buoy {
     pub fn convolution_dt(&self) -> Option<f64> {
         match &self.radiation {
             Memory::Convolution(c) => Some(c.conv.dt()),
-            Memory::StateSpace(_) => None,
+            Memory::Modal(_) | Memory::StateSpace(_) => None,
         }
     }
 

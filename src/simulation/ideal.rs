@@ -105,7 +105,6 @@ pub struct IdealSystem {
     pub declined: usize,
     /// Kinetic energy removed by zeroing the (tolerance-sized) heave velocity at latches, J.
     pub impulse_energy: f64,
-    ext: Vec<f64>,
     scratch: Vec<f64>,
     /// Next velocity sample time of a convolution memory (∞ without one).
     next_sample: f64,
@@ -114,7 +113,6 @@ pub struct IdealSystem {
 impl IdealSystem {
     /// The system of `buoy` with `pto` (its damping replaced by the controller's) under `controller`.
     pub fn new(buoy: Buoy, pto: IdealPto, controller: Controller) -> IdealSystem {
-        let n = buoy.n_dofs();
         let dim = buoy.dim() + 4;
         let pto = IdealPto::new(controller.damping(), pto.stiffness);
         IdealSystem {
@@ -125,7 +123,6 @@ impl IdealSystem {
             latches: Vec::with_capacity(1024),
             declined: 0,
             impulse_energy: 0.0,
-            ext: vec![0.0; n],
             scratch: vec![0.0; dim],
             next_sample: f64::INFINITY,
         }
@@ -214,10 +211,9 @@ impl IdealSystem {
         let n = self.buoy.n_dofs();
         let h = self.buoy.heave();
         let d = self.buoy.dim();
-        self.ext.fill(0.0);
-        self.ext[h] = self.pto.force(y[h], y[n + h]);
+        let f = self.pto.force(y[h], y[n + h]);
         let mut dy = std::mem::take(&mut self.scratch);
-        self.buoy.rhs(t, &y[..d], &mut dy[..d], &self.ext, false);
+        self.buoy.rhs_heave(t, &y[..d], &mut dy[..d], f, false);
         let a = dy[n + h];
         self.scratch = dy;
         a
@@ -247,9 +243,8 @@ impl HybridSystem for IdealSystem {
         let d = self.buoy.dim();
         let declutched = self.declutched();
         let held = matches!(self.mode, Mode::Latched(_)) && !declutched;
-        self.ext.fill(0.0);
-        self.ext[h] = self.pto_force(y);
-        let r = self.buoy.rhs(t, &y[..d], &mut dy[..d], &self.ext, held);
+        let f = self.pto_force(y);
+        let r = self.buoy.rhs_heave(t, &y[..d], &mut dy[..d], f, held);
         let v3 = if held || declutched { 0.0 } else { y[n + h] };
         dy[d + W_EXC] = r.p_exc;
         dy[d + W_RAD] = r.p_rad;
@@ -273,7 +268,7 @@ impl HybridSystem for IdealSystem {
         match self.mode {
             Mode::Free(_) => g[0] = y[n + h],
             Mode::Latched(l) => {
-                let eta = self.buoy.excitation().elevation(t);
+                let eta = self.buoy.elevation(t);
                 g[0] = self.controller.release_switch(&l, t, eta);
             }
         }
@@ -289,7 +284,7 @@ impl HybridSystem for IdealSystem {
             dg[0] = match self.mode {
                 Mode::Free(_) => dy[n + h],
                 Mode::Latched(l) => {
-                    let rate = self.buoy.excitation().elevation_rate(t);
+                    let rate = self.buoy.elevation_rate(t);
                     self.controller.release_switch_rate(&l, rate)
                 }
             };
@@ -326,7 +321,7 @@ impl HybridSystem for IdealSystem {
                     Crossing::Falling => false,
                     Crossing::Either => self.free_heave_acceleration(t, y) > 0.0,
                 };
-                let eta = self.buoy.excitation().elevation(t);
+                let eta = self.buoy.elevation(t);
                 match self.controller.on_velocity_zero(t, eta, rising) {
                     Some(latch) => {
                         let v3 = y[n + h];

@@ -63,6 +63,8 @@ pub struct WaveExcitation {
     dt: f64,
     inv_dt: f64,
     n_points: usize,
+    /// The last grid index as a float, n_points − 1 (where `locate` clamps).
+    x_max: f64,
     t_end: f64,
     ramp: Ramp,
     /// Per grid point j: [η, η', τ₀, τ₀', …] (unramped), stride 2(1 + n_dofs).
@@ -125,6 +127,7 @@ impl WaveExcitation {
             dt,
             inv_dt: 1.0 / dt,
             n_points,
+            x_max: (n_points - 1) as f64,
             t_end,
             ramp,
             data,
@@ -157,14 +160,22 @@ impl WaveExcitation {
         self.rel_bound
     }
 
+    /// Grid position x = t/Δt clamped to [0, n_points − 1], its interval i (≤ n_points − 2)
+    /// and the fraction s = x − i. The integer conversions go through i64: x is in range, and
+    /// a signed conversion is one instruction where an unsigned one is several.
+    #[inline(always)]
+    fn position(&self, t: f64) -> (f64, usize, f64) {
+        let x = (t.max(0.0) * self.inv_dt).min(self.x_max);
+        let i = ((x as i64) as usize).min(self.n_points - 2);
+        (x, i, x - i as i64 as f64)
+    }
+
     /// Grid index and Hermite basis weights (h00, h10·Δt, h01, h11·Δt) at `t`.
     /// t < 0 is taken as 0 and t beyond the grid (t_end + 2Δt) as its last point:
     /// the value there is held, not extrapolated.
-    #[inline]
+    #[inline(always)]
     fn locate(&self, t: f64) -> (usize, [f64; 4]) {
-        let x = (t.max(0.0) * self.inv_dt).min((self.n_points - 1) as f64);
-        let i = (x as usize).min(self.n_points - 2);
-        let s = x - i as f64;
+        let (_, i, s) = self.position(t);
         let s2 = s * s;
         let s3 = s2 * s;
         let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
@@ -174,45 +185,67 @@ impl WaveExcitation {
         (i, [h00, h10, h01, h11])
     }
 
+    /// The rows of grid points i and i + 1.
+    #[inline(always)]
+    fn rows(&self, i: usize) -> (&[f64], &[f64]) {
+        let stride = 2 * (1 + self.n_dofs);
+        let ab = &self.data[i * stride..(i + 2) * stride];
+        ab.split_at(stride)
+    }
+
     /// Fills `force[k]` with τexc,k(t) (N or N·m, k-th DOF of `hydro`) and returns η(t) (m).
     /// Allocation-free and O(n_dofs), independent of the number of components.
     /// `force` should hold [`WaveExcitation::n_dofs`] values: a shorter slice gets only its
     /// first entries, extra entries are left untouched.
-    #[inline]
+    #[inline(always)]
     pub fn eval(&self, t: f64, force: &mut [f64]) -> f64 {
         let (i, h) = self.locate(t);
         let r = self.ramp.factor(t);
-        let stride = 2 * (1 + self.n_dofs);
-        let a = &self.data[i * stride..(i + 1) * stride];
-        let b = &self.data[(i + 1) * stride..(i + 2) * stride];
-        for (k, f) in force.iter_mut().take(self.n_dofs).enumerate() {
-            let q = 2 * (k + 1);
-            *f = r * (h[0] * a[q] + h[1] * a[q + 1] + h[2] * b[q] + h[3] * b[q + 1]);
-        }
+        let (a, b) = self.rows(i);
+        self.fill_force(r, &h, a, b, force);
         r * (h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1])
+    }
+
+    /// τexc(t) alone, as [`WaveExcitation::eval`] fills it (same arithmetic, without η):
+    /// what an equation of motion needs at every stage.
+    #[inline(always)]
+    pub fn force(&self, t: f64, force: &mut [f64]) {
+        let (i, h) = self.locate(t);
+        let r = self.ramp.factor(t);
+        let (a, b) = self.rows(i);
+        self.fill_force(r, &h, a, b, force);
+    }
+
+    #[inline(always)]
+    fn fill_force(&self, r: f64, h: &[f64; 4], a: &[f64], b: &[f64], force: &mut [f64]) {
+        let (a, b) = (&a[2..], &b[2..]);
+        for ((f, a), b) in force
+            .iter_mut()
+            .take(self.n_dofs)
+            .zip(a.chunks_exact(2))
+            .zip(b.chunks_exact(2))
+        {
+            *f = r * (h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1]);
+        }
     }
 
     /// dη/dt, m/s: the exact derivative of the interpolant [`WaveExcitation::elevation`]
     /// evaluates (ramp included), so the two are consistent to round-off — what event
     /// location needs to find where η turns.
-    #[inline]
+    #[inline(always)]
     pub fn elevation_rate(&self, t: f64) -> f64 {
-        let x = (t.max(0.0) * self.inv_dt).min((self.n_points - 1) as f64);
-        let i = (x as usize).min(self.n_points - 2);
-        let s = x - i as f64;
+        let (x, i, s) = self.position(t);
         let s2 = s * s;
         // d/dt of the Hermite basis (h00, h10·Δt, h01, h11·Δt).
         let d00 = (6.0 * s2 - 6.0 * s) * self.inv_dt;
         let d10 = 3.0 * s2 - 4.0 * s + 1.0;
         let d01 = (-6.0 * s2 + 6.0 * s) * self.inv_dt;
         let d11 = 3.0 * s2 - 2.0 * s;
-        let stride = 2 * (1 + self.n_dofs);
-        let a = &self.data[i * stride..i * stride + 2];
-        let b = &self.data[(i + 1) * stride..(i + 1) * stride + 2];
+        let (a, b) = self.rows(i);
         let (_, h) = self.locate(t);
         let unramped = h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1];
         let slope = d00 * a[0] + d10 * a[1] + d01 * b[0] + d11 * b[1];
-        let slope = if t < 0.0 || x >= (self.n_points - 1) as f64 {
+        let slope = if t < 0.0 || x >= self.x_max {
             0.0
         } else {
             slope
@@ -221,12 +254,10 @@ impl WaveExcitation {
     }
 
     /// η(t), m (ramped), as [`WaveExcitation::eval`] returns it.
-    #[inline]
+    #[inline(always)]
     pub fn elevation(&self, t: f64) -> f64 {
         let (i, h) = self.locate(t);
-        let stride = 2 * (1 + self.n_dofs);
-        let a = &self.data[i * stride..i * stride + 2];
-        let b = &self.data[(i + 1) * stride..(i + 1) * stride + 2];
+        let (a, b) = self.rows(i);
         self.ramp.factor(t) * (h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1])
     }
 }
