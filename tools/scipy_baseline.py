@@ -177,8 +177,14 @@ def main():
             num = next(l for l in out.splitlines() if l.startswith("numerics"))
             best = min(best, float(re.search(r"wall ([0-9.]+) ms", num).group(1)))
         power = next(l for l in out.splitlines() if l.startswith("mean power"))
+    steps, rejected = (int(x) for x in re.search(r"(\d+) steps \((\d+) rejected\)", num).groups())
+    tried = steps + rejected
     print(f"wecstudy:   {best:.2f} ms integration (best of 5); {num.split('numerics', 1)[1].strip()}")
     print(f"            {power}")
+    # DOPRI5 with FSAL: six new right-hand sides per step tried (plus one per start/event).
+    print(f"per step:   scipy {wall / (len(sol.t) - 1) * 1e9:.0f} ns, wecstudy {best * 1e-3 / tried * 1e9:.0f} ns; "
+          f"per RHS evaluation (integrator included): scipy {wall / nfev[0] * 1e9:.0f} ns, "
+          f"wecstudy {best * 1e-3 / (6 * tried) * 1e9:.0f} ns")
     print(f"ratio scipy / wecstudy: {wall * 1e3 / best:.0f}x")
 
 

@@ -69,5 +69,12 @@ pub fn run() -> anyhow::Result<()> {
         s.mean_power_mech_w / 1e3,
         s.energy_residual
     );
+    let tried = (s.steps + s.rejected_steps) as f64;
+    println!(
+        "core: best run {:.0} ns per step tried, {:.1} ns per right-hand-side evaluation ({} of them), integrator and recording included",
+        walls[0] / tried * 1e9,
+        walls[0] / r.outcome.stats.rhs_evals as f64 * 1e9,
+        r.outcome.stats.rhs_evals
+    );
     Ok(())
 }

@@ -176,13 +176,19 @@ impl WaveExcitation {
     #[inline(always)]
     fn locate(&self, t: f64) -> (usize, [f64; 4]) {
         let (_, i, s) = self.position(t);
+        (i, self.weights(s))
+    }
+
+    /// The Hermite basis (h00, h10·Δt, h01, h11·Δt) at fraction `s` of an interval.
+    #[inline(always)]
+    fn weights(&self, s: f64) -> [f64; 4] {
         let s2 = s * s;
         let s3 = s2 * s;
         let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
         let h10 = (s3 - 2.0 * s2 + s) * self.dt;
         let h01 = -2.0 * s3 + 3.0 * s2;
         let h11 = (s3 - s2) * self.dt;
-        (i, [h00, h10, h01, h11])
+        [h00, h10, h01, h11]
     }
 
     /// The rows of grid points i and i + 1.
@@ -204,16 +210,6 @@ impl WaveExcitation {
         let (a, b) = self.rows(i);
         self.fill_force(r, &h, a, b, force);
         r * (h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1])
-    }
-
-    /// τexc(t) alone, as [`WaveExcitation::eval`] fills it (same arithmetic, without η):
-    /// what an equation of motion needs at every stage.
-    #[inline(always)]
-    pub fn force(&self, t: f64, force: &mut [f64]) {
-        let (i, h) = self.locate(t);
-        let r = self.ramp.factor(t);
-        let (a, b) = self.rows(i);
-        self.fill_force(r, &h, a, b, force);
     }
 
     #[inline(always)]
@@ -242,7 +238,7 @@ impl WaveExcitation {
         let d01 = (-6.0 * s2 + 6.0 * s) * self.inv_dt;
         let d11 = 3.0 * s2 - 2.0 * s;
         let (a, b) = self.rows(i);
-        let (_, h) = self.locate(t);
+        let h = self.weights(s);
         let unramped = h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1];
         let slope = d00 * a[0] + d10 * a[1] + d01 * b[0] + d11 * b[1];
         let slope = if t < 0.0 || x >= self.x_max {
