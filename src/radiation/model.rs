@@ -296,3 +296,93 @@ impl RadiationModel {
         Ok(out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{DMatrix, DVector};
+
+    use super::*;
+    use crate::hydro::{Dof, HydroData};
+    use crate::radiation::{FitOptions, PairSelection, fit};
+
+    /// A deterministic spread of values in (−1, 1).
+    fn values(n: usize, seed: f64) -> Vec<f64> {
+        (0..n).map(|k| (seed * (k as f64 + 1.0)).sin()).collect()
+    }
+
+    /// The stacked model as dense matrices Ã, B̃, C̃ straight from each pair's state space
+    /// (the layout of [`RadiationModel::from_fit`]: pairs in order, a coupling twice).
+    fn dense(fit: &RadiationFit) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let nd = fit.dofs.len();
+        let mut parts = Vec::new();
+        for p in &fit.pairs {
+            parts.push((p.j, p.i, &p.ss));
+            if p.i != p.j {
+                parts.push((p.i, p.j, &p.ss));
+            }
+        }
+        let ns: usize = parts.iter().map(|(_, _, ss)| ss.n_states()).sum();
+        let (mut a, mut b, mut c) = (
+            DMatrix::zeros(ns, ns),
+            DMatrix::zeros(ns, nd),
+            DMatrix::zeros(nd, ns),
+        );
+        let mut o = 0;
+        for (input, output, ss) in parts {
+            let m = ss.n_states();
+            a.view_mut((o, o), (m, m)).copy_from(&ss.a);
+            b.view_mut((o, input), (m, 1)).copy_from(&ss.b);
+            c.view_mut((output, o), (1, m)).copy_from(&ss.c.transpose());
+            o += m;
+        }
+        (a, b, c)
+    }
+
+    /// On the built-in buoy in surge, heave and pitch with its couplings (so that some DOF
+    /// is fed by more than one pair), the modal blocks give ż = Ã z + B̃ q̇ and µ = −C̃ z of
+    /// the fitted state spaces to round-off, and `eval` writes exactly what `derivatives`
+    /// and `force` write.
+    #[test]
+    fn test_consistency_of_the_modal_blocks_with_the_fitted_state_spaces() {
+        let dofs = [Dof::Surge, Dof::Heave, Dof::Pitch];
+        let hydro = HydroData::builtin().unwrap().select_dofs(&dofs).unwrap();
+        let opts = FitOptions {
+            pairs: PairSelection::Couplings { threshold: 0.01 },
+            ..FitOptions::default()
+        };
+        let rf = fit(&hydro, &opts).unwrap();
+        assert!(
+            rf.pairs.iter().any(|p| p.i != p.j),
+            "the test needs a coupled pair"
+        );
+        let model = RadiationModel::from_fit(&rf);
+        let (a, b, c) = dense(&rf);
+        let (ns, nd) = (model.n_states(), model.n_dofs());
+        assert_eq!((ns, nd), (a.nrows(), 3));
+        for seed in [0.37, 1.91, 2.53] {
+            let z = values(ns, seed);
+            let v = values(nd, seed + 0.11);
+            let (mut dz, mut mu) = (vec![f64::NAN; ns], vec![f64::NAN; nd]);
+            model.eval(&z, &v, &mut dz, &mut mu);
+            let (zv, vv) = (
+                DVector::from_column_slice(&z),
+                DVector::from_column_slice(&v),
+            );
+            let dz_ref = &a * &zv + &b * &vv;
+            let mu_ref = -(&c * &zv);
+            // Round-off of a sum relative to the sum of the magnitudes of its terms.
+            let dz_scale = a.abs() * zv.abs() + b.abs() * vv.abs();
+            let mu_scale = c.abs() * zv.abs();
+            for k in 0..ns {
+                assert!((dz[k] - dz_ref[k]).abs() <= 1e-14 * dz_scale[k], "ż[{k}]");
+            }
+            for k in 0..nd {
+                assert!((mu[k] - mu_ref[k]).abs() <= 1e-14 * mu_scale[k], "µ[{k}]");
+            }
+            let (mut dz2, mut mu2) = (vec![f64::NAN; ns], vec![f64::NAN; nd]);
+            model.derivatives(&z, &v, &mut dz2);
+            model.force(&z, &v, &mut mu2);
+            assert_eq!((dz, mu), (dz2, mu2));
+        }
+    }
+}
