@@ -19,9 +19,10 @@ Usage (from the repository root, after `cargo build --release`):
 
     python3 tools/scipy_baseline.py [path/to/wecstudy]
 
-It prints the scipy wall time, right-hand-side evaluations and mean PTO power, then runs
-`wecstudy simulate` on the same case (same tolerances, a record of its own realisation) and
-prints its integration wall time and the ratio.
+It prints the scipy wall time (best of 3), right-hand-side evaluations and mean PTO power, then
+runs `wecstudy simulate` on the same case (same tolerances, a record of its own realisation) and
+prints its integration wall time (best of 5 processes, as `simulate` reports it to 0.1 ms), the
+cost per step and per right-hand-side evaluation of both, and the ratio.
 """
 import math
 import re
@@ -153,13 +154,17 @@ def main():
         return np.concatenate(([v, f / m_tot], A @ z + bb * v))
 
     y0 = np.zeros(2 + len(bb))
-    t0 = time.perf_counter()
-    sol = solve_ivp(rhs, (0.0, T_END), y0, method="RK45", rtol=RTOL, atol=ATOL, dense_output=False)
-    wall = time.perf_counter() - t0
+    # Best of 3, as wecstudy's figure below is a best of 5: both the least disturbed run.
+    wall = math.inf
+    for _ in range(3):
+        nfev[0] = 0
+        t0 = time.perf_counter()
+        sol = solve_ivp(rhs, (0.0, T_END), y0, method="RK45", rtol=RTOL, atol=ATOL, dense_output=False)
+        wall = min(wall, time.perf_counter() - t0)
     v = sol.y[1]
     keep = sol.t >= 100.0
     p = np.trapezoid(B_PTO * v[keep] ** 2, sol.t[keep]) / (sol.t[keep][-1] - sol.t[keep][0])
-    print(f"scipy RK45: {wall * 1e3:.1f} ms, {nfev[0]} RHS evaluations ({wall / nfev[0] * 1e6:.1f} µs each), "
+    print(f"scipy RK45: {wall * 1e3:.1f} ms (best of 3), {nfev[0]} RHS evaluations ({wall / nfev[0] * 1e6:.1f} µs each), "
           f"{len(sol.t) - 1} steps, mean PTO power {p / 1e3:.1f} kW (radiation {len(bb)} states)")
     with tempfile.TemporaryDirectory() as d:
         study = Path(d) / "case.toml"
