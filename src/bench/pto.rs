@@ -17,8 +17,9 @@ use num_complex::Complex64;
 use crate::control::{Strategy, ThresholdRule};
 use crate::hydro::{Dof, HydroData};
 use crate::pto::thesis::ThesisPtoConfig;
-use crate::simulation::config::{DeviceConfig, SimulationConfig};
-use crate::simulation::thesis_pto::{ThesisDevice, controller_for, excitation_for, simulate_with};
+use crate::simulation::Model;
+use crate::simulation::config::{DeviceConfig, PtoConfig, SimulationConfig};
+use crate::simulation::model::sea_height_period;
 use crate::waves::{SeaState, SpectrumShape};
 
 /// K̂(iω) = α iω / (ω0² − ω² + 2iζω0ω) split into (B(ω), A(ω) − A∞).
@@ -133,19 +134,19 @@ pub fn run() -> anyhow::Result<()> {
     for dofs in [vec!["heave"], vec!["surge", "heave"]] {
         let dev_cfg = DeviceConfig {
             dofs: dofs.iter().map(|s| s.to_string()).collect(),
+            pto: PtoConfig::Thesis(ThesisPtoConfig::default()),
             ..Default::default()
         };
         let t0 = Instant::now();
-        let device = ThesisDevice::new(&hydro, &dev_cfg, &ThesisPtoConfig::default())?;
+        let model = Model::new(&dev_cfg, &hydro)?;
         let fit_s = t0.elapsed().as_secs_f64();
         for (sea_name, sea) in [("regular", &regular), ("irregular", &irregular)] {
             let t0 = Instant::now();
-            let exc = excitation_for(&device, sea, &sim)?;
+            let comps = model.components(sea, &sim)?.components;
+            let exc = std::sync::Arc::new(model.excitation(&comps, &sim)?);
             let exc_ms = t0.elapsed().as_secs_f64() * 1e3;
-            let period = match sea {
-                SeaState::Regular { period, .. } => Some(*period),
-                _ => None,
-            };
+            let (h, t) = sea_height_period(sea, &comps);
+            let period = matches!(sea, SeaState::Regular { .. }).then_some(t);
             for (name, strategy) in [
                 ("phase control", &latch),
                 ("none", &Strategy::None),
@@ -155,18 +156,18 @@ pub fn run() -> anyhow::Result<()> {
                 let mut best_integration = f64::INFINITY;
                 let mut last = None;
                 for _ in 0..3 {
-                    let ctl = controller_for(&device, sea, strategy)?;
                     let t0 = Instant::now();
-                    let r = simulate_with(&device, &exc, ctl, &sim, period)?;
+                    let r = model.simulate_excitation(&exc, h, t, period, strategy, &sim)?;
                     best = best.min(t0.elapsed().as_secs_f64() * 1e3);
-                    best_integration = best_integration.min(r.wall_time_s * 1e3);
+                    best_integration = best_integration.min(r.summary.wall_time_s * 1e3);
                     last = Some(r);
                 }
                 let Some(r) = last else { continue };
-                let p = if matches!(strategy, Strategy::LinearDamping { .. }) {
-                    r.summary.mean_power_damping_w
-                } else {
-                    r.summary.mean_power_elec_w
+                // the linear-damping baseline has no generator: its power is the damper's [3.13]
+                let p = match (r.summary.mean_power_elec_w, &r.thesis) {
+                    (Some(p), _) => p,
+                    (None, Some(d)) => d.mean_power_damping_w,
+                    (None, None) => r.summary.mean_power_mech_w,
                 };
                 println!(
                     "{:<7} {:<10} {:<15} {:>9.2} {:>10.1} {:>8.1} {:>10.1} {:>7} {:>9} {:>9.1}",

@@ -14,12 +14,12 @@ pub mod case;
 pub mod config;
 pub mod frequency_domain;
 pub mod ideal;
+pub mod layout;
 pub mod model;
 pub mod response;
+pub mod run;
 pub mod thesis_pto;
 pub mod thesis_response;
-
-use std::time::Instant;
 
 pub use config::{DeviceConfig, IdealPtoConfig, PtoConfig, SimulationConfig};
 pub use model::Model;
@@ -27,12 +27,12 @@ pub use response::{EnergyBalance, Series, Summary};
 
 use crate::control::Controller;
 use crate::hydro::HydroData;
-use crate::integrator::{Dopri5, Options};
 use crate::pto::ideal::IdealPto;
 use crate::{Error, Result};
 use buoy::{Buoy, Excitation};
 use ideal::{IdealSystem, LatchInterval, W_DRAG, W_EXC, W_PTO, W_RAD};
-use response::{Recorder, covered_fraction};
+use layout::StateLayout;
+use response::Recorder;
 
 /// The database reduced to the device's DOFs, with its ρ and g overrides applied
 /// (A, B, A∞ scale with ρ; C and F̂exc with ρ g).
@@ -89,6 +89,8 @@ pub struct Response {
     pub latches: Vec<LatchInterval>,
     /// The integration's outcome.
     pub outcome: crate::integrator::Outcome,
+    /// The thesis PTO's own quantities (`None` for the ideal PTO).
+    pub thesis: Option<thesis_response::ThesisDetail>,
 }
 
 /// The averaging window of a run: from `transient_s` to the end, cut to whole wave
@@ -116,10 +118,13 @@ pub struct RunInfo {
     pub regular_period: Option<f64>,
     /// Heave natural period of the buoy [2.59], s (reported).
     pub natural_period: f64,
+    /// The wave period the controller was resolved with (T, or Te of an irregular sea), s:
+    /// bounds the step while latching by threshold ([`run::PtoSystem::latched_step_bound`]).
+    pub wave_period_s: f64,
 }
 
 /// Runs the buoy with the ideal PTO under `controller`, from displacements `q0` and
-/// velocities `v0`, and summarises it (see [`Summary`]).
+/// velocities `v0`, through the one run driver [`run::run`], and summarises it (see [`Summary`]).
 pub fn run_ideal(
     buoy: Buoy,
     pto: &IdealPtoConfig,
@@ -129,7 +134,6 @@ pub fn run_ideal(
     q0: &[f64],
     v0: &[f64],
 ) -> Result<Response> {
-    config.validate()?;
     pto.validate()?;
     let n = buoy.n_dofs();
     if q0.len() != n || v0.len() != n {
@@ -138,133 +142,66 @@ pub fn run_ideal(
             format!("{n} displacements and velocities expected"),
         ));
     }
-    let (a, b) = averaging_window(config, info.regular_period)?;
     let mut sys = IdealSystem::new(
         buoy,
         IdealPto::new(pto.damping_n_s_per_m, pto.stiffness_n_per_m),
         controller,
     );
-    let mut y = sys.initial_state(q0, v0);
-    let y0 = y.clone();
-    let h = sys.buoy().heave();
-    let dim = y.len();
-    let mut rec = Recorder::new(dim, config.output_dt_s, 0.0, &y, (a, b), h, n + h);
-    let opts = Options {
-        max_step: config.max_step_s.unwrap_or(f64::INFINITY),
-        max_steps: usize::try_from(config.max_steps).unwrap_or(usize::MAX),
-        ..Options::with_tolerances(config.rtol, config.atol)
-    };
-    let mut solver = Dopri5::new(dim, opts);
-    let clock = Instant::now();
-    let outcome = solver.integrate(&mut sys, 0.0, &mut y, config.duration_s, |s| rec.observe(s));
-    let wall = clock.elapsed().as_secs_f64();
+    let y = sys.initial_state(q0, v0);
+    run::run(sys, y, config, info)
+}
 
-    let e0 = sys.energy_offset();
-    let end_t = outcome.t;
-    let (wa, wb) = (a.min(end_t), b.min(end_t));
-    let ya = rec.at_start.clone().unwrap_or_else(|| y.clone());
-    let yb = rec.at_end.clone().unwrap_or_else(|| y.clone());
-    let mean_power = if wb > wa {
-        (yb[e0 + W_PTO] - ya[e0 + W_PTO]) / (wb - wa)
-    } else {
-        f64::NAN
-    };
-
-    let energy = {
-        let mut e = EnergyBalance {
+impl run::PtoSystem for IdealSystem {
+    fn layout(&self) -> StateLayout {
+        let b = self.buoy();
+        StateLayout::new(b.n_dofs(), b.heave(), b.dim() - 2 * b.n_dofs(), 0, 4)
+    }
+    fn body(&self) -> &crate::body::Body {
+        self.buoy().body()
+    }
+    fn elevation(&self, t: f64) -> f64 {
+        self.buoy().excitation().elevation(t)
+    }
+    fn controller(&self) -> &Controller {
+        IdealSystem::controller(self)
+    }
+    fn latches(&self) -> &[LatchInterval] {
+        IdealSystem::latches(self)
+    }
+    fn report(&mut self, run: &run::RunRecord) -> Result<run::PtoReport> {
+        let e0 = self.energy_offset();
+        let (wa, wb) = run.window;
+        let (ya, yb) = run.window_states;
+        let y = run.y_end;
+        let mean_power = if wb > wa {
+            (yb[e0 + W_PTO] - ya[e0 + W_PTO]) / (wb - wa)
+        } else {
+            f64::NAN
+        };
+        let mut energy = EnergyBalance {
             excitation: y[e0 + W_EXC],
-            stored_change: sys.stored_energy(&y) - sys.stored_energy(&y0),
+            stored_change: self.stored_energy(y) - self.stored_energy(run.y0),
             radiation: y[e0 + W_RAD],
             drag: y[e0 + W_DRAG],
             pto: y[e0 + W_PTO],
-            impulse: sys.impulse_energy,
+            impulse: self.impulse_energy,
             residual: 0.0,
         };
-        e.residual = e.excitation - (e.stored_change + e.radiation + e.drag + e.pto + e.impulse);
-        e
-    };
-
-    // Statistics over the samples in the window.
-    let latches = sys.latches().to_vec();
-    let (mut sum, mut sum2, mut cnt) = (0.0, 0.0, 0usize);
-    let (mut sub, mut emer) = (0.0, 0.0);
-    for i in 0..rec.len() {
-        let t = rec.times[i];
-        if t < wa || t > wb {
-            continue;
-        }
-        let s = rec.state(i);
-        let q3 = s[h];
-        sum += q3;
-        sum2 += q3 * q3;
-        cnt += 1;
-        let dt = if i + 1 < rec.len() {
-            rec.times[i + 1].min(wb) - t
-        } else {
-            0.0
-        };
-        let eta = sys.buoy().excitation().elevation(t);
-        match sys.buoy().body().wetting(q3, eta) {
-            crate::body::Wetting::Submerged => sub += dt,
-            crate::body::Wetting::Emerged => emer += dt,
-            crate::body::Wetting::InWater => {}
-        }
+        energy.residual = energy.excitation
+            - (energy.stored_change + energy.radiation + energy.drag + energy.pto + energy.impulse);
+        let series = run.keep_series.then(|| {
+            let latches = self.latches().to_vec();
+            ideal_series(self, run.recorder, &latches)
+        });
+        Ok(run::PtoReport {
+            mean_power_mech_w: mean_power,
+            mean_power_elec_w: Some(mean_power),
+            energy,
+            pto_damping_n_s_per_m: self.pto().damping,
+            series,
+            ..Default::default()
+        })
     }
-    let std = if cnt > 1 {
-        let m = sum / cnt as f64;
-        (sum2 / cnt as f64 - m * m).max(0.0).sqrt()
-    } else {
-        0.0
-    };
-    let (qmin, qmax, vmax) = rec.extremes;
-    let (qmin, qmax) = if qmin.is_finite() {
-        (qmin, qmax)
-    } else {
-        (0.0, 0.0)
-    };
-    let summary = Summary {
-        mean_power_mech_w: mean_power,
-        mean_power_elec_w: Some(mean_power),
-        heave_amplitude_m: 0.5 * (qmax - qmin),
-        heave_std_m: std,
-        peak_velocity_m_per_s: vmax,
-        max_stroke_m: qmax.abs().max(qmin.abs()),
-        latched_fraction: covered_fraction(latches.iter().map(|l| (l.start, l.end)), wa, wb),
-        latches: latches
-            .iter()
-            .filter(|l| l.start >= wa && l.start <= wb)
-            .count(),
-        submerged_time_s: sub,
-        emerged_time_s: emer,
-        energy_residual: energy.relative_residual(),
-        energy,
-        steps: outcome.stats.accepted,
-        rejected_steps: outcome.stats.rejected,
-        events: outcome.stats.events,
-        status: outcome.status.name().to_string(),
-        status_detail: outcome.status.to_string(),
-        wall_time_s: wall,
-        window_start_s: wa,
-        window_end_s: wb,
-        threshold_m: sys.controller().threshold(),
-        latch_duration_s: sys.controller().duration(),
-        pto_damping_n_s_per_m: sys.pto().damping,
-        natural_period_s: info.natural_period,
-        max_wire_tension_n: None,
-        slack_fraction: None,
-        retightenings: None,
-        min_taut_tension_n: None,
-        freewheel_share: None,
-    };
-    let series = config
-        .keep_series
-        .then(|| ideal_series(&mut sys, &rec, &latches));
-    Ok(Response {
-        summary,
-        series,
-        latches,
-        outcome,
-    })
 }
 
 /// Whether `t` falls inside one of the (time-ordered) latches.
@@ -434,6 +371,7 @@ mod tests {
         let info = RunInfo {
             regular_period: Some(7.0),
             natural_period: 2.6,
+            wave_period_s: 7.0,
         };
         let pto = IdealPtoConfig {
             damping_n_s_per_m: b,
@@ -477,6 +415,7 @@ mod tests {
         let info = RunInfo {
             regular_period: Some(9.0),
             natural_period: 2.6,
+            wave_period_s: 9.0,
         };
         let r = run_ideal(
             buoy(w),

@@ -30,7 +30,8 @@ use crate::radiation::{Convolution, FitOptions, KernelOptions, RadiationFit, Rad
 use crate::waves::{Discretisation, Discretised, Ramp, SeaState, WaveComponents, WaveExcitation};
 use crate::{Error, Result};
 
-/// With threshold latching, steps are at most (wave period)/this (see [`Model::simulate_components`]).
+/// With threshold latching, steps are at most (wave period)/this (see
+/// [`super::run::PtoSystem::latched_step_bound`]).
 pub const MAX_STEP_PER_PERIOD: f64 = 32.0;
 
 impl RadiationForce for RadiationModel {
@@ -265,8 +266,12 @@ impl Model {
                 pto_damping_n_s_per_m: 0.0,
             };
             let ctl = Controller::new(strategy, &ctx)?;
-            let r = super::thesis_pto::simulate_with(dev, exc, ctl, config, regular_period)?;
-            return Ok(r.to_core(dev.natural_period_s));
+            let info = RunInfo {
+                regular_period,
+                natural_period: dev.natural_period_s,
+                wave_period_s: t,
+            };
+            return super::thesis_pto::run(dev, exc, ctl, config, info);
         }
         let exc: Arc<dyn Excitation> = exc.clone();
         self.run(exc, h, t, regular_period, strategy, config, None)
@@ -320,19 +325,6 @@ impl Model {
             pto_damping_n_s_per_m: pto.damping_n_s_per_m,
         };
         let controller = Controller::new(strategy, &ctx)?;
-        // While held, the buoy's own equations are smooth enough for long steps, which could
-        // step over a brief excursion of η past the release threshold (a crossing and its
-        // return inside one step show no sign change): bound the step by T/32 so that the
-        // elevation the release function watches is resolved as in a free run. The switch
-        // rates find one such excursion per step, but not two extrema in one long step:
-        // without this bound, fig. 4.4's irregular run takes 28 events at atol 1e-3 and 1e-4
-        // against 32 at tighter tolerances (measured).
-        let mut config = config.clone();
-        if controller.threshold().is_some() && t.is_finite() && t > 0.0 {
-            let cap = t / MAX_STEP_PER_PERIOD;
-            config.max_step_s = Some(config.max_step_s.map_or(cap, |h| h.min(cap)));
-        }
-        let config = &config;
         let buoy = match &self.convolution {
             None => Buoy::new(self.body.clone(), self.radiation.clone(), exc)?,
             Some(c) => Buoy::with_convolution(
@@ -346,6 +338,7 @@ impl Model {
         let info = RunInfo {
             regular_period,
             natural_period: self.natural_period,
+            wave_period_s: t,
         };
         run_ideal(buoy, pto, controller, config, info, &q0, &vec![0.0; n])
     }

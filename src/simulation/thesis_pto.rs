@@ -4,17 +4,14 @@
 //!
 //! ```no_run
 //! use wecstudy::control::Strategy;
-//! use wecstudy::hydro::HydroData;
-//! use wecstudy::pto::thesis::ThesisPtoConfig;
-//! use wecstudy::simulation::config::{DeviceConfig, SimulationConfig};
-//! use wecstudy::simulation::thesis_pto::{ThesisDevice, simulate};
+//! use wecstudy::simulation::{Model, config::{DeviceConfig, SimulationConfig}};
 //! use wecstudy::waves::SeaState;
 //! # fn main() -> wecstudy::Result<()> {
-//! let hydro = HydroData::builtin()?;
-//! let device = ThesisDevice::new(&hydro, &DeviceConfig::default(), &ThesisPtoConfig::default())?;
+//! // The thesis PTO runs through `Model::simulate`, as every PTO does.
+//! let device: DeviceConfig = toml::from_str("[pto]\nkind = \"thesis\"\n").unwrap();
 //! let sea = SeaState::Regular { height: 2.26, period: 8.0 };
-//! let r = simulate(&device, &sea, &Strategy::default(), &SimulationConfig::default())?;
-//! println!("{:.0} kW electrical, heave amplitude {:.2} m", r.summary.mean_power_elec_w / 1e3, r.summary.heave_amplitude_m);
+//! let r = Model::load(&device)?.simulate(&sea, &Strategy::default(), &SimulationConfig::default())?;
+//! println!("{:.0} kW electrical, heave amplitude {:.2} m", r.summary.mean_power_elec_w.unwrap_or(0.0) / 1e3, r.summary.heave_amplitude_m);
 //! # Ok(()) }
 //! ```
 //!
@@ -57,23 +54,27 @@
 
 use nalgebra::DMatrix;
 
-use crate::body::{Body, Wetting};
-use crate::control::{ControlContext, Controller, Crossing, Latch, LatchSide, Strategy};
+use crate::body::Body;
+use crate::control::{Controller, Crossing, Latch, LatchSide, Strategy};
 use crate::hydro::{Dof, HydroData};
-use crate::integrator::{Direction, Dopri5, EventAction, HybridSystem, Options, Status};
+use crate::integrator::{Direction, EventAction, HybridSystem};
 use crate::pto::thesis::oscillator::{Accelerations, Mode, PtoState};
 use crate::pto::thesis::wire::{WireKinematics, plastic_impact, quad};
 use crate::pto::thesis::{BuoyStatics, ThesisPto, ThesisPtoConfig, WireModel};
 use crate::radiation::{FitOptions, RadiationModel, fit};
 use crate::simulation::config::{DeviceConfig, RadiationMethod, SimulationConfig};
 use crate::simulation::ideal::LatchInterval;
-use crate::waves::{Discretisation, Ramp, SeaState, WaveExcitation};
+use crate::simulation::layout::StateLayout;
+use crate::simulation::response::Series;
+use crate::simulation::run::{PtoReport, PtoSystem, RunRecord};
+use crate::simulation::{Response, RunInfo};
+use crate::waves::WaveExcitation;
 use crate::{Error, Result};
 
 /// Speed margin that lets a flywheel at rest engage, rad/s (see the module docs).
 pub const ENGAGE_EPS_RAD_S: f64 = 1e-6;
 
-/// Longest step while latching by threshold, s (see [`simulate_with`]): resolves the wire
+/// Longest step while latching by threshold, s (see [`PtoSystem::latched_step_bound`]): resolves the wire
 /// and clutch switches, which have no rates.
 pub const MAX_LATCHED_STEP_S: f64 = 0.25;
 
@@ -287,7 +288,7 @@ impl ThesisDevice {
     }
 }
 
-pub use super::thesis_response::{EnergyAccount, ThesisResponse, ThesisSeries, ThesisSummary};
+pub use super::thesis_response::{EnergyAccount, ThesisDetail};
 
 /// The hybrid system (public so that tests and benchmarks can drive it directly).
 pub struct ThesisSystem<'a> {
@@ -303,7 +304,12 @@ pub struct ThesisSystem<'a> {
     gap_offset: f64,
     previous_side: Option<LatchSide>,
     n: usize,
-    nz: usize,
+    layout: StateLayout,
+    /// Indices of x_osc, ẋ_osc, the flywheel speeds ξ̇₁, ξ̇₂ and the first accumulator.
+    x: usize,
+    xd: usize,
+    fw: [usize; 2],
+    acc: usize,
     fexc: [f64; 3],
     frad: [f64; 3],
     /// Mode changes: (time, mode after).
@@ -345,6 +351,8 @@ impl<'a> ThesisSystem<'a> {
                 format!("{} DOFs for a {n}-DOF device", exc.n_dofs()),
             ));
         }
+        let layout = StateLayout::new(n, dev.heave, dev.radiation.n_states(), 4, N_ACC);
+        let p = layout.pto().start;
         Ok(ThesisSystem {
             dev,
             exc,
@@ -355,7 +363,11 @@ impl<'a> ThesisSystem<'a> {
             gap_offset: 0.0,
             previous_side: None,
             n,
-            nz: dev.radiation.n_states(),
+            layout,
+            x: p,
+            xd: p + 1,
+            fw: [p + 2, p + 3],
+            acc: layout.acc().start,
             fexc: [0.0; 3],
             frad: [0.0; 3],
             mode_log: vec![(0.0, Mode::TAUT_FREE)],
@@ -366,18 +378,10 @@ impl<'a> ThesisSystem<'a> {
         })
     }
 
-    fn base(&self) -> usize {
-        2 * self.n + self.nz
-    }
-
-    /// Index of x_osc in the state.
-    pub fn idx_x(&self) -> usize {
-        self.base()
-    }
-
-    /// Index of the first accumulator in the state.
-    pub fn idx_acc(&self) -> usize {
-        self.base() + 4
+    /// Where each state sits: the buoy's, then the PTO's [x_osc, ẋ_osc, ξ̇₁, ξ̇₂], then
+    /// the accumulators.
+    pub fn layout(&self) -> StateLayout {
+        self.layout
     }
 
     /// The initial state: everything at rest at equilibrium.
@@ -389,8 +393,7 @@ impl<'a> ThesisSystem<'a> {
         let n = self.n;
         let (q, rest) = y.split_at(n);
         let (qd, rest) = rest.split_at(n);
-        let z = &rest[..self.nz];
-        let b = self.base();
+        let z = &rest[..self.layout.z().len()];
         let eta = self.exc.eval(t, &mut self.fexc);
         self.dev.radiation.force(z, qd, &mut self.frad[..n]);
         let mut fb = [0.0; 3];
@@ -409,13 +412,13 @@ impl<'a> ThesisSystem<'a> {
             PtoState {
                 x: wk.length - self.dev.pto.wire.rest_length(),
                 x_dot: wk.rate,
-                xi_dot: [y[b + 2], y[b + 3]],
+                xi_dot: [y[self.fw[0]], y[self.fw[1]]],
             }
         } else {
             PtoState {
-                x: y[b],
-                x_dot: if mode.latched { 0.0 } else { y[b + 1] },
-                xi_dot: [y[b + 2], y[b + 3]],
+                x: y[self.x],
+                x_dot: if mode.latched { 0.0 } else { y[self.xd] },
+                xi_dot: [y[self.fw[0]], y[self.fw[1]]],
             }
         };
         let acc = self.dev.pto.accelerations(
@@ -452,11 +455,10 @@ impl<'a> ThesisSystem<'a> {
 
     /// Kinetic energy of the buoy, the oscillator and the flywheels, J.
     fn kinetic(&self, y: &[f64]) -> f64 {
-        let b = self.base();
         let mut ke = self.buoy_kinetic(y);
-        ke += 0.5 * self.dev.pto.m_osc * y[b + 1] * y[b + 1];
+        ke += 0.5 * self.dev.pto.m_osc * y[self.xd] * y[self.xd];
         for j in 0..2 {
-            ke += self.dev.pto.converters[j].kinetic_energy(y[b + 2 + j]);
+            ke += self.dev.pto.converters[j].kinetic_energy(y[self.fw[j]]);
         }
         ke
     }
@@ -464,7 +466,6 @@ impl<'a> ThesisSystem<'a> {
     /// Stored mechanical energy at `y` in the current mode, J (relative to rest).
     pub fn stored_energy(&self, y: &[f64]) -> f64 {
         let n = self.n;
-        let b = self.base();
         let q = &y[..n];
         let qd = &y[n..2 * n];
         let mut e = 0.0;
@@ -479,11 +480,11 @@ impl<'a> ThesisSystem<'a> {
             let wk = self.dev.pto.wire.kinematics(q, qd);
             (wk.length - self.dev.pto.wire.rest_length(), wk.rate)
         } else {
-            (y[b], y[b + 1])
+            (y[self.x], y[self.xd])
         };
         e += 0.5 * self.dev.pto.m_osc * xd * xd + self.dev.pto.potential_energy(x);
         for j in 0..2 {
-            e += self.dev.pto.converters[j].kinetic_energy(y[b + 2 + j]);
+            e += self.dev.pto.converters[j].kinetic_energy(y[self.fw[j]]);
         }
         e
     }
@@ -493,9 +494,8 @@ impl<'a> ThesisSystem<'a> {
         if self.mode.taut && !self.mode.latched {
             let n = self.n;
             let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-            let b = self.base();
-            y[b] = wk.length - self.dev.pto.wire.rest_length();
-            y[b + 1] = wk.rate;
+            y[self.x] = wk.length - self.dev.pto.wire.rest_length();
+            y[self.xd] = wk.rate;
         }
     }
 
@@ -506,10 +506,9 @@ impl<'a> ThesisSystem<'a> {
         if self.mode.latched || !self.dev.pto.flywheels {
             return;
         }
-        let b = self.base();
         for j in 0..2 {
             if self.mode.engaged[j] {
-                y[b + 2 + j] = self.dev.pto.converters[j].engaged_speed(y[b + 1]);
+                y[self.fw[j]] = self.dev.pto.converters[j].engaged_speed(y[self.xd]);
             }
         }
     }
@@ -529,7 +528,6 @@ impl<'a> ThesisSystem<'a> {
     /// A free converter `j` catches the oscillator (plastic clutch impact).
     fn engage(&mut self, j: usize, y: &mut [f64]) {
         let n = self.n;
-        let b = self.base();
         let conv = self.dev.pto.converters[j];
         let r = conv.drivetrain.ratio();
         let s = conv.direction.sign();
@@ -538,14 +536,14 @@ impl<'a> ThesisSystem<'a> {
         let beta = quad(&self.dev.mass_inv, n, &wk.w, &wk.w);
         let taut = self.mode.taut;
         let m_tot = self.dev.pto.m_osc + if taut { 1.0 / beta } else { 0.0 };
-        let u_o = s * y[b + 1];
-        let u = (m_tot * u_o + m_fw * y[b + 2 + j] / r) / (m_tot + m_fw);
+        let u_o = s * y[self.xd];
+        let u = (m_tot * u_o + m_fw * y[self.fw[j]] / r) / (m_tot + m_fw);
         let dx = s * (u - u_o);
         if taut {
             self.kick_buoy(y, &wk.w, -dx / beta);
         }
-        y[b + 1] += dx;
-        y[b + 2 + j] = r * u;
+        y[self.xd] += dx;
+        y[self.fw[j]] = r * u;
         self.mode.engaged[j] = true;
         self.sync_taut(y);
     }
@@ -561,14 +559,13 @@ impl<'a> ThesisSystem<'a> {
         // never fires. (x itself stays put: a latched oscillator does not move.)
         let n = self.n;
         let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-        self.gap_offset = self.dev.pto.wire.slack_gap(y[self.base()], wk.length);
+        self.gap_offset = self.dev.pto.wire.slack_gap(y[self.x], wk.length);
         self.mode.taut = false;
     }
 
     /// The slack wire retightens: a plastic impact along it.
     fn retighten(&mut self, y: &mut [f64]) {
         let n = self.n;
-        let b = self.base();
         let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
         let beta = quad(&self.dev.mass_inv, n, &wk.w, &wk.w);
         // The impulse pulls the oscillator up: a down converter's flywheel overruns and lets go.
@@ -578,13 +575,13 @@ impl<'a> ThesisSystem<'a> {
         } else {
             1.0 / self.dev.pto.effective_mass(self.mode.engaged)
         };
-        let (imp, loss) = plastic_impact(wk.rate, y[b + 1], beta, inv_m);
+        let (imp, loss) = plastic_impact(wk.rate, y[self.xd], beta, inv_m);
         self.event_wire_loss += loss;
         self.kick_buoy(y, &wk.w, imp);
         if !self.mode.latched {
-            y[b + 1] += imp * inv_m;
+            y[self.xd] += imp * inv_m;
             if self.mode.engaged[0] {
-                y[b + 2] = self.dev.pto.converters[0].engaged_speed(y[b + 1]);
+                y[self.fw[0]] = self.dev.pto.converters[0].engaged_speed(y[self.xd]);
             }
         }
         self.mode.taut = true;
@@ -592,7 +589,7 @@ impl<'a> ThesisSystem<'a> {
         self.sync_taut(y);
         if !self.mode.latched && self.dev.pto.flywheels && !self.mode.engaged[0] {
             let c = self.dev.pto.converters[0];
-            if c.engage_function(y[b + 1], y[b + 2]) > 0.0 {
+            if c.engage_function(y[self.xd], y[self.fw[0]]) > 0.0 {
                 self.engage(0, y);
             }
         }
@@ -601,7 +598,6 @@ impl<'a> ThesisSystem<'a> {
     /// One pass of the checks that end an event (see [`HybridSystem::on_event`]); true when
     /// it changed the mode.
     fn settle(&mut self, t: f64, y: &mut [f64]) -> bool {
-        let b = self.base();
         let slack_wire = self.dev.pto.wire_model == WireModel::Slack;
         // A taut wire whose tension the new mode makes negative (e.g. a latch that holds the
         // oscillator while the buoy falls) is slack now.
@@ -617,12 +613,12 @@ impl<'a> ThesisSystem<'a> {
         if !self.mode.taut && slack_wire {
             let n = self.n;
             let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-            let gap = self.dev.pto.wire.slack_gap(y[b], wk.length) - self.gap_offset;
+            let gap = self.dev.pto.wire.slack_gap(y[self.x], wk.length) - self.gap_offset;
             if gap <= GAP_TOL_M {
                 let v_rel = if self.mode.latched {
                     0.0
                 } else {
-                    wk.rate - y[b + 1]
+                    wk.rate - y[self.xd]
                 };
                 let pulls = v_rel > 1e-9 || {
                     let trial = Mode {
@@ -653,7 +649,7 @@ impl<'a> ThesisSystem<'a> {
             for j in 0..2 {
                 let c = self.dev.pto.converters[j];
                 if !self.mode.engaged[j]
-                    && c.engage_function(y[b + 1], y[b + 2 + j].max(0.0)) > ENGAGE_EPS_RAD_S
+                    && c.engage_function(y[self.xd], y[self.fw[j]].max(0.0)) > ENGAGE_EPS_RAD_S
                 {
                     self.engage(j, y);
                     return true;
@@ -669,16 +665,15 @@ impl<'a> ThesisSystem<'a> {
             return false;
         };
         let n = self.n;
-        let b = self.base();
         if self.mode.taut {
             // hold the span exactly: remove the (tiny, root-finding-sized) rate along the wire
             let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
             let beta = quad(&self.dev.mass_inv, n, &wk.w, &wk.w);
             let (imp, _) = plastic_impact(wk.rate, 0.0, beta, 0.0);
             self.kick_buoy(y, &wk.w, imp);
-            y[b] = wk.length - self.dev.pto.wire.rest_length();
+            y[self.x] = wk.length - self.dev.pto.wire.rest_length();
         }
-        y[b + 1] = 0.0;
+        y[self.xd] = 0.0;
         self.mode.latched = true;
         self.mode.engaged = [false, false];
         self.latch = Some(l);
@@ -695,28 +690,29 @@ impl<'a> ThesisSystem<'a> {
 
 impl HybridSystem for ThesisSystem<'_> {
     fn dim(&self) -> usize {
-        self.base() + 4 + N_ACC
+        self.layout.dim()
     }
 
     fn error_controlled(&self) -> usize {
-        self.base() + 4
+        self.layout.error_controlled()
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         let n = self.n;
-        let b = self.base();
         let mode = self.mode;
         let e = self.eval(t, y, mode);
         let qd = &y[n..2 * n];
         dy[..n].copy_from_slice(qd);
         dy[n..2 * n].copy_from_slice(&e.acc.qdd[..n]);
-        let z = &y[2 * n..b];
-        self.dev.radiation.derivatives(z, qd, &mut dy[2 * n..b]);
-        dy[b] = e.s.x_dot;
-        dy[b + 1] = e.acc.x_ddot;
-        dy[b + 2] = e.acc.xi_ddot[0];
-        dy[b + 3] = e.acc.xi_ddot[1];
-        let a = b + 4;
+        let zr = self.layout.z();
+        self.dev
+            .radiation
+            .derivatives(&y[zr.clone()], qd, &mut dy[zr]);
+        dy[self.x] = e.s.x_dot;
+        dy[self.xd] = e.acc.x_ddot;
+        dy[self.fw[0]] = e.acc.xi_ddot[0];
+        dy[self.fw[1]] = e.acc.xi_ddot[1];
+        let a = self.acc;
         let (mut pe, mut pr, mut pd) = (0.0, 0.0, 0.0);
         for i in 0..n {
             pe += e.fexc[i] * qd[i];
@@ -800,7 +796,7 @@ impl HybridSystem for ThesisSystem<'_> {
         } else if let Some(l) = &self.latch {
             self.ctl.release_switch_rate(l, self.exc.elevation_rate(t))
         } else if self.mode.taut {
-            dy[self.base() + 1]
+            dy[self.xd]
         } else {
             0.0
         };
@@ -827,7 +823,6 @@ impl HybridSystem for ThesisSystem<'_> {
         let ke0 = self.kinetic(y);
         let ke0_buoy = self.buoy_kinetic(y);
         self.event_wire_loss = 0.0;
-        let b = self.base();
         let before = self.mode;
         match k {
             0 => {
@@ -918,11 +913,11 @@ impl HybridSystem for ThesisSystem<'_> {
             }
         }
         let loss = ke0 - self.kinetic(y);
-        y[b + 4 + A_IMPACT] += loss.max(0.0);
-        y[b + 4 + A_IMPACT_WIRE] += self.event_wire_loss;
+        y[self.acc + A_IMPACT] += loss.max(0.0);
+        y[self.acc + A_IMPACT_WIRE] += self.event_wire_loss;
         // What the buoy gave up through the wire's impulses, less the wire's own loss, went
         // into the PTO (positions do not jump, so no pretension work is done at an event).
-        y[b + 4 + A_WIRE] += ke0_buoy - self.buoy_kinetic(y) - self.event_wire_loss;
+        y[self.acc + A_WIRE] += ke0_buoy - self.buoy_kinetic(y) - self.event_wire_loss;
         if self.mode != before {
             self.mode_log.push((t, self.mode));
         }
@@ -930,80 +925,17 @@ impl HybridSystem for ThesisSystem<'_> {
     }
 }
 
-/// The excitation for `sea` over `sim.duration_s` (plus margin), with the run's ramp and seed.
-pub fn excitation_for(
-    device: &ThesisDevice,
-    sea: &SeaState,
-    sim: &SimulationConfig,
-) -> Result<WaveExcitation> {
-    let mut disc = Discretisation::new(sim.duration_s, sim.seed);
-    if matches!(sea, SeaState::Irregular { .. }) {
-        disc.n_components = sim.wave_components;
-    }
-    let comps = sea.components(device.hydro.omega_range(), &disc)?;
-    WaveExcitation::new(
-        &comps.components,
-        &device.hydro,
-        sim.duration_s,
-        Ramp {
-            duration: sim.ramp_s,
-        },
-    )
-}
-
-/// The controller for `strategy` on this device and sea (thesis PTO: no damping of its own
-/// while free — the flywheels and generators take the power).
-pub fn controller_for(
-    device: &ThesisDevice,
-    sea: &SeaState,
-    strategy: &Strategy,
-) -> Result<Controller> {
-    let (h, t) = match sea {
-        SeaState::Regular { height, period } => (*height, *period),
-        SeaState::Irregular { hs, te, .. } => (*hs, *te),
-        SeaState::Measured(r) => {
-            let c = r.to_components((0.0, f64::INFINITY), 1.0, 1.0)?.components;
-            (c.hm0(), c.te())
-        }
-    };
-    let ctx = ControlContext {
-        wave_height_m: h,
-        wave_period_s: t,
-        natural_period_s: device.natural_period_s,
-        pto_damping_n_s_per_m: 0.0,
-    };
-    Controller::new(strategy, &ctx)
-}
-
-/// Simulates `device` in `sea` under `strategy`. `Strategy::LinearDamping` turns the flywheels
-/// off and damps the oscillator [3.12]; the others run the converters.
-pub fn simulate(
-    device: &ThesisDevice,
-    sea: &SeaState,
-    strategy: &Strategy,
-    sim: &SimulationConfig,
-) -> Result<ThesisResponse> {
-    sim.validate()?;
-    let exc = excitation_for(device, sea, sim)?;
-    let ctl = controller_for(device, sea, strategy)?;
-    let period = match sea {
-        SeaState::Regular { period, .. } => Some(*period),
-        _ => None,
-    };
-    simulate_with(device, &exc, ctl, sim, period)
-}
-
-/// As [`simulate`], with the excitation and controller already built; `regular_period`
-/// (regular waves) cuts the averaging window to whole periods as the core does
-/// ([`crate::simulation::averaging_window`]).
-pub fn simulate_with(
+/// Runs `device` driven by `exc` under `ctl` through the one run driver
+/// ([`crate::simulation::run::run`]; [`crate::simulation::Model::simulate`] calls it).
+/// `Strategy::LinearDamping` turns the flywheels off and damps the oscillator [3.12]; the
+/// others run the converters.
+pub(crate) fn run(
     device: &ThesisDevice,
     exc: &WaveExcitation,
     ctl: Controller,
     sim: &SimulationConfig,
-    regular_period: Option<f64>,
-) -> Result<ThesisResponse> {
-    let (t_a, t_b) = crate::simulation::averaging_window(sim, regular_period)?;
+    info: RunInfo,
+) -> Result<Response> {
     let damping_mode = matches!(ctl.strategy(), Strategy::LinearDamping { .. });
     let owned;
     let dev = if damping_mode && device.pto.flywheels {
@@ -1015,263 +947,255 @@ pub fn simulate_with(
         device
     };
     let mu_damp = if damping_mode { ctl.damping() } else { 0.0 };
-    let release_threshold_m = ctl.threshold();
-    let mut sys = ThesisSystem::new(dev, exc, ctl, mu_damp)?;
-    let dim = sys.dim();
-    let mut y = sys.initial_state();
-    // While latched the held system is smooth and steps grow long. The release switch has
-    // rates (a brief excursion of η past the threshold is found anyway), but the wire and
-    // clutch switches have none: a brief crossing and return inside one long step would show
-    // no sign change. Bound the step by T/32 in regular waves, 0.25 s otherwise, when latching
-    // by threshold (docs/model.md section 11 has what it was measured to change).
-    let mut max_step = sim.max_step_s.unwrap_or(f64::INFINITY);
-    if release_threshold_m.is_some() {
-        let cap = regular_period.map_or(MAX_LATCHED_STEP_S, |t| {
-            (t / crate::simulation::model::MAX_STEP_PER_PERIOD).min(MAX_LATCHED_STEP_S)
-        });
-        max_step = max_step.min(cap);
+    let sys = ThesisSystem::new(dev, exc, ctl, mu_damp)?;
+    let y = sys.initial_state();
+    crate::simulation::run::run(sys, y, sim, info)
+}
+
+impl PtoSystem for ThesisSystem<'_> {
+    fn layout(&self) -> StateLayout {
+        self.layout
     }
-    let opts = Options {
-        rtol: sim.rtol,
-        atol: sim.atol,
-        max_step,
-        max_steps: sim.max_steps as usize,
-        ..Options::default()
-    };
-    let dt_out = if sim.output_dt_s > 0.0 {
-        sim.output_dt_s
-    } else {
-        0.05
-    };
-    let n_out = (sim.duration_s / dt_out).floor() as usize + 1;
-    let mut samples: Vec<f64> = Vec::with_capacity(n_out * dim);
-    let mut times: Vec<f64> = Vec::with_capacity(n_out);
-    let mut y_tr = vec![0.0; dim];
-    let mut y_b = vec![0.0; dim];
-    let t_tr = t_a;
-    let mut have_tr = false;
-    let mut have_b = false;
-    let mut next = 0usize;
-    let mut buf = vec![0.0; dim];
-    let mut solver = Dopri5::new(dim, opts);
-    let clock = std::time::Instant::now();
-    let out = solver.integrate(&mut sys, 0.0, &mut y, sim.duration_s, |step| {
-        while next < n_out {
-            let t = next as f64 * dt_out;
-            if t > step.t1 {
-                break;
-            }
-            if t >= step.t0 {
-                step.interpolate(t, &mut buf);
-                samples.extend_from_slice(&buf);
-                times.push(t);
-            }
-            next += 1;
+
+    fn body(&self) -> &Body {
+        &self.dev.body
+    }
+
+    fn elevation(&self, t: f64) -> f64 {
+        self.exc.elevation(t)
+    }
+
+    fn controller(&self) -> &Controller {
+        &self.ctl
+    }
+
+    fn latches(&self) -> &[LatchInterval] {
+        &self.latches
+    }
+
+    /// While latched the held system is smooth and steps grow long. The release switch has
+    /// rates (a brief excursion of η past the threshold is found anyway), but the wire and
+    /// clutch switches have none: a brief crossing and return inside one long step would show
+    /// no sign change. So the bound is T/32 in regular waves and never more than
+    /// [`MAX_LATCHED_STEP_S`] (docs/model.md section 11 has what it was measured to change).
+    fn latched_step_bound(&self, info: &RunInfo) -> Option<f64> {
+        self.ctl.threshold().map(|_| {
+            info.regular_period.map_or(MAX_LATCHED_STEP_S, |t| {
+                (t / crate::simulation::model::MAX_STEP_PER_PERIOD).min(MAX_LATCHED_STEP_S)
+            })
+        })
+    }
+
+    fn report(&mut self, run: &RunRecord) -> Result<PtoReport> {
+        let y = run.y_end;
+        let a = self.acc;
+        let account = EnergyAccount {
+            excitation: y[a + A_EXC],
+            stored_change: self.stored_energy(y),
+            radiated: y[a + A_RAD],
+            drag: y[a + A_DRAG],
+            friction: y[a + A_FRIC],
+            damping: y[a + A_DAMP],
+            generator: y[a + A_GEN],
+            impacts: y[a + A_IMPACT],
+            wire_impacts: y[a + A_IMPACT_WIRE],
+        };
+        // A run whose switches were left past their crossings, or a pitching run whose balance
+        // does not close, is not a converged answer: refuse it rather than report a number.
+        if self.stale_switches > 0 {
+            return Err(Error::numerical(format!(
+                "thesis PTO run: after {} events a wire or clutch switch was left past its \
+                 crossing (the event handling misses this case), so the mode sequence is not \
+                 to be trusted",
+                self.stale_switches
+            )));
         }
-        if !have_tr && t_tr >= step.t0 && t_tr <= step.t1 {
-            step.interpolate(t_tr, &mut y_tr);
-            have_tr = true;
+        let relative_residual =
+            account.residual() / account.excitation.abs().max(f64::MIN_POSITIVE);
+        if self.dev.hydro.dof_index(Dof::Pitch).is_some()
+            && !crate::simulation::response::energy_balance_closes(relative_residual.abs())
+        {
+            return Err(Error::numerical(format!(
+                "thesis PTO run with pitch did not converge: its energy balance closes only to \
+                 {relative_residual:.1e} of the excitation work (limit {:.0e}); tighten \
+                 simulation.rtol and simulation.atol",
+                crate::simulation::response::ENERGY_RESIDUAL_LIMIT,
+            )));
         }
-        if !have_b && t_b >= step.t0 && t_b <= step.t1 {
-            step.interpolate(t_b, &mut y_b);
-            have_b = true;
-        }
-    });
-    let wall_time_s = clock.elapsed().as_secs_f64();
-    if !matches!(out.status, Status::Finished) {
-        return Err(Error::numerical(format!("thesis PTO run: {}", out.status)));
-    }
-    let t_end = out.t;
-    // energy account over the run
-    let a = sys.idx_acc();
-    let stored_end = sys.stored_energy(&y);
-    let energy = EnergyAccount {
-        excitation: y[a + A_EXC],
-        stored_change: stored_end,
-        radiated: y[a + A_RAD],
-        drag: y[a + A_DRAG],
-        friction: y[a + A_FRIC],
-        damping: y[a + A_DAMP],
-        generator: y[a + A_GEN],
-        impacts: y[a + A_IMPACT],
-        wire_impacts: y[a + A_IMPACT_WIRE],
-    };
-    // A run whose switches were left past their crossings, or a pitching run whose balance
-    // does not close, is not a converged answer: refuse it rather than report a number.
-    if sys.stale_switches > 0 {
-        return Err(Error::numerical(format!(
-            "thesis PTO run: after {} events a wire or clutch switch was left past its crossing \
-             (the event handling misses this case), so the mode sequence is not to be trusted",
-            sys.stale_switches
-        )));
-    }
-    let relative_residual = energy.residual() / energy.excitation.abs().max(f64::MIN_POSITIVE);
-    if dev.hydro.dof_index(Dof::Pitch).is_some()
-        && !crate::simulation::response::energy_balance_closes(relative_residual.abs())
-    {
-        return Err(Error::numerical(format!(
-            "thesis PTO run with pitch did not converge: its energy balance closes only to \
-             {relative_residual:.1e} of the excitation work (limit {:.0e}); tighten \
-             simulation.rtol and simulation.atol (now {:e}, {:e})",
-            crate::simulation::response::ENERGY_RESIDUAL_LIMIT,
-            sim.rtol,
-            sim.atol
-        )));
-    }
-    if !have_b {
-        y_b.copy_from_slice(&y);
-    }
-    let t_b = t_b.min(t_end);
-    let window = (t_b - t_tr).max(f64::MIN_POSITIVE);
-    let mean = |k: usize| (y_b[a + k] - y_tr[a + k]) / window;
-    let mut summary = ThesisSummary {
-        status: out.status.name().to_string(),
-        window_s: (t_tr, t_b),
-        mean_power_elec_w: mean(A_ELEC),
-        mean_power_gen_w: mean(A_GEN),
-        mean_power_mech_w: mean(A_FRIC) + mean(A_DAMP) + mean(A_GEN) + mean(A_IMPACT)
-            - mean(A_IMPACT_WIRE),
-        mean_power_wire_dynamic_w: mean(A_WIRE),
-        mean_power_damping_w: mean(A_DAMP),
-        mean_power_absorbed_w: mean(A_EXC),
-        slack_fraction: mean(A_SLACK),
-        freewheel_share: if mean(A_GEN) > 0.0 {
-            mean(A_GEN_FREE) / mean(A_GEN)
-        } else {
-            0.0
-        },
-        retightenings: sys
-            .event_log
+        let (t_tr, t_b) = run.window;
+        let (y_tr, y_b) = run.window_states;
+        let window = (t_b - t_tr).max(f64::MIN_POSITIVE);
+        let mean = |k: usize| (y_b[a + k] - y_tr[a + k]) / window;
+        let detail = ThesisDetail {
+            mean_power_gen_w: mean(A_GEN),
+            mean_power_wire_dynamic_w: mean(A_WIRE),
+            mean_power_damping_w: mean(A_DAMP),
+            mean_power_absorbed_w: mean(A_EXC),
+            impact_loss_j: y[a + A_IMPACT],
+            account,
+            events: std::mem::take(&mut self.event_log),
+        };
+        let retightenings = detail
+            .events
             .iter()
             .filter(|(t, what)| *t >= t_tr && *t <= t_b && *what == "wire taut (impact)")
-            .count(),
-        min_taut_tension_n: f64::INFINITY,
-        latched_fraction: mean(A_LATCHED),
-        impact_loss_j: y[a + A_IMPACT],
-        energy_residual: relative_residual,
-        events: out.stats.events,
-        steps: out.stats.accepted,
-        release_threshold_m,
-        ..Default::default()
-    };
-    // series and extremes from the samples, with the mode from the log
-    let n = sys.n;
-    let b = sys.base();
-    let mut series = ThesisSeries {
-        dof_names: dev.hydro.dofs.iter().map(|d| d.name()).collect(),
-        q: vec![Vec::new(); n],
-        qdot: vec![Vec::new(); n],
-        f_exc: vec![Vec::new(); n],
-        f_rad: vec![Vec::new(); n],
-        f_drag: vec![Vec::new(); n],
-        ..Default::default()
-    };
-    let (mut hmin, mut hmax, mut vmax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-    let (mut hsum, mut hsum2, mut hcnt) = (0.0, 0.0, 0usize);
-    let (mut submerged, mut emerged) = (0.0, 0.0);
-    let mut log_i = 0usize;
-    let log = std::mem::take(&mut sys.mode_log);
-    for (k, &t) in times.iter().enumerate() {
-        while log_i + 1 < log.len() && log[log_i + 1].0 <= t {
-            log_i += 1;
-        }
-        let mode = log[log_i].1;
-        let ys = &samples[k * dim..(k + 1) * dim];
-        let e = sys.eval(t, ys, mode);
-        let hq = ys[dev.heave];
-        let hv = ys[n + dev.heave];
-        summary.max_stroke_m = summary.max_stroke_m.max(e.s.x.abs());
-        summary.max_tension_n = summary.max_tension_n.max(e.acc.tension);
-        if t >= t_tr && t <= t_b {
-            if mode.taut {
-                summary.min_taut_tension_n = summary.min_taut_tension_n.min(e.acc.tension);
+            .count();
+        // the linear-damping baseline (µ_damp > 0) runs with the flywheels off: no generator
+        let with_generators = self.mu_damp == 0.0;
+        let mut report = PtoReport {
+            mean_power_mech_w: mean(A_FRIC) + mean(A_DAMP) + mean(A_GEN) + mean(A_IMPACT)
+                - mean(A_IMPACT_WIRE),
+            mean_power_elec_w: with_generators.then(|| mean(A_ELEC)),
+            energy: account.balance(),
+            pto_damping_n_s_per_m: self.mu_damp,
+            slack_fraction: Some(mean(A_SLACK)),
+            retightenings: Some(retightenings),
+            freewheel_share: with_generators.then(|| {
+                if mean(A_GEN) > 0.0 {
+                    mean(A_GEN_FREE) / mean(A_GEN)
+                } else {
+                    0.0
+                }
+            }),
+            ..Default::default()
+        };
+        // Extremes of the PTO and the series, from the samples with the mode from the log.
+        let (stroke, tension, least, series) = self.sampled(run);
+        report.max_stroke_m = Some(stroke);
+        report.max_wire_tension_n = Some(tension);
+        report.min_taut_tension_n = Some(least);
+        report.series = series;
+        report.thesis = Some(detail);
+        Ok(report)
+    }
+}
+
+impl ThesisSystem<'_> {
+    /// The oscillator's largest |x| and the wire's largest tension over the run, its least
+    /// taut tension over the window, and (when kept) the time series, from the recorded
+    /// samples with the mode of each from the mode log.
+    fn sampled(&mut self, run: &RunRecord) -> (f64, f64, f64, Option<Series>) {
+        let rec = run.recorder;
+        let (t_tr, t_b) = run.window;
+        let n = self.n;
+        let dev = self.dev;
+        let fw = self.fw;
+        let keep = run.keep_series;
+        let m = if keep { rec.len() } else { 0 };
+        let names: Vec<&str> = dev.hydro.dofs.iter().map(|d| d.name()).collect();
+        // per-DOF columns: q, v, f_exc, f_rad, f_drag
+        let mut per_dof: Vec<Vec<Vec<f64>>> = (0..5)
+            .map(|_| (0..n).map(|_| Vec::with_capacity(m)).collect())
+            .collect();
+        const COLS: [&str; 16] = [
+            "t",
+            "eta",
+            "x_osc",
+            "v_osc",
+            "flywheel_up_rad_s",
+            "flywheel_down_rad_s",
+            "wire_tension",
+            "f_gas",
+            "clutch_up",
+            "clutch_down",
+            "wire_taut",
+            "latched",
+            "p_mech",
+            "p_elec",
+            "clutch_torque_up",
+            "clutch_torque_down",
+        ];
+        let mut cols: Vec<Vec<f64>> = (0..COLS.len()).map(|_| Vec::with_capacity(m)).collect();
+        let mut work: Vec<Vec<f64>> = (0..4).map(|_| Vec::with_capacity(m)).collect();
+        let (mut stroke, mut tension, mut least) = (0.0f64, 0.0f64, f64::INFINITY);
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        let mut log_i = 0usize;
+        let log = std::mem::take(&mut self.mode_log);
+        for k in 0..rec.len() {
+            let t = rec.times[k];
+            while log_i + 1 < log.len() && log[log_i + 1].0 <= t {
+                log_i += 1;
             }
-            hsum += hq;
-            hsum2 += hq * hq;
-            hcnt += 1;
-            let dt = times.get(k + 1).map_or(0.0, |t1| t1.min(t_b) - t);
-            match dev.body.wetting(hq, e.eta) {
-                Wetting::Submerged => submerged += dt,
-                Wetting::Emerged => emerged += dt,
-                Wetting::InWater => {}
+            let mode = log[log_i].1;
+            let ys = rec.state(k);
+            let e = self.eval(t, ys, mode);
+            stroke = stroke.max(e.s.x.abs());
+            tension = tension.max(e.acc.tension);
+            if t >= t_tr && t <= t_b && mode.taut {
+                least = least.min(e.acc.tension);
             }
-            hmin = hmin.min(hq);
-            hmax = hmax.max(hq);
-            vmax = vmax.max(hv.abs());
-        }
-        if sim.keep_series {
-            let pel: f64 = if dev.pto.flywheels {
-                (0..2)
-                    .map(|j| dev.pto.converters[j].electrical_power(ys[b + 2 + j]))
-                    .sum()
+            if !keep {
+                continue;
+            }
+            let (p_shaft, p_elec) = if dev.pto.flywheels {
+                (0..2).fold((0.0, 0.0), |(ps, pe), j| {
+                    let c = &dev.pto.converters[j];
+                    (
+                        ps + c.shaft_power(ys[fw[j]]),
+                        pe + c.electrical_power(ys[fw[j]]),
+                    )
+                })
             } else {
-                0.0
+                (0.0, 0.0)
             };
-            series.t.push(t);
-            series.eta.push(e.eta);
-            series.heave.push(hq);
-            series.heave_velocity.push(hv);
-            series
-                .surge
-                .push(dev.hydro.dof_index(Dof::Surge).map_or(0.0, |i| ys[i]));
-            series.x_osc.push(e.s.x);
-            series.x_osc_dot.push(e.s.x_dot);
-            series.flywheel_up.push(ys[b + 2]);
-            series.flywheel_down.push(ys[b + 3]);
-            series.tension.push(e.acc.tension);
-            series.gas_force.push(e.acc.gas_force);
-            series.engaged_up.push(mode.engaged[0] && !mode.latched);
-            series.engaged_down.push(mode.engaged[1] && !mode.latched);
-            series.taut.push(mode.taut);
-            series.latched.push(mode.latched);
-            let p_shaft: f64 = if dev.pto.flywheels {
-                (0..2)
-                    .map(|j| dev.pto.converters[j].shaft_power(ys[b + 2 + j]))
-                    .sum()
-            } else {
-                0.0
-            };
-            let p_sinks = (dev.pto.friction + mu_damp) * e.s.x_dot * e.s.x_dot + p_shaft;
-            series.power_mech.push(p_sinks);
-            series.power_elec.push(pel);
-            series.clutch_torque_up.push(e.acc.clutch_torque[0]);
-            series.clutch_torque_down.push(e.acc.clutch_torque[1]);
+            let p_sinks = (dev.pto.friction + self.mu_damp) * e.s.x_dot * e.s.x_dot + p_shaft;
+            for (c, v) in cols.iter_mut().zip([
+                t,
+                e.eta,
+                e.s.x,
+                e.s.x_dot,
+                ys[fw[0]],
+                ys[fw[1]],
+                e.acc.tension,
+                e.acc.gas_force,
+                flag(mode.engaged[0] && !mode.latched),
+                flag(mode.engaged[1] && !mode.latched),
+                flag(mode.taut),
+                flag(mode.latched),
+                p_sinks,
+                p_elec,
+                e.acc.clutch_torque[0],
+                e.acc.clutch_torque[1],
+            ]) {
+                c.push(v);
+            }
             for i in 0..n {
-                series.q[i].push(ys[i]);
-                series.qdot[i].push(ys[n + i]);
-                series.f_exc[i].push(e.fexc[i]);
-                series.f_rad[i].push(e.frad[i]);
-                series.f_drag[i].push(e.fdrag[i]);
+                per_dof[0][i].push(ys[i]);
+                per_dof[1][i].push(ys[n + i]);
+                per_dof[2][i].push(e.fexc[i]);
+                per_dof[3][i].push(e.frad[i]);
+                per_dof[4][i].push(e.fdrag[i]);
             }
-            let acc = &ys[b + 4..];
-            series.work[0].push(acc[A_EXC]);
-            series.work[1].push(acc[A_RAD]);
-            series.work[2].push(acc[A_DRAG]);
-            series.work[3].push(acc[A_FRIC] + acc[A_DAMP] + acc[A_GEN]);
+            let acc = &ys[self.acc..];
+            work[0].push(acc[A_EXC]);
+            work[1].push(acc[A_RAD]);
+            work[2].push(acc[A_DRAG]);
+            work[3].push(acc[A_FRIC] + acc[A_DAMP] + acc[A_GEN]);
         }
+        self.mode_log = log;
+        let series = keep.then(|| {
+            let mut out = Series::default();
+            let mut cols = cols.into_iter();
+            let mut next = |out: &mut Series, name: &str| {
+                if let Some(c) = cols.next() {
+                    out.push(name, c);
+                }
+            };
+            next(&mut out, COLS[0]);
+            next(&mut out, COLS[1]);
+            for (prefix, d) in ["q", "v", "f_exc", "f_rad", "f_drag"].iter().zip(per_dof) {
+                for (name, c) in names.iter().zip(d) {
+                    out.push(format!("{prefix}_{name}"), c);
+                }
+            }
+            for name in &COLS[2..] {
+                next(&mut out, name);
+            }
+            for (label, w) in ["w_exc", "w_rad", "w_drag", "w_pto"].iter().zip(work) {
+                out.push(*label, w);
+            }
+            out
+        });
+        (stroke, tension, least, series)
     }
-    if hmax >= hmin {
-        summary.heave_amplitude_m = 0.5 * (hmax - hmin);
-    }
-    summary.peak_heave_velocity_m_s = vmax;
-    sys.mode_log = log;
-    let heave_std_m = if hcnt > 1 {
-        let m = hsum / hcnt as f64;
-        (hsum2 / hcnt as f64 - m * m).max(0.0).sqrt()
-    } else {
-        0.0
-    };
-    Ok(ThesisResponse {
-        summary,
-        series,
-        energy,
-        events: std::mem::take(&mut sys.event_log),
-        latches: std::mem::take(&mut sys.latches),
-        outcome: out,
-        heave_std_m,
-        wetting_s: (submerged, emerged),
-        wall_time_s,
-        damping_n_s_per_m: mu_damp,
-        stale_switches: sys.stale_switches,
-    })
 }

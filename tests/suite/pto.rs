@@ -571,16 +571,20 @@ fn heave_only_taut_mechanics_is_the_summed_mass_equation() {
 use wecstudy::bench::pto::synthetic_buoy;
 use wecstudy::control::Strategy;
 use wecstudy::hydro::HydroData;
-use wecstudy::simulation::config::{DeviceConfig, DragConfig, PerDof, SimulationConfig};
-use wecstudy::simulation::thesis_pto::{ThesisDevice, ThesisResponse, simulate};
+use wecstudy::simulation::config::{DeviceConfig, DragConfig, PerDof, PtoConfig, SimulationConfig};
+use wecstudy::simulation::thesis_pto::{ThesisDetail, ThesisDevice};
+use wecstudy::simulation::{Model, Response};
 use wecstudy::waves::{SeaState, SpectrumShape};
 
 // The buoy: `wecstudy::bench::pto::synthetic_buoy` (r = 4 m hemisphere-like, 2-state radiation
 // per DOF, Haskind excitation), shared with the benchmark.
 
-fn device(dofs: &[&str], pto: &ThesisPtoConfig, drag: bool) -> ThesisDevice {
+/// The synthetic buoy with the thesis PTO `pto` over `dofs`, as a `Model` (the one way every
+/// PTO kind is run).
+fn device(dofs: &[&str], pto: &ThesisPtoConfig, drag: bool) -> Model {
     let mut dev = DeviceConfig {
         dofs: dofs.iter().map(|s| s.to_string()).collect(),
+        pto: PtoConfig::Thesis(pto.clone()),
         ..Default::default()
     };
     if !drag {
@@ -589,16 +593,29 @@ fn device(dofs: &[&str], pto: &ThesisPtoConfig, drag: bool) -> ThesisDevice {
             area_m2: PerDof::default(),
         };
     }
-    ThesisDevice::new(&synthetic_buoy(), &dev, pto).unwrap()
+    Model::new(&dev, &synthetic_buoy()).unwrap()
 }
 
-fn run(
-    dev: &ThesisDevice,
-    sea: &SeaState,
-    strategy: &Strategy,
-    sim: &SimulationConfig,
-) -> ThesisResponse {
-    simulate(dev, sea, strategy, sim).unwrap()
+/// The assembled thesis PTO device of a thesis-PTO model.
+fn thesis(model: &Model) -> &ThesisDevice {
+    model.thesis.as_deref().expect("a thesis-PTO model")
+}
+
+fn run(model: &Model, sea: &SeaState, strategy: &Strategy, sim: &SimulationConfig) -> Response {
+    model.simulate(sea, strategy, sim).unwrap()
+}
+
+/// The thesis PTO's own part of a run.
+fn detail(r: &Response) -> &ThesisDetail {
+    r.thesis.as_ref().expect("a thesis-PTO run")
+}
+
+/// Column `name` of a run's series.
+fn col<'a>(r: &'a Response, name: &str) -> &'a [f64] {
+    r.series
+        .as_ref()
+        .and_then(|s| s.column(name))
+        .unwrap_or_else(|| panic!("no column {name}"))
 }
 
 fn regular() -> SeaState {
@@ -622,21 +639,19 @@ fn static_equilibrium_holds_at_rest_to_a_millimetre() {
         ..Default::default()
     };
     let r = run(&dev, &sea, &Strategy::None, &sim);
-    let max_heave = r.series.heave.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let max_x = r.series.x_osc.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let max_heave = col(&r, "q_heave")
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let max_x = col(&r, "x_osc").iter().fold(0.0f64, |m, v| m.max(v.abs()));
     assert!(
         max_heave < 1e-3 && max_x < 1e-3,
         "heave {max_heave} m, oscillator {max_x} m"
     );
-    let t_err = r
-        .series
-        .tension
+    let t0 = thesis(&dev).pto.pretension;
+    let t_err = col(&r, "wire_tension")
         .iter()
-        .fold(0.0f64, |m, v| m.max((v - dev.pto.pretension).abs()));
-    assert!(
-        t_err < 1e-3 * dev.pto.pretension,
-        "tension off the pretension by {t_err} N"
-    );
+        .fold(0.0f64, |m, v| m.max((v - t0).abs()));
+    assert!(t_err < 1e-3 * t0, "tension off the pretension by {t_err} N");
 }
 
 fn latching() -> Strategy {
@@ -660,7 +675,7 @@ fn energy_balance_closes_with_the_full_pto_latching_in_an_irregular_sea() {
         ..Default::default()
     };
     let r = run(&dev, &sea, &latching(), &sim);
-    let e = r.energy;
+    let e = detail(&r).account;
     eprintln!("{e:#?}\n{:#?}", r.summary);
     assert!(
         r.summary.latched_fraction > 0.05,
@@ -671,7 +686,7 @@ fn energy_balance_closes_with_the_full_pto_latching_in_an_irregular_sea() {
         "the generators must take a real share"
     );
     assert!(
-        e.impacts > 0.0 && r.summary.slack_fraction > 0.0,
+        e.impacts > 0.0 && r.summary.slack_fraction.unwrap() > 0.0,
         "the wire must slacken and retighten"
     );
     let rel = e.residual().abs() / e.excitation;
@@ -694,50 +709,50 @@ fn a_flywheel_never_drives_the_oscillator_and_each_clutch_change_is_an_event() {
     };
     for strategy in [latching(), Strategy::None] {
         let r = run(&dev, &regular(), &strategy, &sim);
-        let s = &r.series;
-        let ratio = dev.pto.converters[0].drivetrain.ratio();
+        let events = &detail(&r).events;
+        let (t, x_osc_dot) = (col(&r, "t"), col(&r, "v_osc"));
+        let (engaged_up, engaged_down) = (col(&r, "clutch_up"), col(&r, "clutch_down"));
+        let (torque_up, torque_down) = (col(&r, "clutch_torque_up"), col(&r, "clutch_torque_down"));
+        let (flywheel_up, flywheel_down) =
+            (col(&r, "flywheel_up_rad_s"), col(&r, "flywheel_down_rad_s"));
+        let ratio = thesis(&dev).pto.converters[0].drivetrain.ratio();
         let mut engagements = 0;
-        for k in 0..s.t.len() {
+        for k in 0..t.len() {
             for (j, (engaged, torque, speed, sign)) in [
+                (engaged_up[k] > 0.5, torque_up[k], flywheel_up[k], 1.0),
                 (
-                    s.engaged_up[k],
-                    s.clutch_torque_up[k],
-                    s.flywheel_up[k],
-                    1.0,
-                ),
-                (
-                    s.engaged_down[k],
-                    s.clutch_torque_down[k],
-                    s.flywheel_down[k],
+                    engaged_down[k] > 0.5,
+                    torque_down[k],
+                    flywheel_down[k],
                     -1.0,
                 ),
             ]
             .into_iter()
             .enumerate()
             {
-                let driven = sign * s.x_osc_dot[k] * ratio;
+                let driven = sign * x_osc_dot[k] * ratio;
                 if engaged {
                     // the clutch only ever pushes the flywheel (power pinion → flywheel ≥ 0)
                     assert!(
                         torque * speed >= -1.0,
                         "t = {}: converter {j} drives the oscillator ({} W)",
-                        s.t[k],
+                        t[k],
                         torque * speed
                     );
                     assert!(
                         (speed - driven).abs() < 1e-3 * (1.0 + speed),
                         "t = {}: engaged but slipping",
-                        s.t[k]
+                        t[k]
                     );
                 } else {
                     // a free flywheel is never overtaken by the pinion (else it would have engaged)
                     assert!(
                         driven <= speed + 1e-3 * (1.0 + speed),
                         "t = {}: converter {j} overtaken while free ({driven} > {speed} rad/s; events {:?})",
-                        s.t[k],
-                        r.events
+                        t[k],
+                        events
                             .iter()
-                            .filter(|e| (e.0 - s.t[k]).abs() < 0.05)
+                            .filter(|e| (e.0 - t[k]).abs() < 0.05)
                             .collect::<Vec<_>>()
                     );
                 }
@@ -746,21 +761,19 @@ fn a_flywheel_never_drives_the_oscillator_and_each_clutch_change_is_an_event() {
             }
             if k > 0 {
                 for (now, before, name) in [
-                    (s.engaged_up[k], s.engaged_up[k - 1], "clutch up"),
-                    (s.engaged_down[k], s.engaged_down[k - 1], "clutch down"),
+                    (engaged_up[k], engaged_up[k - 1], "clutch up"),
+                    (engaged_down[k], engaged_down[k - 1], "clutch down"),
                 ] {
                     if now != before {
                         engagements += 1;
-                        let hit = r.events.iter().any(|(t, what)| {
-                            *t > s.t[k - 1] - 1e-12
-                                && *t <= s.t[k] + 1e-12
-                                && what.starts_with(name)
+                        let hit = events.iter().any(|(te, what)| {
+                            *te > t[k - 1] - 1e-12 && *te <= t[k] + 1e-12 && what.starts_with(name)
                         });
                         assert!(
                             hit,
                             "{name} changed between {} and {} s without an event",
-                            s.t[k - 1],
-                            s.t[k]
+                            t[k - 1],
+                            t[k]
                         );
                     }
                 }
@@ -784,17 +797,17 @@ fn the_latched_oscillator_does_not_creep() {
         ..Default::default()
     };
     let r = run(&dev, &regular(), &latching(), &sim);
-    let s = &r.series;
+    let (latched, x_osc, x_osc_dot) = (col(&r, "latched"), col(&r, "x_osc"), col(&r, "v_osc"));
     let mut held = None;
     let mut worst = 0.0f64;
     let mut worst_speed = 0.0f64;
     let mut latched_samples = 0;
-    for k in 0..s.t.len() {
-        if s.latched[k] {
+    for k in 0..latched.len() {
+        if latched[k] > 0.5 {
             latched_samples += 1;
-            let x0 = *held.get_or_insert(s.x_osc[k]);
-            worst = worst.max((s.x_osc[k] - x0).abs());
-            worst_speed = worst_speed.max(s.x_osc_dot[k].abs());
+            let x0 = *held.get_or_insert(x_osc[k]);
+            worst = worst.max((x_osc[k] - x0).abs());
+            worst_speed = worst_speed.max(x_osc_dot[k].abs());
         } else {
             held = None;
         }
@@ -814,10 +827,12 @@ fn the_latched_oscillator_does_not_creep() {
 fn thesis_case_phase_control_raises_power_amplitude_and_velocity() {
     // The built-in data are compiled in: failing to load them is a failure, not a skip.
     let hydro = HydroData::builtin().expect("the built-in buoy loads");
-    let dev = ThesisDevice::new(
+    let dev = Model::new(
+        &DeviceConfig {
+            pto: PtoConfig::Thesis(ThesisPtoConfig::default()),
+            ..Default::default()
+        },
         &hydro,
-        &DeviceConfig::default(),
-        &ThesisPtoConfig::default(),
     )
     .unwrap();
     let sim = SimulationConfig {
@@ -826,29 +841,32 @@ fn thesis_case_phase_control_raises_power_amplitude_and_velocity() {
         keep_series: false,
         ..Default::default()
     };
-    let with = run(&dev, &regular(), &latching(), &sim).summary;
-    let without = run(&dev, &regular(), &Strategy::None, &sim).summary;
+    let with = run(&dev, &regular(), &latching(), &sim);
+    let without = run(&dev, &regular(), &Strategy::None, &sim);
     eprintln!(
         "hydro: {}; T_N = {:.2} s",
-        hydro.source, dev.natural_period_s
+        hydro.source,
+        thesis(&dev).natural_period_s
     );
-    for (name, s) in [("phase control", &with), ("no control", &without)] {
+    for (name, r) in [("phase control", &with), ("no control", &without)] {
+        let s = &r.summary;
         eprintln!(
             "{name:>14}: P_elec {:7.1} kW  P_mech {:7.1} kW  P_abs {:7.1} kW  amplitude {:.2} m  peak velocity {:.2} m/s  stroke {:.2} m  T_max {:.0} kN  slack {:.3}  latched {:.3}  thr {:?}",
-            s.mean_power_elec_w / 1e3,
+            s.mean_power_elec_w.unwrap() / 1e3,
             s.mean_power_mech_w / 1e3,
-            s.mean_power_absorbed_w / 1e3,
+            detail(r).mean_power_absorbed_w / 1e3,
             s.heave_amplitude_m,
-            s.peak_heave_velocity_m_s,
+            s.peak_velocity_m_per_s,
             s.max_stroke_m,
-            s.max_tension_n / 1e3,
-            s.slack_fraction,
+            s.max_wire_tension_n.unwrap() / 1e3,
+            s.slack_fraction.unwrap(),
             s.latched_fraction,
-            s.release_threshold_m
+            s.threshold_m
         );
     }
-    assert!(with.mean_power_elec_w > 2.0 * without.mean_power_elec_w);
-    assert!(with.peak_heave_velocity_m_s > without.peak_heave_velocity_m_s);
+    let (with, without) = (with.summary, without.summary);
+    assert!(with.mean_power_elec_w.unwrap() > 2.0 * without.mean_power_elec_w.unwrap());
+    assert!(with.peak_velocity_m_per_s > without.peak_velocity_m_per_s);
 }
 
 /// Adapters so that the core's `Buoy` can run on the same radiation model and excitation.
@@ -881,7 +899,6 @@ impl wecstudy::simulation::buoy::Excitation for Exc {
 fn without_flywheels_taut_wire_and_massless_oscillator_it_is_the_ideal_linear_pto() {
     use std::sync::Arc;
     use wecstudy::control::{ControlContext, Controller};
-    use wecstudy::simulation::thesis_pto::excitation_for;
     use wecstudy::simulation::{IdealPtoConfig, RunInfo, run_ideal};
     let damping = 2.0e5;
     // Huge reservoirs: the gas spring is a constant force (the pretension) plus a tiny stiffness.
@@ -893,7 +910,8 @@ fn without_flywheels_taut_wire_and_massless_oscillator_it_is_the_ideal_linear_pt
         v0_upper_m3: 1e5,
         ..Default::default()
     };
-    let dev = device(&["heave"], &pto_cfg, true);
+    let model = device(&["heave"], &pto_cfg, true);
+    let dev = thesis(&model);
     let k_gas = dev.pto.gas.stiffness(0.0);
     let sim = SimulationConfig {
         duration_s: 300.0,
@@ -909,7 +927,9 @@ fn without_flywheels_taut_wire_and_massless_oscillator_it_is_the_ideal_linear_pt
     let strategy = Strategy::LinearDamping {
         damping_n_s_per_m: damping,
     };
-    let thesis = run(&dev, &sea, &strategy, &sim).summary;
+    let thesis_run = run(&model, &sea, &strategy, &sim);
+    let p_thesis = detail(&thesis_run).mean_power_damping_w;
+    let thesis = thesis_run.summary;
 
     // The core's ideal PTO on the same buoy, radiation and excitation: damper + the gas stiffness.
     let dcfg = DeviceConfig {
@@ -917,7 +937,9 @@ fn without_flywheels_taut_wire_and_massless_oscillator_it_is_the_ideal_linear_pt
         ..Default::default()
     };
     let body = dcfg.body(&dev.hydro).unwrap();
-    let exc = excitation_for(&dev, &sea, &sim).unwrap();
+    let exc = model
+        .excitation(&model.components(&sea, &sim).unwrap().components, &sim)
+        .unwrap();
     let buoy = wecstudy::simulation::buoy::Buoy::new(
         body,
         Arc::new(Rad(dev.radiation.clone())),
@@ -938,18 +960,19 @@ fn without_flywheels_taut_wire_and_massless_oscillator_it_is_the_ideal_linear_pt
     let info = RunInfo {
         regular_period: Some(7.0),
         natural_period: dev.natural_period_s,
+        wave_period_s: 7.0,
     };
     let ideal = run_ideal(buoy, &ideal_cfg, ctl, &sim, info, &[0.0], &[0.0])
         .unwrap()
         .summary;
     // Both average over the same whole-period window after the transient.
     let p_ideal = ideal.mean_power_mech_w;
-    let p_thesis = thesis.mean_power_damping_w;
     eprintln!(
         "ideal {p_ideal:.1} W amp {:.5} m; thesis {p_thesis:.1} W amp {:.5} m (k_gas {k_gas:.1} N/m)",
         ideal.heave_amplitude_m, thesis.heave_amplitude_m
     );
-    // Extremes are read from 0.1 s samples: A(1 − cos(ωΔt/2)) ≈ 7e-4 relative at T = 7 s.
+    // Extremes are read from 0.1 s samples and step ends: A(1 − cos(ωΔt/2)) ≈ 7e-4 relative at
+    // T = 7 s.
     assert!((thesis.heave_amplitude_m / ideal.heave_amplitude_m - 1.0).abs() < 1e-3);
     // Powers come from integrated work at the same whole-period window: far inside 0.1 %.
     assert!(
@@ -960,7 +983,6 @@ fn without_flywheels_taut_wire_and_massless_oscillator_it_is_the_ideal_linear_pt
 
 #[test]
 fn a_thesis_pto_table_runs_through_the_core_response() {
-    use wecstudy::simulation::Model;
     let dev: DeviceConfig =
         toml::from_str("dofs = [\"heave\"]\n[pto]\nkind = \"thesis\"\nm_osc_kg = 1500.0\n")
             .unwrap();
@@ -1032,7 +1054,6 @@ fn a_thesis_pto_table_runs_through_the_core_response() {
 /// compare it on an electrical objective by mistake.
 #[test]
 fn the_linear_damping_baseline_reports_no_electrical_power() {
-    use wecstudy::simulation::Model;
     let dev: DeviceConfig =
         toml::from_str("dofs = [\"heave\"]\n[pto]\nkind = \"thesis\"\n").unwrap();
     let sim = SimulationConfig {
@@ -1062,7 +1083,6 @@ fn the_linear_damping_baseline_reports_no_electrical_power() {
 /// is the same to < 1 % from rtol 1e-5 to 1e-8 (the history: docs/model.md section 11).
 #[test]
 fn the_pitching_design_wave_converges_with_the_tolerance_and_balances_energy() {
-    use wecstudy::simulation::Model;
     let dev: DeviceConfig = toml::from_str(
         "dofs = [\"surge\", \"heave\", \"pitch\"]\nmass_kg = 25000.0\n[pto]\nkind = \"thesis\"\n",
     )
@@ -1113,7 +1133,6 @@ fn the_pitching_design_wave_converges_with_the_tolerance_and_balances_energy() {
 /// once, so every retightening fires and the balance closes (docs/model.md section 11).
 #[test]
 fn a_wire_slackening_in_an_extreme_pitching_sea_retightens_and_balances_energy() {
-    use wecstudy::simulation::Model;
     let dev: DeviceConfig = toml::from_str(
         "dofs = [\"surge\", \"heave\", \"pitch\"]\nmass_kg = 25000.0\n[pto]\nkind = \"thesis\"\n",
     )
@@ -1144,7 +1163,6 @@ fn a_wire_slackening_in_an_extreme_pitching_sea_retightens_and_balances_energy()
 /// oscillator while the buoy falls: the wire must go slack then (docs/model.md section 11).
 #[test]
 fn the_wire_never_pushes() {
-    use wecstudy::simulation::Model;
     let dev: DeviceConfig =
         toml::from_str("dofs = [\"heave\"]\nmass_kg = 25000.0\n[pto]\nkind = \"thesis\"\n")
             .unwrap();
@@ -1179,7 +1197,7 @@ fn the_wire_never_pushes() {
 /// The built-in hull with the default thesis PTO in heave, its pretension T0 = (ρV − m_b) g
 /// scaled by `t0_scale` through the displaced volume (nothing else of the buoy uses V), and the
 /// upper reservoir sized so that the gas spring's stiffness at equilibrium is the default's.
-fn builtin_device_with_pretension(t0_scale: f64) -> ThesisDevice {
+fn builtin_device_with_pretension(t0_scale: f64) -> Model {
     let mut hydro = wecstudy::hydro::HydroData::builtin().unwrap();
     let dev = DeviceConfig {
         dofs: vec!["heave".into()],
@@ -1196,11 +1214,19 @@ fn builtin_device_with_pretension(t0_scale: f64) -> ThesisDevice {
     let (pu0, pu1) = (g0.pressures(0.0).1, g1.pressures(0.0).1);
     let stroke_volume = g0.area * g0.l_stroke;
     pto.v0_upper_m3 = (g0.v0_upper - stroke_volume) * pu1 / pu0 + stroke_volume;
-    let d = ThesisDevice::new(&hydro, &dev, &pto).unwrap();
+    let model = Model::new(
+        &DeviceConfig {
+            pto: PtoConfig::Thesis(pto),
+            ..dev
+        },
+        &hydro,
+    )
+    .unwrap();
+    let d = thesis(&model);
     let (k0, k1) = (g0.stiffness(0.0), d.pto.gas.stiffness(0.0));
     assert!((k1 / k0 - 1.0).abs() < 1e-9, "gas stiffness {k1} vs {k0}");
     assert!((d.pto.pretension / reference.pto.pretension - t0_scale).abs() < 1e-12);
-    d
+    model
 }
 
 /// Over a periodic steady state (a regular wave, whole periods after the transient) the
@@ -1223,16 +1249,19 @@ fn test_consistency_of_mechanical_power_with_the_wires_dynamic_work_over_a_perio
             period: 8.0,
         };
         let r = run(&dev, &sea, &latching(), &sim);
-        let s = &r.summary;
-        let (mech, wire) = (s.mean_power_mech_w, s.mean_power_wire_dynamic_w);
+        let (s, d) = (&r.summary, detail(&r));
+        let (mech, wire) = (s.mean_power_mech_w, d.mean_power_wire_dynamic_w);
+        let retightenings = s.retightenings.unwrap();
         eprintln!(
-            "H {h} m: mech {mech:.1} W, wire dynamic {wire:.1} W, slack {:.4}, {} retightenings \
-             (wire's own loss {:.0} J), residual {:.2e}",
-            s.slack_fraction, s.retightenings, r.energy.wire_impacts, s.energy_residual
+            "H {h} m: mech {mech:.1} W, wire dynamic {wire:.1} W, slack {:.4}, {retightenings} \
+             retightenings (wire's own loss {:.0} J), residual {:.2e}",
+            s.slack_fraction.unwrap(),
+            d.account.wire_impacts,
+            s.energy_residual
         );
         assert!(s.energy_residual < 1e-4, "{:e}", s.energy_residual);
         if h > 5.0 {
-            assert!(s.retightenings > 10 && r.energy.wire_impacts > 0.0);
+            assert!(retightenings > 10 && d.account.wire_impacts > 0.0);
         }
         // The two differ by the PTO's stored energy over the window, zero on a periodic orbit:
         // what is left is integration error, held to the balance's 1e-4 (measured 5e-6).
@@ -1241,7 +1270,7 @@ fn test_consistency_of_mechanical_power_with_the_wires_dynamic_work_over_a_perio
             "H {h} m: mech {mech} W vs wire {wire} W"
         );
         // The generator shafts take most of it (friction the rest), the curve 92 % of that.
-        assert!(s.mean_power_gen_w < mech && s.mean_power_elec_w < s.mean_power_gen_w);
+        assert!(d.mean_power_gen_w < mech && s.mean_power_elec_w.unwrap() < d.mean_power_gen_w);
     }
 }
 
@@ -1261,12 +1290,12 @@ fn the_mechanical_power_does_not_depend_on_the_static_pretension() {
     let p = |t0: f64| {
         let r = run(&builtin_device_with_pretension(t0), &sea, &latching(), &sim);
         eprintln!(
-            "T0 ×{t0}: mech {:.1} W, wire dynamic {:.1} W, slack {}",
+            "T0 ×{t0}: mech {:.1} W, wire dynamic {:.1} W, slack {:?}",
             r.summary.mean_power_mech_w,
-            r.summary.mean_power_wire_dynamic_w,
+            detail(&r).mean_power_wire_dynamic_w,
             r.summary.slack_fraction
         );
-        assert_eq!(r.summary.slack_fraction, 0.0);
+        assert_eq!(r.summary.slack_fraction, Some(0.0));
         r.summary.mean_power_mech_w
     };
     let (p0, lo, hi) = (p(1.0), p(0.9), p(1.1));
@@ -1313,9 +1342,9 @@ fn the_data_the_wave_flux_and_the_anchor_share_one_water_depth() {
 }
 
 /// After every event each wire and clutch switch starts on its own side of its crossing
-/// (a switch started past it would never fire): in the design wave, an extreme heaving sea,
-/// and an extreme pitching one, from rest (flywheels at rest: a latch that lets go with the
-/// span moving must engage the converter it already drives).
+/// (a switch started past it would never fire, and a run with one is refused): in the design
+/// wave, an extreme heaving sea, and an extreme pitching one, from rest (flywheels at rest: a
+/// latch that lets go with the span moving must engage the converter it already drives).
 #[test]
 fn no_switch_is_left_past_its_crossing_after_an_event() {
     let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
@@ -1333,15 +1362,17 @@ fn no_switch_is_left_past_its_crossing_after_an_event() {
     ] {
         let dev = DeviceConfig {
             dofs: dofs.iter().map(|d| d.to_string()).collect(),
+            pto: PtoConfig::Thesis(ThesisPtoConfig::default()),
             ..Default::default()
         };
-        let d = ThesisDevice::new(&builtin, &dev, &ThesisPtoConfig::default()).unwrap();
-        let r = run(&d, &sea, &latching(), &sim);
+        let model = Model::new(&dev, &builtin).unwrap();
+        let r = model
+            .simulate(&sea, &latching(), &sim)
+            .unwrap_or_else(|e| panic!("{dofs:?}: {e}"));
         eprintln!(
-            "{dofs:?}: {} events, {} retightenings, stale {}",
-            r.summary.events, r.summary.retightenings, r.stale_switches
+            "{dofs:?}: {} events, {:?} retightenings",
+            r.summary.events, r.summary.retightenings
         );
-        assert_eq!(r.stale_switches, 0, "{dofs:?}");
         assert!(r.summary.energy_residual < 1e-4);
     }
 }
@@ -1354,9 +1385,10 @@ fn an_unconverged_pitching_run_is_refused() {
     let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
     let dev = DeviceConfig {
         dofs: vec!["surge".into(), "heave".into(), "pitch".into()],
+        pto: PtoConfig::Thesis(ThesisPtoConfig::default()),
         ..Default::default()
     };
-    let d = ThesisDevice::new(&builtin, &dev, &ThesisPtoConfig::default()).unwrap();
+    let model = Model::new(&dev, &builtin).unwrap();
     let sim = SimulationConfig {
         duration_s: 300.0,
         rtol: 1e-2,
@@ -1364,7 +1396,8 @@ fn an_unconverged_pitching_run_is_refused() {
         keep_series: false,
         ..Default::default()
     };
-    let e = simulate(&d, &regular(), &Strategy::None, &sim)
+    let e = model
+        .simulate(&regular(), &Strategy::None, &sim)
         .unwrap_err()
         .to_string();
     eprintln!("{e}");
@@ -1378,8 +1411,7 @@ fn an_unconverged_pitching_run_is_refused() {
 /// see one fluid.
 #[test]
 fn test_consistency_of_the_hydrodynamics_and_radiation_model_across_pto_kinds() {
-    use wecstudy::simulation::config::PtoConfig;
-    use wecstudy::simulation::{IdealPtoConfig, Model};
+    use wecstudy::simulation::IdealPtoConfig;
     let builtin = HydroData::builtin().unwrap();
     let (rho, g) = (1000.0, 9.78);
     let sm = rho / builtin.rho;

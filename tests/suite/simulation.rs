@@ -592,6 +592,7 @@ fn surge_and_heave_latch_holds_heave_only_and_balances_energy() {
     let info = RunInfo {
         regular_period: Some(t),
         natural_period,
+        wave_period_s: t,
     };
     let r = run_ideal(buoy, &pto, ctl, &cfg, info, &[0.0; 2], &[0.0; 2]).unwrap();
     assert_eq!(r.summary.status, "finished");
