@@ -149,6 +149,14 @@ impl Body {
         quadratic_form(&self.inertia, qdot)
     }
 
+    /// (M + A∞)⁻¹, the inverse of the inertia of [2.48].
+    pub fn inertia_inverse(&self) -> Result<DMatrix<f64>> {
+        self.inertia
+            .clone()
+            .try_inverse()
+            .ok_or_else(|| Error::numerical("the mass matrix M + A∞ is singular"))
+    }
+
     /// Hydrostatic potential energy ½ qᵀ C q, J.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         quadratic_form(&self.stiffness, q)

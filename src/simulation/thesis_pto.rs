@@ -52,8 +52,6 @@
 // Index loops over small row-major matrices read more clearly than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::DMatrix;
-
 use crate::body::Body;
 use crate::control::{Controller, Crossing, Latch, LatchSide, Strategy};
 use crate::hydro::{Dof, HydroData};
@@ -113,21 +111,13 @@ pub struct ThesisDevice {
     pub radiation: RadiationModel,
     /// The assembled PTO.
     pub pto: ThesisPto,
-    /// Structural mass m_b, kg.
-    pub mass_kg: f64,
-    /// M = m_b I + A∞ over the model DOFs, row-major n×n.
-    pub mass: Vec<f64>,
-    /// M⁻¹, row-major.
-    pub mass_inv: Vec<f64>,
-    /// Hydrostatic stiffness C, row-major.
-    pub stiffness: Vec<f64>,
-    /// ½ ρ C_D S per DOF (0 where no drag), kg/m.
-    pub drag: Vec<f64>,
     /// Position of heave in the model DOFs.
     pub heave: usize,
     /// Heave natural period of the buoy alone [2.59], s.
     pub natural_period_s: f64,
-    /// The body (for the wetting test of the linear model's validity).
+    /// The buoy's rigid body, the one mass model of every PTO kind: mass, A∞, hydrostatic
+    /// stiffness C and drag (built by [`DeviceConfig::body`]), and the wetting test of the
+    /// linear model's validity.
     pub body: Body,
     /// Set when the data's, the wave flux's and the anchor's depths are not one (deep-water
     /// data with a finite anchor; see [`crate::pto::thesis::water_depth_warning`]).
@@ -214,42 +204,12 @@ impl ThesisDevice {
                 "no displaced volume: the thesis PTO's pretension (ρV − m_b)g needs it",
             )
         })?;
-        let mut mass = vec![0.0; n * n];
-        for (i, d) in hydro.dofs.iter().enumerate() {
-            let m_ii = if *d == Dof::Pitch {
-                dev.pitch_inertia_kg_m2
-                    .or_else(|| hydro.mass_matrix.as_ref().map(|m| m[(i, i)]))
-                    .ok_or_else(|| {
-                        Error::invalid("device.pitch_inertia_kg_m2", "needed with pitch")
-                    })?
-            } else {
-                dev.mass_kg
-            };
-            for j in 0..n {
-                mass[i * n + j] = hydro.added_mass_inf[(i, j)] + if i == j { m_ii } else { 0.0 };
-            }
-        }
-        let inv = DMatrix::from_row_slice(n, n, &mass)
-            .try_inverse()
-            .ok_or_else(|| Error::numerical("the mass matrix m_b I + A∞ is singular"))?;
-        let mut mass_inv = vec![0.0; n * n];
-        let mut stiffness = vec![0.0; n * n];
-        for i in 0..n {
-            for j in 0..n {
-                mass_inv[i * n + j] = inv[(i, j)];
-                stiffness[i * n + j] = hydro.hydrostatic[(i, j)];
-            }
-        }
-        let drag = hydro
-            .dofs
-            .iter()
-            .map(|d| Ok(0.5 * rho * dev.drag.cd_area(*d, &hydro)?))
-            .collect::<Result<Vec<f64>>>()?;
+        let body = dev.body(&hydro)?;
         let statics = BuoyStatics {
             rho,
             g,
             displaced_volume: volume,
-            mass: dev.mass_kg,
+            mass: body.mass[(heave, heave)],
             reference_depth: dev.reference_depth_m,
         };
         let pto = ThesisPto::new(pto_cfg, &statics, hydro.depth, surge, heave, pitch)?;
@@ -260,10 +220,8 @@ impl ThesisDevice {
                 format!("C33 = {c33} N/m: the buoy has no heave stiffness"),
             ));
         }
-        let natural_period_s = 2.0
-            * std::f64::consts::PI
-            * ((dev.mass_kg + hydro.added_mass_inf[(heave, heave)]) / c33).sqrt();
-        let body = dev.body(&hydro)?;
+        let natural_period_s =
+            2.0 * std::f64::consts::PI * (body.inertia[(heave, heave)] / c33).sqrt();
         let depth_warning =
             crate::pto::thesis::water_depth_warning(hydro.depth, pto.depth, hydro.g);
         Ok(ThesisDevice {
@@ -272,11 +230,6 @@ impl ThesisDevice {
             hydro,
             radiation,
             pto,
-            mass_kg: dev.mass_kg,
-            mass,
-            mass_inv,
-            stiffness,
-            drag,
             heave,
             natural_period_s,
         })
@@ -310,6 +263,12 @@ pub struct ThesisSystem<'a> {
     xd: usize,
     fw: [usize; 2],
     acc: usize,
+    /// The body's M + A∞, its inverse and C, row-major n×n, and its drag coefficients: copies
+    /// of [`ThesisDevice::body`]'s in the layout the right-hand side reads.
+    inertia: [f64; 9],
+    inertia_inv: [f64; 9],
+    stiffness: [f64; 9],
+    drag: [f64; 3],
     fexc: [f64; 3],
     frad: [f64; 3],
     /// Mode changes: (time, mode after).
@@ -352,6 +311,17 @@ impl<'a> ThesisSystem<'a> {
             ));
         }
         let layout = StateLayout::new(n, dev.heave, dev.radiation.n_states(), 4, N_ACC);
+        let inv = dev.body.inertia_inverse()?;
+        let (mut inertia, mut inertia_inv, mut stiffness) = ([0.0; 9], [0.0; 9], [0.0; 9]);
+        for i in 0..n {
+            for j in 0..n {
+                inertia[i * n + j] = dev.body.inertia[(i, j)];
+                inertia_inv[i * n + j] = inv[(i, j)];
+                stiffness[i * n + j] = dev.body.stiffness[(i, j)];
+            }
+        }
+        let mut drag = [0.0; 3];
+        drag[..n].copy_from_slice(&dev.body.drag);
         let p = layout.pto().start;
         Ok(ThesisSystem {
             dev,
@@ -368,6 +338,10 @@ impl<'a> ThesisSystem<'a> {
             xd: p + 1,
             fw: [p + 2, p + 3],
             acc: layout.acc().start,
+            inertia,
+            inertia_inv,
+            stiffness,
+            drag,
             fexc: [0.0; 3],
             frad: [0.0; 3],
             mode_log: vec![(0.0, Mode::TAUT_FREE)],
@@ -401,9 +375,9 @@ impl<'a> ThesisSystem<'a> {
         for i in 0..n {
             let mut hs = 0.0;
             for j in 0..n {
-                hs -= self.dev.stiffness[i * n + j] * q[j];
+                hs -= self.stiffness[i * n + j] * q[j];
             }
-            fdrag[i] = -self.dev.drag[i] * qd[i].abs() * qd[i];
+            fdrag[i] = -self.drag[i] * qd[i].abs() * qd[i];
             fb[i] = self.fexc[i] + self.frad[i] + hs + fdrag[i];
         }
         fb[self.dev.heave] += self.dev.pto.pretension;
@@ -423,7 +397,7 @@ impl<'a> ThesisSystem<'a> {
         };
         let acc = self.dev.pto.accelerations(
             mode,
-            &self.dev.mass_inv,
+            &self.inertia_inv[..n * n],
             n,
             &fb[..n],
             &wk,
@@ -447,7 +421,7 @@ impl<'a> ThesisSystem<'a> {
         let mut ke = 0.0;
         for i in 0..n {
             for j in 0..n {
-                ke += 0.5 * y[n + i] * self.dev.mass[i * n + j] * y[n + j];
+                ke += 0.5 * y[n + i] * self.inertia[i * n + j] * y[n + j];
             }
         }
         ke
@@ -471,8 +445,8 @@ impl<'a> ThesisSystem<'a> {
         let mut e = 0.0;
         for i in 0..n {
             for j in 0..n {
-                e += 0.5 * y[n + i] * self.dev.mass[i * n + j] * y[n + j];
-                e += 0.5 * q[i] * self.dev.stiffness[i * n + j] * q[j];
+                e += 0.5 * y[n + i] * self.inertia[i * n + j] * y[n + j];
+                e += 0.5 * q[i] * self.stiffness[i * n + j] * q[j];
             }
         }
         e -= self.dev.pto.pretension * q[self.dev.heave];
@@ -519,7 +493,7 @@ impl<'a> ThesisSystem<'a> {
         for i in 0..n {
             let mut dv = 0.0;
             for j in 0..n {
-                dv -= self.dev.mass_inv[i * n + j] * w[j] * impulse;
+                dv -= self.inertia_inv[i * n + j] * w[j] * impulse;
             }
             y[n + i] += dv;
         }
@@ -533,7 +507,7 @@ impl<'a> ThesisSystem<'a> {
         let s = conv.direction.sign();
         let m_fw = conv.drivetrain.reflected_mass();
         let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-        let beta = quad(&self.dev.mass_inv, n, &wk.w, &wk.w);
+        let beta = quad(&self.inertia_inv[..n * n], n, &wk.w, &wk.w);
         let taut = self.mode.taut;
         let m_tot = self.dev.pto.m_osc + if taut { 1.0 / beta } else { 0.0 };
         let u_o = s * y[self.xd];
@@ -567,7 +541,7 @@ impl<'a> ThesisSystem<'a> {
     fn retighten(&mut self, y: &mut [f64]) {
         let n = self.n;
         let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-        let beta = quad(&self.dev.mass_inv, n, &wk.w, &wk.w);
+        let beta = quad(&self.inertia_inv[..n * n], n, &wk.w, &wk.w);
         // The impulse pulls the oscillator up: a down converter's flywheel overruns and lets go.
         self.mode.engaged[1] = false;
         let inv_m = if self.mode.latched {
@@ -668,7 +642,7 @@ impl<'a> ThesisSystem<'a> {
         if self.mode.taut {
             // hold the span exactly: remove the (tiny, root-finding-sized) rate along the wire
             let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-            let beta = quad(&self.dev.mass_inv, n, &wk.w, &wk.w);
+            let beta = quad(&self.inertia_inv[..n * n], n, &wk.w, &wk.w);
             let (imp, _) = plastic_impact(wk.rate, 0.0, beta, 0.0);
             self.kick_buoy(y, &wk.w, imp);
             y[self.x] = wk.length - self.dev.pto.wire.rest_length();

@@ -1406,7 +1406,8 @@ fn an_unconverged_pitching_run_is_refused() {
 
 /// A ρ and g override and a surge–heave–pitch coupled fit reach the thesis PTO the way they
 /// reach every PTO: `ThesisDevice::new` and `Model` (ideal PTO in heave, thesis PTO in all
-/// three DOFs) hold the same A∞, A(ω), B(ω), C, F̂exc(ω) and the same radiation model, and the
+/// three DOFs) hold the same A∞, A(ω), B(ω), C, F̂exc(ω), the same body (mass model, drag) and
+/// the same radiation model, and the
 /// override scales them (A, B, A∞ by ρ; C, F̂ by ρg), so the pretension and the hydrostatics
 /// see one fluid.
 #[test]
@@ -1445,6 +1446,10 @@ fn test_consistency_of_the_hydrodynamics_and_radiation_model_across_pto_kinds() 
         if let Some(t) = &model.thesis {
             assert_eq!(t.radiation, thesis.radiation, "{dofs:?}");
             assert_eq!(t.pto.pretension, thesis.pto.pretension, "{dofs:?}");
+            // one mass model: the thesis PTO's buoy is the model's body (M, A∞, C and drag)
+            assert_eq!(t.body.inertia, model.body.inertia, "{dofs:?}");
+            assert_eq!(t.body.stiffness, model.body.stiffness, "{dofs:?}");
+            assert_eq!(t.body.drag, model.body.drag, "{dofs:?}");
         }
         // ... and the override did scale the data (heave's entries against the file's).
         let h = b.require_dof(wecstudy::hydro::Dof::Heave).unwrap();
