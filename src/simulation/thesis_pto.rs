@@ -974,26 +974,15 @@ impl PtoSystem for ThesisSystem<'_> {
             impacts: y[a + A_IMPACT],
             wire_impacts: y[a + A_IMPACT_WIRE],
         };
-        // A run whose switches were left past their crossings, or a pitching run whose balance
-        // does not close, is not a converged answer: refuse it rather than report a number.
+        // A run whose switches were left past their crossings has a mode sequence no tolerance
+        // makes right: refuse it rather than report a number. (A balance that does not close is
+        // the integration error, flagged for every run by the summary's residual.)
         if self.stale_switches > 0 {
             return Err(Error::numerical(format!(
                 "thesis PTO run: after {} events a wire or clutch switch was left past its \
                  crossing (the event handling misses this case), so the mode sequence is not \
                  to be trusted",
                 self.stale_switches
-            )));
-        }
-        let relative_residual =
-            account.residual() / account.excitation.abs().max(f64::MIN_POSITIVE);
-        if self.dev.hydro.dof_index(Dof::Pitch).is_some()
-            && !crate::simulation::response::energy_balance_closes(relative_residual.abs())
-        {
-            return Err(Error::numerical(format!(
-                "thesis PTO run with pitch did not converge: its energy balance closes only to \
-                 {relative_residual:.1e} of the excitation work (limit {:.0e}); tighten \
-                 simulation.rtol and simulation.atol",
-                crate::simulation::response::ENERGY_RESIDUAL_LIMIT,
             )));
         }
         let (t_tr, t_b) = run.window;

@@ -1377,11 +1377,13 @@ fn no_switch_is_left_past_its_crossing_after_an_event() {
     }
 }
 
-/// A pitching run that does not converge is refused with an error, not reported: at
-/// rtol 1e-2 the design wave's balance, uncontrolled (latching would bound the step at
-/// `MAX_LATCHED_STEP_S` and so converge anyway), closes only to ~8e-3, not 1e-4.
+/// A pitching run has no rule of its own: at rtol 1e-2 the design wave, uncontrolled (latching
+/// would bound the step at `MAX_LATCHED_STEP_S` and so converge anyway), is reported with a
+/// balance that does not close to the 1e-4 every run is held to, so `simulate` warns and a
+/// sweep flags its cell, as for any PTO and DOFs.
 #[test]
-fn an_unconverged_pitching_run_is_refused() {
+fn an_unconverged_pitching_run_is_flagged_by_its_energy_balance_as_every_run_is() {
+    use wecstudy::simulation::response::energy_balance_closes;
     let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
     let dev = DeviceConfig {
         dofs: vec!["surge".into(), "heave".into(), "pitch".into()],
@@ -1389,19 +1391,22 @@ fn an_unconverged_pitching_run_is_refused() {
         ..Default::default()
     };
     let model = Model::new(&dev, &builtin).unwrap();
-    let sim = SimulationConfig {
+    let sim = |rtol: f64| SimulationConfig {
         duration_s: 300.0,
-        rtol: 1e-2,
-        atol: 1e-3,
+        rtol,
+        atol: rtol / 10.0,
         keep_series: false,
         ..Default::default()
     };
-    let e = model
-        .simulate(&regular(), &Strategy::None, &sim)
-        .unwrap_err()
-        .to_string();
-    eprintln!("{e}");
-    assert!(e.contains("did not converge") && e.contains("rtol"), "{e}");
+    let loose = run(&model, &regular(), &Strategy::None, &sim(1e-2)).summary;
+    let tight = run(&model, &regular(), &Strategy::None, &sim(1e-5)).summary;
+    eprintln!(
+        "pitching, no control: residual {:.1e} at rtol 1e-2, {:.1e} at 1e-5",
+        loose.energy_residual, tight.energy_residual
+    );
+    assert_eq!(loose.status, "finished");
+    assert!(!energy_balance_closes(loose.energy_residual));
+    assert!(energy_balance_closes(tight.energy_residual));
 }
 
 /// A ρ and g override and a surge–heave–pitch coupled fit reach the thesis PTO the way they
