@@ -18,7 +18,7 @@
 //! # State and modes
 //! y = [q, q̇, z (radiation), x_osc, ẋ_osc, ξ̇₁, ξ̇₂ | energy accumulators]. The accumulators
 //! (excitation work, radiated, drag, friction, damping, generator shaft and electrical energy,
-//! the wire's dynamic work, impact losses, slack and latched time) are quadratures outside
+//! the wire's dynamic work, impact losses, slack time) are quadratures outside
 //! error control.
 //!
 //! # Mechanical power
@@ -83,7 +83,7 @@ pub const GAP_EPS_M: f64 = 1e-9;
 pub const GAP_TOL_M: f64 = 1e-6;
 
 /// Number of energy accumulators at the end of the state vector.
-const N_ACC: usize = 13;
+const N_ACC: usize = 12;
 // accumulator offsets
 const A_EXC: usize = 0;
 const A_RAD: usize = 1;
@@ -96,11 +96,10 @@ const A_ELEC: usize = 6;
 const A_WIRE: usize = 7;
 const A_IMPACT: usize = 8;
 const A_SLACK: usize = 9;
-const A_LATCHED: usize = 10;
 /// Generator shaft energy drawn from flywheels whose clutch is free.
-const A_GEN_FREE: usize = 11;
+const A_GEN_FREE: usize = 10;
 /// The plastic loss of the retightening impulses (the wire's; not the PTO's).
-const A_IMPACT_WIRE: usize = 12;
+const A_IMPACT_WIRE: usize = 11;
 
 /// The device with the thesis's PTO, ready to simulate (the radiation fit done once).
 #[derive(Debug, Clone)]
@@ -281,6 +280,39 @@ pub struct ThesisSystem<'a> {
     event_wire_loss: f64,
     /// Events after which a wire or clutch switch was left on the far side of its crossing.
     pub stale_switches: usize,
+    /// The last right-hand side's time, mode and state under error control, and what the
+    /// switching functions read of its evaluation: the integrator evaluates the switches at
+    /// each accepted step's end, where its last stage (FSAL) has just evaluated the same state.
+    last_t: f64,
+    last_mode: Mode,
+    last_y: Vec<f64>,
+    last_inputs: SwitchInputs,
+}
+
+/// What the switching functions read of an evaluation.
+#[derive(Debug, Clone, Copy, Default)]
+struct SwitchInputs {
+    tension: f64,
+    x: f64,
+    length: f64,
+    clutch_torque: [f64; 2],
+    x_dot: f64,
+    xi_dot: [f64; 2],
+    eta: f64,
+}
+
+impl SwitchInputs {
+    fn of(e: &Eval) -> SwitchInputs {
+        SwitchInputs {
+            tension: e.acc.tension,
+            x: e.s.x,
+            length: e.wk.length,
+            clutch_torque: e.acc.clutch_torque,
+            x_dot: e.s.x_dot,
+            xi_dot: e.s.xi_dot,
+            eta: e.eta,
+        }
+    }
 }
 
 /// Everything evaluated at one state.
@@ -349,6 +381,10 @@ impl<'a> ThesisSystem<'a> {
             latches: Vec::new(),
             event_wire_loss: 0.0,
             stale_switches: 0,
+            last_t: f64::NAN,
+            last_mode: Mode::TAUT_FREE,
+            last_y: vec![0.0; layout.error_controlled()],
+            last_inputs: SwitchInputs::default(),
         })
     }
 
@@ -675,6 +711,11 @@ impl HybridSystem for ThesisSystem<'_> {
         let n = self.n;
         let mode = self.mode;
         let e = self.eval(t, y, mode);
+        self.last_t = t;
+        self.last_mode = mode;
+        let ec = self.last_y.len();
+        self.last_y.copy_from_slice(&y[..ec]);
+        self.last_inputs = SwitchInputs::of(&e);
         let qd = &y[n..2 * n];
         dy[..n].copy_from_slice(qd);
         dy[n..2 * n].copy_from_slice(&e.acc.qdd[..n]);
@@ -716,7 +757,6 @@ impl HybridSystem for ThesisSystem<'_> {
         dy[a + A_WIRE] = (e.acc.tension - self.dev.pto.pretension) * xd;
         dy[a + A_IMPACT] = 0.0;
         dy[a + A_SLACK] = if mode.taut { 0.0 } else { 1.0 };
-        dy[a + A_LATCHED] = if mode.latched { 1.0 } else { 0.0 };
         dy[a + A_GEN_FREE] = pg_free;
         dy[a + A_IMPACT_WIRE] = 0.0;
     }
@@ -727,23 +767,32 @@ impl HybridSystem for ThesisSystem<'_> {
 
     fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
         let mode = self.mode;
-        let e = self.eval(t, y, mode);
+        let same = t.to_bits() == self.last_t.to_bits()
+            && mode == self.last_mode
+            && y.iter()
+                .zip(&self.last_y)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        let e = if same {
+            self.last_inputs
+        } else {
+            SwitchInputs::of(&self.eval(t, y, mode))
+        };
         g[0] = match (self.dev.pto.wire_model, mode.taut) {
             (WireModel::AlwaysTaut, _) => 1.0,
-            (WireModel::Slack, true) => e.acc.tension,
+            (WireModel::Slack, true) => e.tension,
             // offset by GAP_EPS_M so that a gap that is exactly 0 at a restart (the slack event
             // syncs it to 0) is armed positive and its closing is still seen
             (WireModel::Slack, false) => {
-                self.dev.pto.wire.slack_gap(e.s.x, e.wk.length) - self.gap_offset + GAP_EPS_M
+                self.dev.pto.wire.slack_gap(e.x, e.length) - self.gap_offset + GAP_EPS_M
             }
         };
         for j in 0..2 {
             g[1 + j] = if !self.dev.pto.flywheels || mode.latched {
                 1.0
             } else if mode.engaged[j] {
-                e.acc.clutch_torque[j]
+                e.clutch_torque[j]
             } else {
-                -self.dev.pto.converters[j].engage_function(e.s.x_dot, e.s.xi_dot[j].max(0.0))
+                -self.dev.pto.converters[j].engage_function(e.x_dot, e.xi_dot[j].max(0.0))
                     + ENGAGE_EPS_RAD_S
             };
         }
@@ -752,7 +801,7 @@ impl HybridSystem for ThesisSystem<'_> {
         } else if let Some(l) = &self.latch {
             self.ctl.release_switch(l, t, e.eta)
         } else if mode.taut {
-            e.s.x_dot
+            e.x_dot
         } else {
             // No latching on a slack wire: the oscillator's velocity zero there is the bottom
             // of its own fall, not the buoy's turning point (it would hold the oscillator with
@@ -792,6 +841,7 @@ impl HybridSystem for ThesisSystem<'_> {
     }
 
     fn on_event(&mut self, k: usize, t: f64, y: &mut [f64]) -> EventAction {
+        self.last_t = f64::NAN;
         self.sync_taut(y);
         self.sync_engaged(y);
         let ke0 = self.kinetic(y);

@@ -57,8 +57,15 @@ pub struct WireKinematics {
     pub rate: f64,
     /// Velocity-dependent part κ of the span's acceleration, m/s².
     pub kappa: f64,
+    /// Unit vector from the anchor to the attachment point (x down-wave, z up).
+    pub direction: [f64; 2],
+}
+
+impl WireKinematics {
     /// The angle of the wire from the vertical, rad (positive leaning down-wave).
-    pub angle: f64,
+    pub fn angle(&self) -> f64 {
+        self.direction[0].atan2(self.direction[1])
+    }
 }
 
 impl WireGeometry {
@@ -142,7 +149,7 @@ impl WireGeometry {
             w,
             rate,
             kappa,
-            angle: p[0].atan2(p[1]),
+            direction: n,
         }
     }
 
