@@ -255,8 +255,13 @@ impl Recorder {
             self.times.push(step.t1);
             self.states.extend_from_slice(&self.buf);
         }
-        step.interpolate(step.t1, &mut self.buf);
-        self.extreme(step.t1);
+        // The extremes at the step's end need heave and its velocity only: interpolate the
+        // leading components up to them (`Step::interpolate` fills `out.len()` of them).
+        if step.t1 >= self.window.0 && step.t1 <= self.window.1 {
+            let k = self.heave.0.max(self.heave.1) + 1;
+            step.interpolate(step.t1, &mut self.buf[..k]);
+            self.extreme(step.t1);
+        }
     }
 
     /// The state of sample `i`.
