@@ -21,6 +21,7 @@ use std::time::Instant;
 
 use crate::study::evaluator::SimulationEvaluator;
 use crate::study::grid::{Cell, SeaStateSpec, Shard};
+use crate::study::schema::StrategyKind;
 use crate::study::sweep::{SweepOptions, run_sweep};
 use crate::study::{CellEvaluator, CellMetrics, CellRecord, Params, Status, Study};
 use crate::{Error, Result};
@@ -62,6 +63,9 @@ impl CellEvaluator for Timed<'_> {
         let r = self.inner.evaluate(p, cell, params);
         add_since(&self.evaluate_ns, t0);
         r
+    }
+    fn optimum_estimate(&self, kind: StrategyKind, sea: &SeaStateSpec) -> [Option<f64>; 2] {
+        self.inner.optimum_estimate(kind, sea)
     }
     fn wave_power_flux(&self, sea: &SeaStateSpec) -> f64 {
         self.inner.wave_power_flux(sea)

@@ -69,6 +69,7 @@ fn tuned_latching(
     let spec = JointSpec {
         axes: [axis(0.0, 0.6 * height, false), axis(1e4, 1e7, true)],
         start: [0.3 * height, damping_of(model)],
+        step: 0.25,
         max_evaluations: evaluations.max(4),
         tolerance: 1e-3,
     };

@@ -17,11 +17,13 @@
 
 use std::sync::Arc;
 
-use crate::control::Strategy;
+use crate::control::{self, Strategy};
 use crate::simulation::config::SimulationConfig;
+use crate::simulation::frequency_domain::FrequencyDomain;
 use crate::simulation::{Model, Response};
 use crate::study::bounds::PowerBounds;
 use crate::study::grid::{Cell, SeaStateSpec};
+use crate::study::schema::StrategyKind;
 use crate::study::{CellEvaluator, CellMetrics, Study};
 use crate::waves::{self, SeaState, WaveComponents, WaveExcitation};
 use crate::{Error, Result};
@@ -32,6 +34,9 @@ pub struct SimulationEvaluator {
     model: Model,
     config: SimulationConfig,
     shape: waves::SpectrumShape,
+    /// The frequency-domain model of the same body and data (the tunings' starting
+    /// estimates); `None` where it cannot be built.
+    fd: Option<FrequencyDomain>,
 }
 
 /// A cell made ready: its wave components, their excitation, and the H and T its
@@ -60,7 +65,9 @@ impl SimulationEvaluator {
             ..study.simulation.clone()
         };
         let shape = study.spectrum.clone();
+        let fd = FrequencyDomain::from_parts(model.body.clone(), model.hydro.clone()).ok();
         Ok(SimulationEvaluator {
+            fd,
             model,
             config,
             shape,
@@ -151,6 +158,37 @@ impl CellEvaluator for SimulationEvaluator {
             radiation_limit_w: p.bounds.map(|b| b.radiation_limit_w),
             stroke_limit_w: p.bounds.map(|b| b.stroke_limit_w(s.max_stroke_m)),
         })
+    }
+
+    /// At the peak period Tp: latching's threshold by the thesis's [2.60] and its duration
+    /// (Tp − T_N)/2, with no damping estimate (the radiation resistance B₃₃(ωp), the
+    /// phase-controlled optimum in linear theory, is too light in large seas: the buoy
+    /// leaves the linear model's validity there and the search may not find its way back);
+    /// declutching's duration 0 (its body's natural period T_N is below the wave's, where
+    /// declutching cannot help) with the linear damper's optimum |Z(ωp)| of the
+    /// frequency-domain model; a linear damper's |Z(ωp)|.
+    fn optimum_estimate(&self, kind: StrategyKind, sea: &SeaStateSpec) -> [Option<f64>; 2] {
+        let tp = sea.peak_period();
+        let tn = self.model.natural_period;
+        let k_pto = match &self.model.device.pto {
+            crate::simulation::PtoConfig::Ideal(p) => p.stiffness_n_per_m,
+            crate::simulation::PtoConfig::Thesis(_) => 0.0,
+        };
+        let z = self
+            .fd
+            .as_ref()
+            .and_then(|fd| fd.heave_impedance(std::f64::consts::TAU / tp, k_pto).ok())
+            .map(|(z, _)| z);
+        let magnitude = z.map(|z| z.norm());
+        match kind {
+            StrategyKind::LatchThreshold => {
+                [Some(control::threshold_thesis(sea.height(), tp, tn)), None]
+            }
+            StrategyKind::LatchDuration => [Some(control::classical_latch_duration(tp, tn)), None],
+            StrategyKind::DeclutchDuration => [(tn <= tp).then_some(0.0), magnitude],
+            StrategyKind::LinearDamping => [magnitude, None],
+            StrategyKind::None => [None, None],
+        }
     }
 
     fn wave_power_flux(&self, sea: &SeaStateSpec) -> f64 {

@@ -211,18 +211,28 @@ impl Shard {
         Ok(Shard { k, n })
     }
 
-    /// Whether the `index`-th sorted cell belongs to this shard.
+    /// Whether the `index`-th sea state (in sorted order) belongs to this shard.
     pub fn owns(&self, index: usize) -> bool {
         index % self.n == self.k - 1
     }
 
-    /// The cells of this shard, in order.
+    /// The cells of this shard, in order: every N-th sea state from the K-th, each with all
+    /// its strategies and seeds (they share its wave records and its tunings). `cells` are
+    /// sorted by key, as [`cells`] returns them.
     pub fn select(&self, cells: Vec<Cell>) -> Vec<Cell> {
-        cells
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| self.owns(*i))
-            .map(|(_, c)| c)
-            .collect()
+        let mut index = 0;
+        let mut last = None;
+        let mut out = Vec::new();
+        for c in cells {
+            let sea = (c.key.grid, c.key.i_height, c.key.i_period);
+            if last.is_some_and(|l| l != sea) {
+                index += 1;
+            }
+            last = Some(sea);
+            if self.owns(index) {
+                out.push(c);
+            }
+        }
+        out
     }
 }

@@ -120,7 +120,7 @@ impl CellMetrics {
 pub trait CellEvaluator: Sync {
     /// Per-cell precomputation shared by every evaluation of the cell's tuning (the wave
     /// record and its excitation force: common random numbers).
-    type Prepared: Sync;
+    type Prepared: Send + Sync;
 
     /// Prepares a cell (builds its sea).
     fn prepare(&self, study: &Study, cell: &Cell) -> Result<Self::Prepared>;
@@ -132,6 +132,13 @@ pub trait CellEvaluator: Sync {
         cell: &Cell,
         params: &Params,
     ) -> Result<CellMetrics>;
+
+    /// A cheap estimate of the optimum of a strategy of kind `kind` in `sea`: its control
+    /// parameter and its damping, each in its own unit (`None` where the evaluator has no
+    /// model of it; the search then starts mid-span).
+    fn optimum_estimate(&self, _kind: StrategyKind, _sea: &SeaStateSpec) -> [Option<f64>; 2] {
+        [None, None]
+    }
 
     /// Mean wave power flux per metre of crest of the sea state, W/m. The default is deep
     /// water with ρ = 1025 kg/m³, g = 9.81 m/s²: J = ρg²H²T/(32π) (regular),
@@ -300,27 +307,24 @@ pub fn run_sweep<E: CellEvaluator>(
         bar.set_style(style);
     }
     let journal_error: Mutex<Option<Error>> = Mutex::new(None);
-    // One task per sea state and seed: its preparation (the wave record and excitation) is
-    // shared by its strategies. Each cell's result depends only on the cell, never on the
+    // One task per sea state: its preparations (the wave record and excitation of each seed)
+    // are shared by its strategies, and a tuned strategy's parameters, tuned on the first
+    // seed, by its later seeds. Each cell's result depends only on the cell, never on the
     // grouping, the order or the thread.
-    let mut groups: BTreeMap<(usize, usize, usize, usize), Vec<&Cell>> = BTreeMap::new();
+    let mut groups: BTreeMap<(usize, usize, usize), Vec<&Cell>> = BTreeMap::new();
     for c in &todo {
-        groups.entry(c.key.sea_state()).or_default().push(c);
+        groups
+            .entry((c.key.grid, c.key.i_height, c.key.i_period))
+            .or_default()
+            .push(c);
     }
     // Longest first, so that no long task starts last while the other workers idle: a run
-    // takes steps in proportion to the waves it meets, so the shortest periods go first. The
-    // strategies of a sea state run as tasks of their own on its shared preparation.
+    // takes steps in proportion to the waves it meets, so the shortest periods go first.
     let mut groups: Vec<Vec<&Cell>> = groups.into_values().collect();
     groups.sort_by(|a, b| a[0].sea.period().total_cmp(&b[0].sea.period()));
     let fresh: Vec<CellRecord> = groups
         .par_iter()
-        .flat_map(|group| {
-            let prepared = evaluator.prepare(study, group[0]);
-            group
-                .par_iter()
-                .map(|cell| evaluate_prepared(study, evaluator, cell, &prepared))
-                .collect::<Vec<_>>()
-        })
+        .flat_map(|group| evaluate_sea_state(study, evaluator, group))
         .map(|rec| {
             if let Some(j) = &journal {
                 let res = j
@@ -402,65 +406,181 @@ fn params_of(kind: StrategyKind, x: f64, b: Option<f64>) -> Params {
     }
 }
 
-/// Where a joint tuning starts: the middle of the control parameter's span (the sweep
-/// knows no model of the optimum) and the ideal PTO's damping (the fixed-damping point;
-/// clamped into the search), else the geometric middle of the damping's span.
-fn joint_start(study: &Study, control: &TuneSpec, damping: &TuneSpec) -> [f64; 2] {
+/// Where a joint tuning starts, and the first simplex's step: the evaluator's estimate of
+/// the optimum ([`CellEvaluator::optimum_estimate`]) where it has one, else the middle of
+/// the control parameter's span and the ideal PTO's damping (the fixed-damping point;
+/// clamped into the search), or the geometric middle of the damping's span; steps of
+/// [`ESTIMATE_STEP`] from an estimated control parameter, else of a quarter span.
+fn joint_start(
+    study: &Study,
+    control: &TuneSpec,
+    damping: &TuneSpec,
+    estimate: [Option<f64>; 2],
+) -> ([f64; 2], f64) {
     let b = match &study.device.pto {
         crate::simulation::PtoConfig::Ideal(p) => p.damping_n_s_per_m,
         _ => (damping.lower * damping.upper).sqrt(),
     };
-    [0.5 * (control.lower + control.upper), b]
+    let start = [
+        estimate[0].unwrap_or(0.5 * (control.lower + control.upper)),
+        estimate[1].unwrap_or(b),
+    ];
+    let step = if estimate[0].is_some() {
+        ESTIMATE_STEP
+    } else {
+        0.25
+    };
+    (start, step)
+}
+
+/// The first simplex's step (a fraction of each span) from an estimated optimum: on the
+/// north-sea grid's sea states, 0.15 from the estimates reaches 1 % of the best known power
+/// in fewer simulations than a quarter span does, and 0.1 stops early on flat patches far
+/// from the optimum (docs/study-file.md).
+pub const ESTIMATE_STEP: f64 = 0.15;
+
+/// What a cell's tuning (or its one evaluation) gave: its parameters, what was measured
+/// there, the evaluations made, and whether the control parameter and the damping sit on a
+/// bound of their search (`None` where not tuned). The error is the record's message.
+type Outcome = std::result::Result<(Params, CellMetrics, usize, [Option<bool>; 2]), String>;
+
+/// The cell of the study's first seed that `cell`'s tuned parameters come from: `None` when
+/// its strategy is not tuned or `cell` is on the first seed. A strategy is tuned once per sea
+/// state, on the first seed's record, and run with those parameters on the other seeds: the
+/// setting is the sea state's (as a controller tuned on past records would use it), and the
+/// later seeds measure it on records it was not tuned on.
+fn tuning_cell(study: &Study, cell: &Cell) -> Option<Cell> {
+    let tuned = tune_spec(&study.strategies[cell.key.strategy], &cell.sea).is_some();
+    (tuned && cell.key.i_seed > 0).then(|| Cell {
+        key: CellKey {
+            i_seed: 0,
+            ..cell.key
+        },
+        sea: cell.sea,
+        seed: study.seeds.first().copied(),
+    })
 }
 
 /// Evaluates (and tunes) one cell; never fails: a failure is a record with its reason.
 pub fn evaluate_cell<E: CellEvaluator>(study: &Study, evaluator: &E, cell: &Cell) -> CellRecord {
-    evaluate_prepared(study, evaluator, cell, &evaluator.prepare(study, cell))
+    let prepared = evaluator.prepare(study, cell);
+    let outcome = match tuning_cell(study, cell) {
+        None => outcome_of(study, evaluator, cell, &prepared),
+        Some(first) => {
+            let tuning = outcome_of(study, evaluator, &first, &evaluator.prepare(study, &first));
+            at_tuned(study, evaluator, cell, &prepared, &tuning)
+        }
+    };
+    record(study, evaluator, cell, outcome)
 }
 
-/// Evaluates (and tunes) one cell on a sea state already prepared (shared by the strategies of
-/// the same sea state and seed: the preparation depends only on them).
-pub fn evaluate_prepared<E: CellEvaluator>(
+/// Evaluates the cells of one sea state (any strategies and seeds): each seed's record is
+/// prepared once, and each tuned strategy is tuned once, on the first seed (see
+/// [`tuning_cell`]), also where only its later seeds are asked for (a shard, a resumed run).
+fn evaluate_sea_state<E: CellEvaluator>(
+    study: &Study,
+    evaluator: &E,
+    group: &[&Cell],
+) -> Vec<CellRecord> {
+    let mut seeds: BTreeMap<usize, Cell> = BTreeMap::new();
+    let mut strategies: BTreeMap<usize, Vec<&Cell>> = BTreeMap::new();
+    for c in group {
+        seeds.entry(c.key.i_seed).or_insert_with(|| (*c).clone());
+        if let Some(first) = tuning_cell(study, c) {
+            seeds.entry(0).or_insert(first);
+        }
+        strategies.entry(c.key.strategy).or_default().push(c);
+    }
+    let prepared: BTreeMap<usize, Result<E::Prepared>> = seeds
+        .into_par_iter()
+        .map(|(i, c)| (i, evaluator.prepare(study, &c)))
+        .collect();
+    strategies
+        .into_par_iter()
+        .flat_map(|(_, cells)| {
+            let tuning = cells
+                .iter()
+                .find_map(|c| tuning_cell(study, c))
+                .map(|first| {
+                    let outcome = outcome_of(study, evaluator, &first, &prepared[&0]);
+                    (first, outcome)
+                });
+            let (first, tuning) = match tuning {
+                Some((first, outcome)) => (Some(first), Some(outcome)),
+                None => (None, None),
+            };
+            let mut records: Vec<CellRecord> = cells
+                .par_iter()
+                .filter(|c| first.as_ref().is_none_or(|f| f.key != c.key))
+                .map(|c| {
+                    let p = &prepared[&c.key.i_seed];
+                    let outcome = match &tuning {
+                        Some(t) => at_tuned(study, evaluator, c, p, t),
+                        None => outcome_of(study, evaluator, c, p),
+                    };
+                    record(study, evaluator, c, outcome)
+                })
+                .collect();
+            if let (Some(first), Some(tuning)) = (first, tuning)
+                && cells.iter().any(|c| c.key == first.key)
+            {
+                records.push(record(study, evaluator, &first, tuning));
+            }
+            records
+        })
+        .collect()
+}
+
+/// A later seed's run at the parameters `tuning` found on the first seed (one evaluation).
+fn at_tuned<E: CellEvaluator>(
     study: &Study,
     evaluator: &E,
     cell: &Cell,
     prepared: &Result<E::Prepared>,
-) -> CellRecord {
+    tuning: &Outcome,
+) -> Outcome {
+    let first = study.seeds.first().copied().unwrap_or_default();
+    let (params, _, _, on_bound) = tuning
+        .as_ref()
+        .map_err(|e| format!("tuning on seed {first}: {e}"))?;
+    let prepared = prepared
+        .as_ref()
+        .map_err(|e| format!("preparing the sea state: {e}"))?;
+    let m = evaluator
+        .evaluate(prepared, cell, params)
+        .map_err(|e| e.to_string())?;
+    m.power(study.objective).map_err(|e| e.to_string())?;
+    if m.outside_validity_fraction > OUTSIDE_VALIDITY_LIMIT {
+        // A tuned optimum in a large sea often sits at the limit of the linear model's
+        // validity, which the later record may cross: that record is tuned on its own.
+        return tune(study, evaluator, cell, prepared).map(|(p, m, n, b)| (p, m, n + 1, b));
+    }
+    Ok((*params, m, 1, *on_bound))
+}
+
+/// [`tune`] on a preparation that may have failed.
+fn outcome_of<E: CellEvaluator>(
+    study: &Study,
+    evaluator: &E,
+    cell: &Cell,
+    prepared: &Result<E::Prepared>,
+) -> Outcome {
+    let prepared = prepared
+        .as_ref()
+        .map_err(|e| format!("preparing the sea state: {e}"))?;
+    tune(study, evaluator, cell, prepared)
+}
+
+/// Tunes a cell's strategy on its own record where it is tuned, else evaluates it once.
+fn tune<E: CellEvaluator>(
+    study: &Study,
+    evaluator: &E,
+    cell: &Cell,
+    prepared: &E::Prepared,
+) -> Outcome {
     let strategy = &study.strategies[cell.key.strategy];
-    let grid = &study.grids[cell.key.grid];
-    let mut rec = CellRecord {
-        key: cell.key,
-        grid: grid.name.clone(),
-        wave_kind: grid.kind,
-        hs_m: cell.sea.height(),
-        te_s: cell.sea.period(),
-        tp_s: cell.sea.peak_period(),
-        strategy: strategy.name.clone(),
-        seed: cell.seed,
-        duration_s: study.simulation.duration_s,
-        damping_n_s_per_m: None,
-        latch_threshold_m: None,
-        latch_duration_s: None,
-        metrics: None,
-        wave_power_flux_w_per_m: evaluator.wave_power_flux(&cell.sea),
-        evaluations: 0,
-        on_bound: None,
-        damping_on_bound: None,
-        control_on_bound: None,
-        status: Status::Failed,
-        message: String::new(),
-    };
-    let prepared = match prepared {
-        Ok(p) => p,
-        Err(e) => {
-            rec.message = format!("preparing the sea state: {e}");
-            return rec;
-        }
-    };
     let objective = study.objective;
-    // (parameters, what was measured, evaluations, on_bound of [the control, the damping]).
-    type Outcome = (Params, CellMetrics, usize, [Option<bool>; 2]);
-    let outcome: Result<Outcome> = match (
+    match (
         &strategy.param,
         tune_spec(strategy, &cell.sea),
         strategy.joint_damping,
@@ -480,9 +600,12 @@ pub fn evaluate_prepared<E: CellEvaluator>(
                 log: true,
                 ..spec
             };
+            let estimate = evaluator.optimum_estimate(strategy.kind, &cell.sea);
+            let (start, step) = joint_start(study, &spec, &damping, estimate);
             let joint = JointSpec {
                 axes: [spec, damping],
-                start: joint_start(study, &spec, &damping),
+                start,
+                step,
                 max_evaluations: *max_evaluations,
                 tolerance: *tolerance,
             };
@@ -535,6 +658,40 @@ pub fn evaluate_prepared<E: CellEvaluator>(
                 .evaluate(prepared, cell, &params)
                 .and_then(|m| m.power(objective).map(|_| (params, m, 1, [None, None])))
         }
+    }
+    .map_err(|e| e.to_string())
+}
+
+/// The record of a cell from its outcome, with the notes its measurements call for.
+fn record<E: CellEvaluator>(
+    study: &Study,
+    evaluator: &E,
+    cell: &Cell,
+    outcome: Outcome,
+) -> CellRecord {
+    let strategy = &study.strategies[cell.key.strategy];
+    let grid = &study.grids[cell.key.grid];
+    let mut rec = CellRecord {
+        key: cell.key,
+        grid: grid.name.clone(),
+        wave_kind: grid.kind,
+        hs_m: cell.sea.height(),
+        te_s: cell.sea.period(),
+        tp_s: cell.sea.peak_period(),
+        strategy: strategy.name.clone(),
+        seed: cell.seed,
+        duration_s: study.simulation.duration_s,
+        damping_n_s_per_m: None,
+        latch_threshold_m: None,
+        latch_duration_s: None,
+        metrics: None,
+        wave_power_flux_w_per_m: evaluator.wave_power_flux(&cell.sea),
+        evaluations: 0,
+        on_bound: None,
+        damping_on_bound: None,
+        control_on_bound: None,
+        status: Status::Failed,
+        message: String::new(),
     };
     match outcome {
         Ok((params, metrics, evaluations, [control_on_bound, damping_on_bound])) => {
@@ -616,7 +773,7 @@ pub fn evaluate_prepared<E: CellEvaluator>(
                 ));
             }
         }
-        Err(e) => rec.message = e.to_string(),
+        Err(e) => rec.message = e,
     }
     rec
 }

@@ -19,7 +19,7 @@
 //! use wecstudy::study::tuning::{maximise_joint, JointSpec, TuneSpec};
 //! // A ridge with its maximum at (0.4, 3e5), the two parameters coupled.
 //! let axis = |lower, upper, log| TuneSpec { lower, upper, log, max_evaluations: 0, tolerance: 0.0 };
-//! let spec = JointSpec { axes: [axis(0.0, 1.0, false), axis(1e4, 1e7, true)], start: [0.5, 2e5],
+//! let spec = JointSpec { axes: [axis(0.0, 1.0, false), axis(1e4, 1e7, true)], start: [0.5, 2e5], step: 0.25,
 //!                        max_evaluations: 60, tolerance: 1e-6 };
 //! let f = |x: f64, b: f64| { let l = (b / 3e5).ln(); Ok((1.0 - (x - 0.4 - 0.1 * l).powi(2) - 0.2 * l * l, ())) };
 //! let out = maximise_joint(&spec, f).unwrap();
@@ -179,10 +179,14 @@ pub struct JointSpec {
     pub axes: [TuneSpec; 2],
     /// Where the first simplex is centred (clamped into the bounds).
     pub start: [f64; 2],
+    /// The first simplex's step along each axis, as a fraction of its span, in (0, 0.5]: a
+    /// quarter from a guess, less from an estimate of the optimum (a smaller simplex needs
+    /// fewer contractions, but stops early on a flat patch if it starts far away).
+    pub step: f64,
     /// Most evaluations of the objective (≥ 4: the first simplex takes 3).
     pub max_evaluations: usize,
-    /// Stop when the spread (standard deviation) of the simplex's powers falls below this
-    /// fraction of the power at the start.
+    /// Stop when the spread (standard deviation) of the three best powers evaluated falls
+    /// below this fraction of the best (once it is positive).
     pub tolerance: f64,
 }
 
@@ -228,6 +232,24 @@ struct JointObjective<'a, M, F: FnMut(f64, f64) -> Result<(f64, M)>> {
 }
 
 const BUDGET_SPENT: &str = "evaluation budget spent";
+const CONVERGED: &str = "converged";
+
+/// Whether the search has converged: after the first simplex, the three best powers
+/// evaluated have a standard deviation below `tolerance` times the best, and the best is
+/// positive. Not argmin's test on its simplex's costs, which are scaled by the power at the
+/// start: from a start outside the linear model's validity (score ≤ 0, see
+/// `CellMetrics::tuning_score`) that test stops among scores that all tend to 0 at the
+/// validity limit, before any valid point is found.
+fn converged<M>(memo: &Memo<M>, tolerance: f64) -> bool {
+    if memo.len() <= 3 {
+        return false;
+    }
+    let mut p: Vec<f64> = memo.iter().map(|m| m.1).collect();
+    p.sort_by(|a, b| b.total_cmp(a));
+    let mean = (p[0] + p[1] + p[2]) / 3.0;
+    let sd = (p[..3].iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+    p[0] > 0.0 && sd < tolerance * p[0]
+}
 
 impl<M: Clone, F: FnMut(f64, f64) -> Result<(f64, M)>> CostFunction for JointObjective<'_, M, F> {
     type Param = Vec<f64>;
@@ -280,6 +302,9 @@ impl<M: Clone, F: FnMut(f64, f64) -> Result<(f64, M)>> CostFunction for JointObj
                         Err(argmin::core::Error::msg("evaluation failed"))
                     };
                 }
+                if converged(&self.memo.borrow(), self.spec.tolerance) {
+                    return Err(argmin::core::Error::msg(CONVERGED));
+                }
                 self.memo.borrow().last().map_or(f64::NAN, |m| m.1)
             }
         };
@@ -294,7 +319,7 @@ impl<M: Clone, F: FnMut(f64, f64) -> Result<(f64, M)>> CostFunction for JointObj
 /// Maximises `f(x₁, x₂) = (power, metrics)` over `spec`'s box with argmin's Nelder–Mead on
 /// the unit square (each axis linear or logarithmic as its [`TuneSpec`] says; a point
 /// outside is evaluated at its projection and penalised by its distance). It stops when the
-/// simplex's powers agree to `spec.tolerance` or the budget is spent, and returns the best
+/// three best powers agree to `spec.tolerance` or the budget is spent, and returns the best
 /// point evaluated. An error of `f` stops the tuning and is returned.
 pub fn maximise_joint<M: Clone, F: FnMut(f64, f64) -> Result<(f64, M)>>(
     spec: &JointSpec,
@@ -325,6 +350,12 @@ pub fn maximise_joint<M: Clone, F: FnMut(f64, f64) -> Result<(f64, M)>>(
             "must be at least 4 for a joint tuning",
         ));
     }
+    if !(spec.step > 0.0 && spec.step <= 0.5) {
+        return Err(Error::invalid(
+            "tune",
+            format!("first step {} must be in (0, 0.5]", spec.step),
+        ));
+    }
     if !(spec.tolerance > 0.0 && spec.tolerance.is_finite()) {
         return Err(Error::invalid("tune.tolerance", "must be finite and > 0"));
     }
@@ -338,15 +369,16 @@ pub fn maximise_joint<M: Clone, F: FnMut(f64, f64) -> Result<(f64, M)>>(
             }
         })
         .collect();
-    // The first simplex: the start and a step of a quarter of each span, inwards.
-    let step = |u: f64| if u + 0.25 <= 1.0 { u + 0.25 } else { u - 0.25 };
+    // The first simplex: the start and a step of `spec.step` along each axis, inwards.
+    let st = spec.step;
+    let step = |u: f64| if u + st <= 1.0 { u + st } else { u - st };
     let simplex = vec![
         u0.clone(),
         vec![step(u0[0]), u0[1]],
         vec![u0[0], step(u0[1])],
     ];
     let solver = NelderMead::new(simplex)
-        .with_sd_tolerance(spec.tolerance)
+        .with_sd_tolerance(0.0)
         .map_err(|e| Error::numerical(format!("tuning: {e}")))?;
     let (memo, error) = (RefCell::new(Vec::new()), RefCell::new(None));
     let problem = JointObjective {
@@ -367,6 +399,7 @@ pub fn maximise_joint<M: Clone, F: FnMut(f64, f64) -> Result<(f64, M)>>(
     }
     if let Err(e) = run
         && !e.to_string().contains(BUDGET_SPENT)
+        && !e.to_string().contains(CONVERGED)
     {
         return Err(Error::numerical(format!("tuning failed: {e}")));
     }

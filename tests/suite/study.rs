@@ -744,6 +744,26 @@ fn shards_partition_the_cells_exactly_once() {
         }
     }
     assert_eq!(seen.len(), all.len());
+    // Whole sea states: each shard holds every strategy and seed of the sea states it owns.
+    for k in 1..=5 {
+        let part = (Shard { k, n: 5 }).select(all.clone());
+        for c in &part {
+            let sea = (c.key.grid, c.key.i_height, c.key.i_period);
+            let whole = all
+                .iter()
+                .filter(|d| (d.key.grid, d.key.i_height, d.key.i_period) == sea)
+                .count();
+            let held = part
+                .iter()
+                .filter(|d| (d.key.grid, d.key.i_height, d.key.i_period) == sea)
+                .count();
+            assert_eq!(
+                held, whole,
+                "shard {k}/5 splits the sea state of {:?}",
+                c.key
+            );
+        }
+    }
     assert!(
         Shard::parse("0/3").is_err() && Shard::parse("4/3").is_err() && Shard::parse("x").is_err()
     );
@@ -1087,4 +1107,44 @@ fn cells_parquet_reads_back_to_the_records_written() {
     output::write_study(&study, &records, &output::study_metadata(&study, "t", None)).unwrap();
     let (back, _) = output::read_cells(&study.output_dir.join("cells.parquet")).unwrap();
     assert_eq!(back, records);
+}
+
+#[test]
+fn later_seeds_run_at_the_parameters_tuned_on_the_first_and_alone_give_the_same_record() {
+    let study = study_in(Path::new("/tmp/never-written"));
+    let ev = Analytic { fail_above: 99.0 };
+    let recs = run_sweep(&study, &ev, &SweepOptions::default()).unwrap();
+    let key = |r: &CellRecord| (r.key.grid, r.key.i_height, r.key.i_period, r.key.strategy);
+    for r in recs.iter().filter(|r| r.key.i_seed > 0) {
+        let first = recs
+            .iter()
+            .find(|f| f.key.i_seed == 0 && key(f) == key(r))
+            .expect("the first seed's cell");
+        assert!(first.evaluations > 1, "the first seed is tuned: {first:?}");
+        assert_eq!(r.evaluations, 1, "one run at the tuned parameters: {r:?}");
+        assert_eq!(
+            (r.latch_threshold_m, r.damping_n_s_per_m, r.on_bound),
+            (
+                first.latch_threshold_m,
+                first.damping_n_s_per_m,
+                first.on_bound
+            )
+        );
+        // The analytic seeds scale the power by 1 + 0.01 (seed mod 5): same parameters, so
+        // the powers are in that ratio.
+        let (p, p1) = (
+            r.metrics.unwrap().mean_power_mech_w,
+            first.metrics.unwrap().mean_power_mech_w,
+        );
+        assert!((p / p1 - 1.02 / 1.01).abs() < 1e-12, "{p} vs {p1}");
+    }
+    // A later seed's cell evaluated alone (as a shard or a resumed run may) tunes on the
+    // first seed again and gives the sweep's record exactly.
+    let cell = study
+        .cells()
+        .into_iter()
+        .find(|c| c.key.i_seed == 1)
+        .unwrap();
+    let alone = wecstudy::study::sweep::evaluate_cell(&study, &ev, &cell);
+    assert_eq!(Some(&alone), recs.iter().find(|r| r.key == cell.key));
 }
