@@ -12,9 +12,11 @@
 //! # Ok(()) }
 //! ```
 //!
-//! No warm start between neighbouring sea states: each cell's tuning starts from its own
-//! bounds only, which is what keeps a cell's result independent of which cells ran before
-//! it on the same thread.
+//! No warm start between neighbouring sea states: each tuning starts from its own bounds
+//! and the evaluator's estimate for its sea state only, which is what keeps a cell's result
+//! independent of which cells ran before it on the same thread. Within a sea state, a tuned
+//! strategy is tuned on the first seed and its later seeds run at those parameters (a pure
+//! function of the study, recomputed wherever a later seed needs it).
 
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
