@@ -2,8 +2,8 @@
 //! (cells, simulations, AEP, energy balance, failed cells) and the exit status.
 //!
 //! ```text
-//! north_sea: 1080 cells (0 failed), 15362 simulations in 127.2 s on 2 threads
-//!   AEP phase_control             874.3 MWh/yr  (grid covers 93.8 % of the year)
+//! north_sea: 1080 cells (0 failed), 6571 simulations in 14.1 s on 2 threads
+//!   AEP phase_control             894.7 MWh/yr  (grid covers 93.8 % of the year)
 //! ```
 
 use std::path::PathBuf;
