@@ -1,7 +1,8 @@
 //! `wecstudy bench pto`: 1200 s of the whole WEC with the thesis's PTO (wire, oscillator, gas
 //! spring, clutched flywheels, latching) on one core — regular and irregular seas, phase
 //! control, no control and linear damping — with the one-off costs (radiation fit, excitation
-//! synthesis) timed apart from the integration.
+//! synthesis) timed apart from the integration, and each run's energy-balance residual (the
+//! one rule: below 1e-4 of the absorbed energy at the default tolerances).
 //!
 //! ```no_run
 //! wecstudy::bench::pto::run().unwrap();
@@ -106,7 +107,7 @@ pub fn run() -> anyhow::Result<()> {
         sim.rtol, sim.atol
     );
     println!(
-        "{:<7} {:<10} {:<15} {:>9} {:>10} {:>8} {:>10} {:>7} {:>9} {:>9}",
+        "{:<7} {:<10} {:<15} {:>9} {:>10} {:>8} {:>10} {:>7} {:>9} {:>9} {:>9}",
         "dofs",
         "sea",
         "control",
@@ -116,7 +117,8 @@ pub fn run() -> anyhow::Result<()> {
         "integ (ms)",
         "steps",
         "events",
-        "P_el (kW)"
+        "P_el (kW)",
+        "balance"
     );
     let latch = Strategy::LatchThreshold {
         threshold_m: None,
@@ -170,7 +172,7 @@ pub fn run() -> anyhow::Result<()> {
                     (None, None) => r.summary.mean_power_mech_w,
                 };
                 println!(
-                    "{:<7} {:<10} {:<15} {:>9.2} {:>10.1} {:>8.1} {:>10.1} {:>7} {:>9} {:>9.1}",
+                    "{:<7} {:<10} {:<15} {:>9.2} {:>10.1} {:>8.1} {:>10.1} {:>7} {:>9} {:>9.1} {:>9.1e}",
                     dofs.join("+"),
                     sea_name,
                     name,
@@ -180,7 +182,8 @@ pub fn run() -> anyhow::Result<()> {
                     best_integration,
                     r.summary.steps,
                     r.summary.events,
-                    p / 1e3
+                    p / 1e3,
+                    r.summary.energy_residual
                 );
             }
         }
