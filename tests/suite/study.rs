@@ -547,15 +547,21 @@ fn good() -> String {
     study_text(Path::new("/tmp/never-written"), "")
 }
 
+/// Asserts that parsing `text` fails with an error that starts with `bad.toml:<line>:`, the
+/// line being the first one `at` picks, and that names each of `names`.
+fn assert_error_at(text: &str, at: impl Fn(&str) -> bool, names: &[&str]) {
+    let err = parse_err(text);
+    let line = text.lines().position(at).expect("the line to point at") + 1;
+    assert!(
+        err.starts_with(&format!("bad.toml:{line}:")) && names.iter().all(|n| err.contains(n)),
+        "{err}"
+    );
+}
+
 #[test]
 fn an_unknown_key_is_an_error_naming_it_and_its_line() {
     let text = good().replace("gamma = 3.3", "gamma = 3.3\ngama = 3.3");
-    let err = parse_err(&text);
-    let line = text.lines().position(|l| l.starts_with("gama")).unwrap() + 1;
-    assert!(
-        err.starts_with(&format!("bad.toml:{line}:")) && err.contains("gama"),
-        "{err}"
-    );
+    assert_error_at(&text, |l| l.starts_with("gama"), &["gama"]);
 }
 
 #[test]
@@ -564,12 +570,7 @@ fn an_unknown_key_inside_device_is_an_error_naming_it_and_its_line() {
         "[simulation]",
         "[device]\nmass_kg = 25000\nmas_kg = 1\n\n[simulation]",
     );
-    let err = parse_err(&text);
-    let line = text.lines().position(|l| l.starts_with("mas_kg")).unwrap() + 1;
-    assert!(
-        err.starts_with(&format!("bad.toml:{line}:")) && err.contains("mas_kg"),
-        "{err}"
-    );
+    assert_error_at(&text, |l| l.starts_with("mas_kg"), &["mas_kg"]);
 }
 
 #[test]
@@ -600,16 +601,7 @@ fn an_electrical_objective_for_the_thesis_ptos_damping_baseline_is_an_error() {
 #[test]
 fn a_wrong_type_is_an_error_naming_the_line() {
     let text = good().replace("duration_s = 300.0", "duration_s = \"long\"");
-    let err = parse_err(&text);
-    let line = text
-        .lines()
-        .position(|l| l.starts_with("duration_s"))
-        .unwrap()
-        + 1;
-    assert!(
-        err.starts_with(&format!("bad.toml:{line}:")) && err.contains("duration_s"),
-        "{err}"
-    );
+    assert_error_at(&text, |l| l.starts_with("duration_s"), &["duration_s"]);
 }
 
 #[test]
@@ -618,29 +610,13 @@ fn an_empty_hs_list_is_an_error_naming_the_key_and_line() {
         "hs_m = { start = 0.5, stop = 3.0, step = 0.5 }",
         "hs_m = []",
     );
-    let err = parse_err(&text);
-    let line = text.lines().position(|l| l.starts_with("hs_m")).unwrap() + 1;
-    assert!(
-        err.starts_with(&format!("bad.toml:{line}:"))
-            && err.contains("grid[0].hs_m")
-            && err.contains("empty"),
-        "{err}"
-    );
+    assert_error_at(&text, |l| l.starts_with("hs_m"), &["grid[0].hs_m", "empty"]);
 }
 
 #[test]
 fn a_lower_bound_above_the_upper_is_an_error_naming_the_key_and_line() {
     let text = good().replace("lower = 1e4, upper = 1e7", "lower = 1e7, upper = 1e4");
-    let err = parse_err(&text);
-    let line = text
-        .lines()
-        .position(|l| l.contains("lower = 1e7"))
-        .unwrap()
-        + 1;
-    assert!(
-        err.starts_with(&format!("bad.toml:{line}:")) && err.contains("strategy[1].tune"),
-        "{err}"
-    );
+    assert_error_at(&text, |l| l.contains("lower = 1e7"), &["strategy[1].tune"]);
 }
 
 #[test]
