@@ -1,6 +1,6 @@
 //! The core benchmark: one 1200 s irregular sea state (JONSWAP γ = 3.3, Hs = 2.26 m,
 //! Te = 8 s, seed 1) on the built-in buoy with threshold latching at the default
-//! tolerances (rtol 1e-5, atol 1e-6), series off as in a sweep. Target: < 20 ms of
+//! tolerances (rtol 1e-5, atol 1e-7), series off as in a sweep. Target: < 20 ms of
 //! integration on one core (release build).
 //!
 //! ```no_run

@@ -20,7 +20,7 @@
 //! let surge: DeviceConfig = toml::from_str("dofs = [\"surge\", \"heave\"]").unwrap();
 //! assert!(surge.validate().unwrap_err().to_string().contains("device.dofs"));
 //! let sim = SimulationConfig::default();
-//! assert_eq!((sim.rtol, sim.atol), (1e-5, 1e-6));
+//! assert_eq!((sim.rtol, sim.atol), (1e-5, 1e-7));
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -605,9 +605,15 @@ pub struct SimulationConfig {
     /// Why tighter than the thesis: the energy balance of a run (work of the waves =
     /// ΔE + radiated + drag + absorbed) closes only to the integration error, which scales
     /// with rtol. At the thesis's 1e-4 / 1e-5 it closes to 1–2·10⁻⁴ of the absorbed energy
-    /// on the built-in buoy; at 1e-5 / 1e-6 to ≈1.5·10⁻⁵, for about 1.5× the steps.
+    /// on the built-in buoy; at the defaults to ≈1.5·10⁻⁵, for about 1.5× the steps.
     pub rtol: f64,
-    /// Absolute tolerance of the integrator (default 1e-6; thesis: 1e-5).
+    /// Absolute tolerance of the integrator (default 1e-7, rtol × 1 cm; thesis: 1e-5).
+    ///
+    /// Why so small: where the states are small the absolute tolerance, not the relative
+    /// one, sets the step, and the energy balance then closes only to what atol allows. In
+    /// the smallest sea of the north-sea grid (Hs 0.5 m, Te 4 s) the linear-damping baseline
+    /// closes to 1.2–1.7·10⁻⁴ at atol 1e-6 whatever the rtol (1.2·10⁻⁴ at rtol 1e-7), to
+    /// 4·10⁻⁵ at 1e-7. In the design wave atol 1e-7 costs 0.1 % more steps.
     pub atol: f64,
     /// Interval of the written time series, s (default 0.1; 0 writes every accepted step).
     pub output_dt_s: f64,
@@ -631,7 +637,7 @@ impl Default for SimulationConfig {
             ramp_s: 20.0,
             transient_s: 100.0,
             rtol: 1e-5,
-            atol: 1e-6,
+            atol: 1e-7,
             output_dt_s: 0.1,
             max_step_s: None,
             max_steps: 10_000_000,

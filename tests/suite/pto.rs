@@ -1480,3 +1480,51 @@ fn test_consistency_of_the_hydrodynamics_and_radiation_model_across_pto_kinds() 
         }
     }
 }
+
+/// The default tolerances close the energy balance where it is hardest: the linear-damping
+/// baseline in the smallest sea of the north-sea grid (Hs 0.5 m, Te 4 s, 900 s, three seeds),
+/// whose states are so small that the absolute tolerance sets the step. With either PTO the
+/// residual stays below the limit every run is held to (4.1e-5 thesis, 2.7e-5 ideal; at the
+/// former default atol 1e-6 they reached 1.7e-4 and 1.1e-4).
+#[test]
+fn the_smallest_north_sea_seas_linear_damping_closes_its_energy_balance_at_the_default_tolerances()
+{
+    use wecstudy::simulation::IdealPtoConfig;
+    use wecstudy::simulation::response::ENERGY_RESIDUAL_LIMIT;
+    let builtin = HydroData::builtin().unwrap();
+    let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 0.5, 4.0);
+    let damping = Strategy::LinearDamping {
+        damping_n_s_per_m: 3.0e5,
+    };
+    for (name, pto) in [
+        ("ideal", PtoConfig::Ideal(IdealPtoConfig::default())),
+        ("thesis", PtoConfig::Thesis(ThesisPtoConfig::default())),
+    ] {
+        let dev = DeviceConfig {
+            pto,
+            ..Default::default()
+        };
+        let model = Model::new(&dev, &builtin).unwrap();
+        for seed in 1..=3 {
+            let sim = SimulationConfig {
+                duration_s: 900.0,
+                seed,
+                keep_series: false,
+                ..Default::default()
+            };
+            let s = run(&model, &sea, &damping, &sim).summary;
+            eprintln!(
+                "{name} PTO, seed {seed}: {:.3} kW, residual {:.2e}",
+                s.mean_power_mech_w / 1e3,
+                s.energy_residual
+            );
+            assert_eq!(s.status, "finished");
+            assert!(s.mean_power_mech_w > 0.0);
+            assert!(
+                s.energy_residual < ENERGY_RESIDUAL_LIMIT,
+                "{name} PTO, seed {seed}: {:.2e}",
+                s.energy_residual
+            );
+        }
+    }
+}
