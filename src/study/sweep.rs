@@ -463,17 +463,12 @@ fn tuning_cell(study: &Study, cell: &Cell) -> Option<Cell> {
     })
 }
 
-/// Evaluates (and tunes) one cell; never fails: a failure is a record with its reason.
+/// Evaluates (and tunes) one cell, as the sweep does (a later seed's tuned strategy is tuned
+/// on the first seed's record); never fails: a failure is a record with its reason.
 pub fn evaluate_cell<E: CellEvaluator>(study: &Study, evaluator: &E, cell: &Cell) -> CellRecord {
-    let prepared = evaluator.prepare(study, cell);
-    let outcome = match tuning_cell(study, cell) {
-        None => outcome_of(study, evaluator, cell, &prepared),
-        Some(first) => {
-            let tuning = outcome_of(study, evaluator, &first, &evaluator.prepare(study, &first));
-            at_tuned(study, evaluator, cell, &prepared, &tuning)
-        }
-    };
-    record(study, evaluator, cell, outcome)
+    let mut records = evaluate_sea_state(study, evaluator, &[cell]);
+    debug_assert_eq!(records.len(), 1);
+    records.swap_remove(0)
 }
 
 /// Evaluates the cells of one sea state (any strategies and seeds): each seed's record is
