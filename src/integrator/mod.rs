@@ -216,6 +216,9 @@ pub struct Dopri5 {
     g0: Vec<f64>,
     g1: Vec<f64>,
     gt: Vec<f64>,
+    /// Scratch for the iterates of event location (apart from `gt`, which holds the probe's
+    /// values while the step's switches are scanned).
+    gs: Vec<f64>,
     dg0: Vec<f64>,
     dg1: Vec<f64>,
     rates: bool,
@@ -238,6 +241,7 @@ impl Dopri5 {
             g0: Vec::new(),
             g1: Vec::new(),
             gt: Vec::new(),
+            gs: Vec::new(),
             dg0: Vec::new(),
             dg1: Vec::new(),
             rates: false,
@@ -396,24 +400,29 @@ impl Dopri5 {
     /// error-controlled part only; `None` when the step or its estimate is not finite.
     fn error_norm(&self, y: &[f64], h: f64, nerr: usize) -> Option<f64> {
         let (rtol, atol) = (self.opts.rtol, self.opts.atol);
-        for i in 0..self.n {
-            if !self.y1[i].is_finite() || !self.k[6][i].is_finite() {
-                return None;
-            }
+        let n = self.n;
+        // Slices of their known lengths first, so that the loops carry no bounds checks.
+        let (y1, k7) = (&self.y1[..n], &self.k[6][..n]);
+        if y1.iter().chain(k7).any(|v| !v.is_finite()) {
+            return None;
         }
         if nerr == 0 {
             return Some(0.0);
         }
+        let [k1, _, k3, k4, k5, k6, _] = &self.k;
+        let (k1, k3, k4, k5, k6) = (
+            &k1[..nerr],
+            &k3[..nerr],
+            &k4[..nerr],
+            &k5[..nerr],
+            &k6[..nerr],
+        );
+        let (y, y1, k7) = (&y[..nerr], &y1[..nerr], &k7[..nerr]);
         let mut err = 0.0;
         for i in 0..nerr {
-            let e = h
-                * (E1 * self.k[0][i]
-                    + E3 * self.k[2][i]
-                    + E4 * self.k[3][i]
-                    + E5 * self.k[4][i]
-                    + E6 * self.k[5][i]
-                    + E7 * self.k[6][i]);
-            let sc = atol + rtol * y[i].abs().max(self.y1[i].abs());
+            let e =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let sc = atol + rtol * y[i].abs().max(y1[i].abs());
             err += (e / sc) * (e / sc);
         }
         let err = (err / nerr as f64).sqrt();
@@ -422,20 +431,27 @@ impl Dopri5 {
 
     /// The continuous extension of the accepted step of length `h` from `y` (into `self.r`).
     fn dense_coefficients(&mut self, y: &[f64], h: f64) {
-        for i in 0..self.n {
-            let ydiff = self.y1[i] - y[i];
-            let bspl = h * self.k[0][i] - ydiff;
-            self.r[0][i] = y[i];
-            self.r[1][i] = ydiff;
-            self.r[2][i] = bspl;
-            self.r[3][i] = ydiff - h * self.k[6][i] - bspl;
-            self.r[4][i] = h
-                * (D1 * self.k[0][i]
-                    + D3 * self.k[2][i]
-                    + D4 * self.k[3][i]
-                    + D5 * self.k[4][i]
-                    + D6 * self.k[5][i]
-                    + D7 * self.k[6][i]);
+        let n = self.n;
+        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
+        let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
+        let (y, y1) = (&y[..n], &self.y1[..n]);
+        let [r0, r1, r2, r3, r4] = &mut self.r;
+        let (r0, r1, r2, r3, r4) = (
+            &mut r0[..n],
+            &mut r1[..n],
+            &mut r2[..n],
+            &mut r3[..n],
+            &mut r4[..n],
+        );
+        for i in 0..n {
+            let ydiff = y1[i] - y[i];
+            let bspl = h * k1[i] - ydiff;
+            r0[i] = y[i];
+            r1[i] = ydiff;
+            r2[i] = bspl;
+            r3[i] = ydiff - h * k7[i] - bspl;
+            r4[i] =
+                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
     }
 
@@ -552,6 +568,7 @@ impl Dopri5 {
             self.g0.resize(ns, 0.0);
             self.g1.resize(ns, 0.0);
             self.gt.resize(ns, 0.0);
+            self.gs.resize(ns, 0.0);
             self.dg0.resize(ns, f64::NAN);
             self.dg1.resize(ns, f64::NAN);
             self.armed.resize(ns, false);
@@ -679,9 +696,8 @@ impl Dopri5 {
                 dense_eval(&refs, t, h, c, &mut self.yt);
                 dense_rate(&refs, t, h, c, &mut self.ydt);
             }
-            sys.switches(c, &self.yt, &mut self.gt[..ns]);
+            let gc = sys.switch(k, c, &self.yt, &mut self.gs[..ns]);
             stats.switch_evals += 1;
-            let gc = self.gt[k];
             (t_ext, g_ext) = (c, gc);
             if sys.direction(k).fires(self.g0[k], gc) || gc == 0.0 {
                 break; // crossed before the extremum: enough to bracket the first crossing
@@ -689,10 +705,10 @@ impl Dopri5 {
             if b - a <= tol {
                 break;
             }
-            if !sys.switch_rates(c, &self.yt, &self.ydt, &mut self.gt[..ns]) {
+            if !sys.switch_rates(c, &self.yt, &self.ydt, &mut self.gs[..ns]) {
                 break;
             }
-            let dc = self.gt[k];
+            let dc = self.gs[k];
             if !dc.is_finite() {
                 break;
             }
@@ -752,9 +768,8 @@ impl Dopri5 {
                 let refs = coeffs(&self.r);
                 dense_eval(&refs, t, h, c, &mut self.yt);
             }
-            sys.switches(c, &self.yt, &mut self.gt[..ns]);
+            let gc = sys.switch(k, c, &self.yt, &mut self.gs[..ns]);
             stats.switch_evals += 1;
-            let gc = self.gt[k];
             let crossed_at_c = sys.direction(k).fires(ga, gc) || gc == 0.0;
             if crossed_at_c {
                 b = c;
@@ -900,6 +915,52 @@ mod tests {
         let mut y = [0.0];
         Dopri5::new(1, Options::default()).integrate(&mut sys, 0.0, &mut y, 20.0, |_| {});
         assert!(sys.fired.is_empty(), "{:?}", sys.fired);
+    }
+
+    /// y = t, with g₀ = t (0.9 − t), g₁ = 0.8 − t and g₂ = t (0.5 − t), all falling: g₀ and g₂
+    /// are zero at the start, so they are armed from the probe a little way into the first step.
+    struct ThreeSwitches;
+    impl HybridSystem for ThreeSwitches {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _y: &[f64], dy: &mut [f64]) {
+            dy[0] = 1.0;
+        }
+        fn n_switches(&self) -> usize {
+            3
+        }
+        fn switches(&mut self, _t: f64, y: &[f64], g: &mut [f64]) {
+            g[0] = y[0] * (0.9 - y[0]);
+            g[1] = 0.8 - y[0];
+            g[2] = y[0] * (0.5 - y[0]);
+        }
+        fn direction(&self, _k: usize) -> Direction {
+            Direction::Falling
+        }
+        fn on_event(&mut self, _k: usize, _t: f64, _y: &mut [f64]) -> EventAction {
+            EventAction::Stop
+        }
+    }
+
+    /// Locating one switch's crossing must not overwrite the probe values another switch is
+    /// armed with in the same step: in one step over [0, 1] the probe (for g₀) also holds g₂'s
+    /// value, g₁ is located next (at 0.8), and g₂ must still be armed with its probe value,
+    /// so that its earlier crossing at 0.5 is the event.
+    #[test]
+    fn a_switch_armed_at_the_probe_keeps_the_probe_value_while_another_is_located() {
+        let opts = Options {
+            initial_step: Some(1.0),
+            ..Options::default()
+        };
+        let mut y = [0.0];
+        let out = Dopri5::new(1, opts).integrate(&mut ThreeSwitches, 0.0, &mut y, 2.0, |_| {});
+        let Status::Stopped { t, switch } = out.status else {
+            panic!("{:?}", out.status)
+        };
+        assert_eq!(switch, 2, "at t = {t}");
+        assert!((t - 0.5).abs() < 1e-9, "{t}");
+        assert_eq!(out.stats.accepted, 1);
     }
 
     #[test]

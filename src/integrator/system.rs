@@ -79,6 +79,15 @@ pub trait HybridSystem {
     fn n_switches(&self) -> usize;
     /// The switching functions g_k(t, y), k < [`HybridSystem::n_switches`], of the current mode.
     fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]);
+    /// Switching function `k` alone at (t, y), what event location calls at each iterate;
+    /// `scratch` has room for all of them. The default evaluates them all
+    /// ([`HybridSystem::switches`]); a system whose functions differ in cost (one needs the
+    /// whole right-hand side, another only a position) may evaluate just `k`, to the same
+    /// bits as `switches` gives it.
+    fn switch(&mut self, k: usize, t: f64, y: &[f64], scratch: &mut [f64]) -> f64 {
+        self.switches(t, y, scratch);
+        scratch[k]
+    }
     /// dg_k/dt along the solution at (t, y), with ẏ = `dy` already evaluated, into `dg`
     /// (k < [`HybridSystem::n_switches`]); returns whether rates are given at all.
     ///
