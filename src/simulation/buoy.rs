@@ -402,18 +402,45 @@ impl Buoy {
         }
     }
 
+    /// Every force at (t, y) into [`Buoy::parts`] and their sum into [`Buoy::total`], with
+    /// the external force `f` on heave alone, and the radiation states' derivatives into `dz`
+    /// when given (length n_r, in the same pass); returns η(t) and the hydrodynamic forces'
+    /// powers (`constraint` 0). For a PTO whose mechanics are coupled to the buoy's (the
+    /// thesis's wire), which solves the accelerations itself from these forces and
+    /// [`Buoy::inertia_inverse`]; [`Buoy::rhs`] is this plus the buoy's own accelerations.
+    #[inline]
+    pub fn loads_heave(&mut self, t: f64, y: &[f64], f: f64, dz: Option<&mut [f64]>) -> BuoyRates {
+        let h = self.body.heave;
+        let ext = |k| if k == h { f } else { 0.0 };
+        if self.n == 1 {
+            self.loads_n::<1>(t, y, ext, dz)
+        } else {
+            self.loads_n::<0>(t, y, ext, dz)
+        }
+    }
+
+    /// The sum of the forces of the last [`Buoy::rhs`] or [`Buoy::loads_heave`] call, per
+    /// DOF (excitation + hydrostatic + radiation + drag + external), N or N·m.
+    pub fn total(&self) -> &[f64] {
+        &self.total
+    }
+
+    /// (M + A∞)⁻¹, row-major n×n.
+    pub fn inertia_inverse(&self) -> &[f64] {
+        &self.inv_free
+    }
+
+    /// [`Buoy::load`], then the total force and the powers of the hydrodynamic forces.
     #[inline(always)]
-    fn dynamics_n<const N: usize>(
+    fn loads_n<const N: usize>(
         &mut self,
         t: f64,
         y: &[f64],
-        dy: &mut [f64],
         ext: impl Fn(usize) -> f64,
-        held: bool,
+        dz: Option<&mut [f64]>,
     ) -> BuoyRates {
         let n = self.dofs::<N>();
-        let (own, dz) = dy.split_at_mut(2 * n);
-        let eta = self.load::<N>(t, y, ext, Some(dz));
+        let eta = self.load::<N>(t, y, ext, dz);
         let v = &y[n..2 * n];
         let mut r = BuoyRates {
             eta,
@@ -429,6 +456,23 @@ impl Buoy {
             r.p_rad -= rad[k] * v[k];
             r.p_drag -= drag[k] * v[k];
         }
+        r
+    }
+
+    #[inline(always)]
+    fn dynamics_n<const N: usize>(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+        ext: impl Fn(usize) -> f64,
+        held: bool,
+    ) -> BuoyRates {
+        let n = self.dofs::<N>();
+        let (own, dz) = dy.split_at_mut(2 * n);
+        let mut r = self.loads_n::<N>(t, y, ext, Some(dz));
+        let v = &y[n..2 * n];
+        let total = &self.total[..n];
         let (dq, acc) = own.split_at_mut(n);
         dq.copy_from_slice(v);
         if held {

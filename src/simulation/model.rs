@@ -147,7 +147,7 @@ impl Model {
             PtoConfig::Ideal(_) => None,
             PtoConfig::Thesis(p) => Some(Arc::new(super::thesis_pto::ThesisDevice::from_parts(
                 hydro.clone(),
-                (*radiation).clone(),
+                radiation.clone(),
                 device,
                 p,
             )?)),

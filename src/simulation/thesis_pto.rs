@@ -15,6 +15,11 @@
 //! # Ok(()) }
 //! ```
 //!
+//! # The buoy
+//! The buoy is the [`Buoy`] every PTO runs on (the model's body, radiation model and
+//! excitation): it gives the forces on the hull and (M + A∞)⁻¹, and this system solves the
+//! accelerations with the wire's coupling to the oscillator [3.7–3.10].
+//!
 //! # State and modes
 //! y = [q, q̇, z (radiation), x_osc, ẋ_osc, ξ̇₁, ξ̇₂ | energy accumulators]. The accumulators
 //! (excitation work, radiated, drag, friction, damping, generator shaft and electrical energy,
@@ -52,6 +57,8 @@
 // Index loops over small row-major matrices read more clearly than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
 
+use std::sync::Arc;
+
 use crate::body::Body;
 use crate::control::{Controller, Crossing, Latch, LatchSide, Strategy};
 use crate::hydro::{Dof, HydroData};
@@ -60,6 +67,7 @@ use crate::pto::thesis::oscillator::{Accelerations, Mode, PtoState};
 use crate::pto::thesis::wire::{WireKinematics, plastic_impact, quad};
 use crate::pto::thesis::{BuoyStatics, ThesisPto, ThesisPtoConfig, WireModel};
 use crate::radiation::{FitOptions, RadiationModel, fit};
+use crate::simulation::buoy::Buoy;
 use crate::simulation::config::{DeviceConfig, RadiationMethod, SimulationConfig};
 use crate::simulation::ideal::LatchInterval;
 use crate::simulation::layout::StateLayout;
@@ -106,8 +114,8 @@ const A_IMPACT_WIRE: usize = 11;
 pub struct ThesisDevice {
     /// The hydrodynamic data over the modelled DOFs.
     pub hydro: HydroData,
-    /// The stacked radiation state-space model.
-    pub radiation: RadiationModel,
+    /// The stacked radiation state-space model (the model's own, shared).
+    pub radiation: Arc<RadiationModel>,
     /// The assembled PTO.
     pub pto: ThesisPto,
     /// Position of heave in the model DOFs.
@@ -154,7 +162,7 @@ impl ThesisDevice {
             h.n_dofs(),
         );
         let rf = fit(&h, &opts)?;
-        let radiation = RadiationModel::from_fit(&rf);
+        let radiation = Arc::new(RadiationModel::from_fit(&rf));
         Self::from_parts(h, radiation, dev, pto_cfg)
     }
 
@@ -162,7 +170,7 @@ impl ThesisDevice {
     /// to it (for sweeps that reuse one fit, and for tests).
     pub fn from_parts(
         hydro: HydroData,
-        radiation: RadiationModel,
+        radiation: Arc<RadiationModel>,
         dev: &DeviceConfig,
         pto_cfg: &ThesisPtoConfig,
     ) -> Result<ThesisDevice> {
@@ -245,7 +253,8 @@ pub use super::thesis_response::{EnergyAccount, ThesisDetail};
 /// The hybrid system (public so that tests and benchmarks can drive it directly).
 pub struct ThesisSystem<'a> {
     dev: &'a ThesisDevice,
-    exc: &'a WaveExcitation,
+    /// The buoy every PTO shares: body, radiation memory and excitation, and its forces.
+    buoy: Buoy,
     ctl: Controller,
     mu_damp: f64,
     /// Current mode.
@@ -262,14 +271,6 @@ pub struct ThesisSystem<'a> {
     xd: usize,
     fw: [usize; 2],
     acc: usize,
-    /// The body's M + A∞, its inverse and C, row-major n×n, and its drag coefficients: copies
-    /// of [`ThesisDevice::body`]'s in the layout the right-hand side reads.
-    inertia: [f64; 9],
-    inertia_inv: [f64; 9],
-    stiffness: [f64; 9],
-    drag: [f64; 3],
-    fexc: [f64; 3],
-    frad: [f64; 3],
     /// Mode changes: (time, mode after).
     pub mode_log: Vec<(f64, Mode)>,
     /// Event log.
@@ -321,9 +322,10 @@ struct Eval {
     wk: WireKinematics,
     s: PtoState,
     eta: f64,
-    fexc: [f64; 3],
-    frad: [f64; 3],
-    fdrag: [f64; 3],
+    /// The powers of the excitation, radiation and drag forces (see [`Buoy::loads_heave`]).
+    p_exc: f64,
+    p_rad: f64,
+    p_drag: f64,
 }
 
 impl<'a> ThesisSystem<'a> {
@@ -331,7 +333,7 @@ impl<'a> ThesisSystem<'a> {
     /// oscillator (0 unless the damping baseline runs).
     pub fn new(
         dev: &'a ThesisDevice,
-        exc: &'a WaveExcitation,
+        exc: &Arc<WaveExcitation>,
         ctl: Controller,
         mu_damp: f64,
     ) -> Result<Self> {
@@ -343,21 +345,11 @@ impl<'a> ThesisSystem<'a> {
             ));
         }
         let layout = StateLayout::new(n, dev.heave, dev.radiation.n_states(), 4, N_ACC);
-        let inv = dev.body.inertia_inverse()?;
-        let (mut inertia, mut inertia_inv, mut stiffness) = ([0.0; 9], [0.0; 9], [0.0; 9]);
-        for i in 0..n {
-            for j in 0..n {
-                inertia[i * n + j] = dev.body.inertia[(i, j)];
-                inertia_inv[i * n + j] = inv[(i, j)];
-                stiffness[i * n + j] = dev.body.stiffness[(i, j)];
-            }
-        }
-        let mut drag = [0.0; 3];
-        drag[..n].copy_from_slice(&dev.body.drag);
+        let buoy = Buoy::new(dev.body.clone(), dev.radiation.clone(), exc.clone())?;
         let p = layout.pto().start;
         Ok(ThesisSystem {
             dev,
-            exc,
+            buoy,
             ctl,
             mu_damp,
             mode: Mode::TAUT_FREE,
@@ -370,12 +362,6 @@ impl<'a> ThesisSystem<'a> {
             xd: p + 1,
             fw: [p + 2, p + 3],
             acc: layout.acc().start,
-            inertia,
-            inertia_inv,
-            stiffness,
-            drag,
-            fexc: [0.0; 3],
-            frad: [0.0; 3],
             mode_log: vec![(0.0, Mode::TAUT_FREE)],
             event_log: Vec::new(),
             latches: Vec::new(),
@@ -399,43 +385,22 @@ impl<'a> ThesisSystem<'a> {
         vec![0.0; self.dim()]
     }
 
-    fn eval(&mut self, t: f64, y: &[f64], mode: Mode) -> Eval {
+    /// Everything at (t, y) in `mode`, with the radiation states' derivatives into `dz` when
+    /// given. The buoy's forces are [`Buoy`]'s, with the excess buoyancy (ρV − m_b)g that the
+    /// wire's pretension balances as the external force on heave.
+    fn eval(&mut self, t: f64, y: &[f64], mode: Mode, dz: Option<&mut [f64]>) -> Eval {
         let n = self.n;
-        let (q, rest) = y.split_at(n);
-        let (qd, rest) = rest.split_at(n);
-        let z = &rest[..self.layout.z().len()];
-        let eta = self.exc.eval(t, &mut self.fexc);
-        self.dev.radiation.force(z, qd, &mut self.frad[..n]);
-        let mut fb = [0.0; 3];
-        let mut fdrag = [0.0; 3];
-        for i in 0..n {
-            let mut hs = 0.0;
-            for j in 0..n {
-                hs -= self.stiffness[i * n + j] * q[j];
-            }
-            fdrag[i] = -self.drag[i] * qd[i].abs() * qd[i];
-            fb[i] = self.fexc[i] + self.frad[i] + hs + fdrag[i];
-        }
-        fb[self.dev.heave] += self.dev.pto.pretension;
-        let wk = self.dev.pto.wire.kinematics(q, qd);
-        let s = if mode.taut && !mode.latched {
-            PtoState {
-                x: wk.length - self.dev.pto.wire.rest_length(),
-                x_dot: wk.rate,
-                xi_dot: [y[self.fw[0]], y[self.fw[1]]],
-            }
-        } else {
-            PtoState {
-                x: y[self.x],
-                x_dot: if mode.latched { 0.0 } else { y[self.xd] },
-                xi_dot: [y[self.fw[0]], y[self.fw[1]]],
-            }
-        };
-        let acc = self.dev.pto.accelerations(
+        let pto = &self.dev.pto;
+        let rates = self
+            .buoy
+            .loads_heave(t, &y[..self.layout.buoy_dim()], pto.pretension, dz);
+        let wk = pto.wire.kinematics(&y[..n], &y[n..2 * n]);
+        let s = self.pto_state(y, mode, &wk);
+        let acc = pto.accelerations(
             mode,
-            &self.inertia_inv[..n * n],
+            self.buoy.inertia_inverse(),
             n,
-            &fb[..n],
+            self.buoy.total(),
             &wk,
             &s,
             self.mu_damp,
@@ -444,23 +409,117 @@ impl<'a> ThesisSystem<'a> {
             acc,
             wk,
             s,
-            eta,
-            fexc: self.fexc,
-            frad: self.frad,
-            fdrag,
+            eta: rates.eta,
+            p_exc: rates.p_exc,
+            p_rad: rates.p_rad,
+            p_drag: rates.p_drag,
+        }
+    }
+
+    /// The oscillator's position and velocity in `mode` (from the wire's kinematics `wk` while
+    /// it is taut and free, else the state's own) and the flywheel speeds.
+    fn pto_state(&self, y: &[f64], mode: Mode, wk: &WireKinematics) -> PtoState {
+        let xi_dot = [y[self.fw[0]], y[self.fw[1]]];
+        if mode.taut && !mode.latched {
+            PtoState {
+                x: wk.length - self.dev.pto.wire.rest_length(),
+                x_dot: wk.rate,
+                xi_dot,
+            }
+        } else {
+            PtoState {
+                x: y[self.x],
+                x_dot: if mode.latched { 0.0 } else { y[self.xd] },
+                xi_dot,
+            }
+        }
+    }
+
+    /// Whether switching function `k` reads the accelerations in `mode` (the taut wire's
+    /// tension, an engaged clutch's torque), or only positions, velocities and η.
+    fn reads_accelerations(&self, k: usize, mode: Mode) -> bool {
+        match k {
+            0 => self.dev.pto.wire_model == WireModel::Slack && mode.taut,
+            1 | 2 => self.dev.pto.flywheels && !mode.latched && mode.engaged[k - 1],
+            _ => false,
+        }
+    }
+
+    /// What the switching functions read at (t, y) in `mode`: from the last right-hand side
+    /// when it evaluated the same state (the integrator's FSAL stage at a step's end), else
+    /// from a new evaluation, which skips the accelerations (their inputs are then NaN) when
+    /// `full` is false.
+    fn switch_inputs(&mut self, t: f64, y: &[f64], mode: Mode, full: bool) -> SwitchInputs {
+        let same = t.to_bits() == self.last_t.to_bits()
+            && mode == self.last_mode
+            && y.iter()
+                .zip(&self.last_y)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        if same {
+            return self.last_inputs;
+        }
+        if full {
+            return SwitchInputs::of(&self.eval(t, y, mode, None));
+        }
+        let n = self.n;
+        let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
+        let s = self.pto_state(y, mode, &wk);
+        SwitchInputs {
+            tension: f64::NAN,
+            x: s.x,
+            length: wk.length,
+            clutch_torque: [f64::NAN; 2],
+            x_dot: s.x_dot,
+            xi_dot: s.xi_dot,
+            eta: self.buoy.elevation(t),
+        }
+    }
+
+    /// Switching function `k` in `mode` from its inputs `e` (module docs: "Switching
+    /// functions").
+    fn switch_value(&self, k: usize, t: f64, mode: Mode, e: &SwitchInputs) -> f64 {
+        match k {
+            0 => match (self.dev.pto.wire_model, mode.taut) {
+                (WireModel::AlwaysTaut, _) => 1.0,
+                (WireModel::Slack, true) => e.tension,
+                // offset by GAP_EPS_M so that a gap that is exactly 0 at a restart (the slack
+                // event syncs it to 0) is armed positive and its closing is still seen
+                (WireModel::Slack, false) => {
+                    self.dev.pto.wire.slack_gap(e.x, e.length) - self.gap_offset + GAP_EPS_M
+                }
+            },
+            1 | 2 => {
+                let j = k - 1;
+                if !self.dev.pto.flywheels || mode.latched {
+                    1.0
+                } else if mode.engaged[j] {
+                    e.clutch_torque[j]
+                } else {
+                    -self.dev.pto.converters[j].engage_function(e.x_dot, e.xi_dot[j].max(0.0))
+                        + ENGAGE_EPS_RAD_S
+                }
+            }
+            _ => {
+                if !self.ctl.latches() {
+                    1.0
+                } else if let Some(l) = &self.latch {
+                    self.ctl.release_switch(l, t, e.eta)
+                } else if mode.taut {
+                    e.x_dot
+                } else {
+                    // No latching on a slack wire: the oscillator's velocity zero there is the
+                    // bottom of its own fall, not the buoy's turning point (it would hold the
+                    // oscillator with the wire slack for good).
+                    1.0
+                }
+            }
         }
     }
 
     /// Kinetic energy of the buoy, J.
     fn buoy_kinetic(&self, y: &[f64]) -> f64 {
         let n = self.n;
-        let mut ke = 0.0;
-        for i in 0..n {
-            for j in 0..n {
-                ke += 0.5 * y[n + i] * self.inertia[i * n + j] * y[n + j];
-            }
-        }
-        ke
+        self.buoy.body().kinetic_energy(&y[n..2 * n])
     }
 
     /// Kinetic energy of the buoy, the oscillator and the flywheels, J.
@@ -478,13 +537,7 @@ impl<'a> ThesisSystem<'a> {
         let n = self.n;
         let q = &y[..n];
         let qd = &y[n..2 * n];
-        let mut e = 0.0;
-        for i in 0..n {
-            for j in 0..n {
-                e += 0.5 * y[n + i] * self.inertia[i * n + j] * y[n + j];
-                e += 0.5 * q[i] * self.stiffness[i * n + j] * q[j];
-            }
-        }
+        let mut e = self.buoy.mechanical_energy(y);
         e -= self.dev.pto.pretension * q[self.dev.heave];
         let (x, xd) = if self.mode.taut && !self.mode.latched {
             let wk = self.dev.pto.wire.kinematics(q, qd);
@@ -526,10 +579,11 @@ impl<'a> ThesisSystem<'a> {
     /// Applies the generalised impulse −M⁻¹ w I to the buoy's velocity.
     fn kick_buoy(&self, y: &mut [f64], w: &[f64; 3], impulse: f64) {
         let n = self.n;
+        let minv = self.buoy.inertia_inverse();
         for i in 0..n {
             let mut dv = 0.0;
             for j in 0..n {
-                dv -= self.inertia_inv[i * n + j] * w[j] * impulse;
+                dv -= minv[i * n + j] * w[j] * impulse;
             }
             y[n + i] += dv;
         }
@@ -543,7 +597,7 @@ impl<'a> ThesisSystem<'a> {
         let s = conv.direction.sign();
         let m_fw = conv.drivetrain.reflected_mass();
         let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-        let beta = quad(&self.inertia_inv[..n * n], n, &wk.w, &wk.w);
+        let beta = quad(self.buoy.inertia_inverse(), n, &wk.w, &wk.w);
         let taut = self.mode.taut;
         let m_tot = self.dev.pto.m_osc + if taut { 1.0 / beta } else { 0.0 };
         let u_o = s * y[self.xd];
@@ -577,7 +631,7 @@ impl<'a> ThesisSystem<'a> {
     fn retighten(&mut self, y: &mut [f64]) {
         let n = self.n;
         let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-        let beta = quad(&self.inertia_inv[..n * n], n, &wk.w, &wk.w);
+        let beta = quad(self.buoy.inertia_inverse(), n, &wk.w, &wk.w);
         // The impulse pulls the oscillator up: a down converter's flywheel overruns and lets go.
         self.mode.engaged[1] = false;
         let inv_m = if self.mode.latched {
@@ -611,7 +665,7 @@ impl<'a> ThesisSystem<'a> {
         let slack_wire = self.dev.pto.wire_model == WireModel::Slack;
         // A taut wire whose tension the new mode makes negative (e.g. a latch that holds the
         // oscillator while the buoy falls) is slack now.
-        if self.mode.taut && slack_wire && self.eval(t, y, self.mode).acc.tension < 0.0 {
+        if self.mode.taut && slack_wire && self.eval(t, y, self.mode, None).acc.tension < 0.0 {
             self.slacken(y);
             self.event_log.push((t, "wire slack"));
             return true;
@@ -635,7 +689,7 @@ impl<'a> ThesisSystem<'a> {
                         taut: true,
                         ..self.mode
                     };
-                    v_rel > -1e-9 && self.eval(t, y, trial).acc.tension > 0.0
+                    v_rel > -1e-9 && self.eval(t, y, trial, None).acc.tension > 0.0
                 };
                 if pulls {
                     self.retighten(y);
@@ -649,7 +703,7 @@ impl<'a> ThesisSystem<'a> {
         // already caught (e.g. a flywheel at rest when a latch lets go with the span moving)
         // engages now, and lets go again on the next pass if it at once overruns.
         if self.dev.pto.flywheels && !self.mode.latched {
-            let torque = self.eval(t, y, self.mode).acc.clutch_torque;
+            let torque = self.eval(t, y, self.mode, None).acc.clutch_torque;
             for j in 0..2 {
                 if self.mode.engaged[j] && torque[j] < 0.0 {
                     self.mode.engaged[j] = false;
@@ -670,7 +724,7 @@ impl<'a> ThesisSystem<'a> {
     }
 
     fn latch_now(&mut self, t: f64, y: &mut [f64], rising: bool) -> bool {
-        let eta = self.exc.elevation(t);
+        let eta = self.buoy.elevation(t);
         let Some(l) = self.ctl.on_velocity_zero(t, eta, rising) else {
             return false;
         };
@@ -678,7 +732,7 @@ impl<'a> ThesisSystem<'a> {
         if self.mode.taut {
             // hold the span exactly: remove the (tiny, root-finding-sized) rate along the wire
             let wk = self.dev.pto.wire.kinematics(&y[..n], &y[n..2 * n]);
-            let beta = quad(&self.inertia_inv[..n * n], n, &wk.w, &wk.w);
+            let beta = quad(self.buoy.inertia_inverse(), n, &wk.w, &wk.w);
             let (imp, _) = plastic_impact(wk.rate, 0.0, beta, 0.0);
             self.kick_buoy(y, &wk.w, imp);
             y[self.x] = wk.length - self.dev.pto.wire.rest_length();
@@ -710,30 +764,19 @@ impl HybridSystem for ThesisSystem<'_> {
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         let n = self.n;
         let mode = self.mode;
-        let e = self.eval(t, y, mode);
+        let e = self.eval(t, y, mode, Some(&mut dy[self.layout.z()]));
         self.last_t = t;
         self.last_mode = mode;
         let ec = self.last_y.len();
         self.last_y.copy_from_slice(&y[..ec]);
         self.last_inputs = SwitchInputs::of(&e);
-        let qd = &y[n..2 * n];
-        dy[..n].copy_from_slice(qd);
+        dy[..n].copy_from_slice(&y[n..2 * n]);
         dy[n..2 * n].copy_from_slice(&e.acc.qdd[..n]);
-        let zr = self.layout.z();
-        self.dev
-            .radiation
-            .derivatives(&y[zr.clone()], qd, &mut dy[zr]);
         dy[self.x] = e.s.x_dot;
         dy[self.xd] = e.acc.x_ddot;
         dy[self.fw[0]] = e.acc.xi_ddot[0];
         dy[self.fw[1]] = e.acc.xi_ddot[1];
         let a = self.acc;
-        let (mut pe, mut pr, mut pd) = (0.0, 0.0, 0.0);
-        for i in 0..n {
-            pe += e.fexc[i] * qd[i];
-            pr -= e.frad[i] * qd[i];
-            pd -= e.fdrag[i] * qd[i];
-        }
         let xd = e.s.x_dot;
         let (mut pg, mut pel, mut pg_free) = (0.0, 0.0, 0.0);
         if self.dev.pto.flywheels {
@@ -747,9 +790,9 @@ impl HybridSystem for ThesisSystem<'_> {
                 }
             }
         }
-        dy[a + A_EXC] = pe;
-        dy[a + A_RAD] = pr;
-        dy[a + A_DRAG] = pd;
+        dy[a + A_EXC] = e.p_exc;
+        dy[a + A_RAD] = e.p_rad;
+        dy[a + A_DRAG] = e.p_drag;
         dy[a + A_FRIC] = self.dev.pto.friction * xd * xd;
         dy[a + A_DAMP] = self.mu_damp * xd * xd;
         dy[a + A_GEN] = pg;
@@ -767,47 +810,18 @@ impl HybridSystem for ThesisSystem<'_> {
 
     fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
         let mode = self.mode;
-        let same = t.to_bits() == self.last_t.to_bits()
-            && mode == self.last_mode
-            && y.iter()
-                .zip(&self.last_y)
-                .all(|(a, b)| a.to_bits() == b.to_bits());
-        let e = if same {
-            self.last_inputs
-        } else {
-            SwitchInputs::of(&self.eval(t, y, mode))
-        };
-        g[0] = match (self.dev.pto.wire_model, mode.taut) {
-            (WireModel::AlwaysTaut, _) => 1.0,
-            (WireModel::Slack, true) => e.tension,
-            // offset by GAP_EPS_M so that a gap that is exactly 0 at a restart (the slack event
-            // syncs it to 0) is armed positive and its closing is still seen
-            (WireModel::Slack, false) => {
-                self.dev.pto.wire.slack_gap(e.x, e.length) - self.gap_offset + GAP_EPS_M
-            }
-        };
-        for j in 0..2 {
-            g[1 + j] = if !self.dev.pto.flywheels || mode.latched {
-                1.0
-            } else if mode.engaged[j] {
-                e.clutch_torque[j]
-            } else {
-                -self.dev.pto.converters[j].engage_function(e.x_dot, e.xi_dot[j].max(0.0))
-                    + ENGAGE_EPS_RAD_S
-            };
+        let e = self.switch_inputs(t, y, mode, true);
+        for (k, g) in g.iter_mut().enumerate().take(4) {
+            *g = self.switch_value(k, t, mode, &e);
         }
-        g[3] = if !self.ctl.latches() {
-            1.0
-        } else if let Some(l) = &self.latch {
-            self.ctl.release_switch(l, t, e.eta)
-        } else if mode.taut {
-            e.x_dot
-        } else {
-            // No latching on a slack wire: the oscillator's velocity zero there is the bottom
-            // of its own fall, not the buoy's turning point (it would hold the oscillator with
-            // the wire slack for good).
-            1.0
-        };
+    }
+
+    /// Only what switch `k` reads: most located events (latch, release, a clutch catching its
+    /// flywheel) need positions and velocities, not the accelerations.
+    fn switch(&mut self, k: usize, t: f64, y: &[f64], _scratch: &mut [f64]) -> f64 {
+        let mode = self.mode;
+        let e = self.switch_inputs(t, y, mode, self.reads_accelerations(k, mode));
+        self.switch_value(k, t, mode, &e)
     }
 
     fn switch_rates(&mut self, t: f64, _y: &[f64], dy: &[f64], dg: &mut [f64]) -> bool {
@@ -817,7 +831,7 @@ impl HybridSystem for ThesisSystem<'_> {
         dg[3] = if !self.ctl.latches() {
             0.0
         } else if let Some(l) = &self.latch {
-            self.ctl.release_switch_rate(l, self.exc.elevation_rate(t))
+            self.ctl.release_switch_rate(l, self.buoy.elevation_rate(t))
         } else if self.mode.taut {
             dy[self.xd]
         } else {
@@ -893,7 +907,7 @@ impl HybridSystem for ThesisSystem<'_> {
                     self.event_log.push((t, "released"));
                 } else {
                     let mode = self.mode;
-                    let e = self.eval(t, y, mode);
+                    let e = self.eval(t, y, mode, None);
                     let rising = if e.s.x_dot != 0.0 {
                         e.s.x_dot > 0.0
                     } else {
@@ -955,7 +969,7 @@ impl HybridSystem for ThesisSystem<'_> {
 /// others run the converters.
 pub(crate) fn run(
     device: &ThesisDevice,
-    exc: &WaveExcitation,
+    exc: &Arc<WaveExcitation>,
     ctl: Controller,
     sim: &SimulationConfig,
     info: RunInfo,
@@ -982,11 +996,11 @@ impl PtoSystem for ThesisSystem<'_> {
     }
 
     fn body(&self) -> &Body {
-        &self.dev.body
+        self.buoy.body()
     }
 
     fn elevation(&self, t: f64) -> f64 {
-        self.exc.elevation(t)
+        self.buoy.elevation(t)
     }
 
     fn controller(&self) -> &Controller {
@@ -1131,7 +1145,7 @@ impl ThesisSystem<'_> {
             }
             let mode = log[log_i].1;
             let ys = rec.state(k);
-            let e = self.eval(t, ys, mode);
+            let e = self.eval(t, ys, mode, None);
             stroke = stroke.max(e.s.x.abs());
             tension = tension.max(e.acc.tension);
             if t >= t_tr && t <= t_b && mode.taut {
@@ -1172,12 +1186,13 @@ impl ThesisSystem<'_> {
             ]) {
                 c.push(v);
             }
+            let f = self.buoy.parts();
             for i in 0..n {
                 per_dof[0][i].push(ys[i]);
                 per_dof[1][i].push(ys[n + i]);
-                per_dof[2][i].push(e.fexc[i]);
-                per_dof[3][i].push(e.frad[i]);
-                per_dof[4][i].push(e.fdrag[i]);
+                per_dof[2][i].push(f.excitation[i]);
+                per_dof[3][i].push(f.radiation[i]);
+                per_dof[4][i].push(f.drag[i]);
             }
             let acc = &ys[self.acc..];
             work[0].push(acc[A_EXC]);

@@ -942,7 +942,7 @@ fn without_flywheels_taut_wire_and_massless_oscillator_it_is_the_ideal_linear_pt
         .unwrap();
     let buoy = wecstudy::simulation::buoy::Buoy::new(
         body,
-        Arc::new(Rad(dev.radiation.clone())),
+        Arc::new(Rad((*dev.radiation).clone())),
         Arc::new(Exc(exc)),
     )
     .unwrap();
@@ -1447,7 +1447,7 @@ fn test_consistency_of_the_hydrodynamics_and_radiation_model_across_pto_kinds() 
         assert_eq!(a.damping, b.damping, "{dofs:?}");
         assert_eq!(a.hydrostatic, b.hydrostatic, "{dofs:?}");
         assert_eq!(a.excitation, b.excitation, "{dofs:?}");
-        assert_eq!(*model.radiation, thesis.radiation, "{dofs:?}");
+        assert_eq!(model.radiation, thesis.radiation, "{dofs:?}");
         if let Some(t) = &model.thesis {
             assert_eq!(t.radiation, thesis.radiation, "{dofs:?}");
             assert_eq!(t.pto.pretension, thesis.pto.pretension, "{dofs:?}");

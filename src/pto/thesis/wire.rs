@@ -117,9 +117,9 @@ impl WireGeometry {
     fn point(&self, q: &[f64]) -> ([f64; 2], [[f64; 2]; 3], [f64; 2]) {
         let x = self.surge.map_or(0.0, |i| q[i]);
         let z = q[self.heave];
-        let th = self.pitch.map_or(0.0, |i| q[i]);
         let h = self.attach_depth;
-        let (s, c) = th.sin_cos();
+        // without pitch θ = 0: sin 0 = 0 and cos 0 = 1 exactly, without the call
+        let (s, c) = self.pitch.map_or((0.0, 1.0), |i| q[i].sin_cos());
         let p = [x - h * s, self.span + z - h * c + h];
         (p, [[1.0, 0.0], [0.0, 1.0], [-h * c, h * s]], [h * s, h * c])
     }
