@@ -87,7 +87,19 @@ pub fn synthetic_buoy() -> HydroData {
     }
 }
 
-/// Runs the benchmark and prints its timings.
+/// Runs per case; each prints its best and median time.
+const REPEATS: usize = 10;
+
+/// The least and the median of `x` (sorted in place; NaN-free timings).
+fn best_and_median(x: &mut [f64]) -> (f64, f64) {
+    x.sort_by(f64::total_cmp);
+    match x.len() {
+        0 => (f64::NAN, f64::NAN),
+        n => (x[0], x[n / 2]),
+    }
+}
+
+/// Runs the benchmark and prints its timings (best and median of ten runs per case).
 pub fn run() -> anyhow::Result<()> {
     let (hydro, which) = match HydroData::builtin() {
         Ok(h) => (h, "built-in buoy"),
@@ -107,7 +119,7 @@ pub fn run() -> anyhow::Result<()> {
         sim.rtol, sim.atol
     );
     println!(
-        "{:<7} {:<10} {:<15} {:>9} {:>10} {:>8} {:>10} {:>7} {:>9} {:>9} {:>9}",
+        "{:<11} {:<10} {:<15} {:>7} {:>8} {:>8} {:>10} {:>10} {:>7} {:>7} {:>9} {:>9}",
         "dofs",
         "sea",
         "control",
@@ -115,6 +127,7 @@ pub fn run() -> anyhow::Result<()> {
         "exc (ms)",
         "run (ms)",
         "integ (ms)",
+        "(median)",
         "steps",
         "events",
         "P_el (kW)",
@@ -154,16 +167,20 @@ pub fn run() -> anyhow::Result<()> {
                 ("none", &Strategy::None),
                 ("damping 200k", &damp),
             ] {
-                let mut best = f64::INFINITY;
-                let mut best_integration = f64::INFINITY;
+                // Best and median of REPEATS runs: the best is the code's speed, the median
+                // says how much the machine's load moved it.
+                let mut runs = Vec::with_capacity(REPEATS);
+                let mut integrations = Vec::with_capacity(REPEATS);
                 let mut last = None;
-                for _ in 0..3 {
+                for _ in 0..REPEATS {
                     let t0 = Instant::now();
                     let r = model.simulate_excitation(&exc, h, t, period, strategy, &sim)?;
-                    best = best.min(t0.elapsed().as_secs_f64() * 1e3);
-                    best_integration = best_integration.min(r.summary.wall_time_s * 1e3);
+                    runs.push(t0.elapsed().as_secs_f64() * 1e3);
+                    integrations.push(r.summary.wall_time_s * 1e3);
                     last = Some(r);
                 }
+                let (best, _) = best_and_median(&mut runs);
+                let (best_integration, median_integration) = best_and_median(&mut integrations);
                 let Some(r) = last else { continue };
                 // the linear-damping baseline has no generator: its power is the damper's [3.13]
                 let p = match (r.summary.mean_power_elec_w, &r.thesis) {
@@ -172,7 +189,7 @@ pub fn run() -> anyhow::Result<()> {
                     (None, None) => r.summary.mean_power_mech_w,
                 };
                 println!(
-                    "{:<7} {:<10} {:<15} {:>9.2} {:>10.1} {:>8.1} {:>10.1} {:>7} {:>9} {:>9.1} {:>9.1e}",
+                    "{:<11} {:<10} {:<15} {:>7.2} {:>8.1} {:>8.1} {:>10.1} {:>10.1} {:>7} {:>7} {:>9.1} {:>9.1e}",
                     dofs.join("+"),
                     sea_name,
                     name,
@@ -180,6 +197,7 @@ pub fn run() -> anyhow::Result<()> {
                     exc_ms,
                     best,
                     best_integration,
+                    median_integration,
                     r.summary.steps,
                     r.summary.events,
                     p / 1e3,
