@@ -300,15 +300,9 @@ impl Buoy {
         self.body.heave
     }
 
-    /// The forces of the last [`Buoy::rhs`] or [`Buoy::forces`] call.
+    /// The forces of the last [`Buoy::rhs`], [`Buoy::rhs_heave`] or [`Buoy::loads_heave`] call.
     pub fn parts(&self) -> &ForceParts {
         &self.parts
-    }
-
-    /// Evaluates every force at (t, y) into [`Buoy::parts`] (`ext` the PTO's, per DOF);
-    /// returns η(t). `y` is the buoy's part of the state (length [`Buoy::dim`]).
-    pub fn forces(&mut self, t: f64, y: &[f64], ext: &[f64]) -> f64 {
-        self.load::<0>(t, y, |k| ext[k], None)
     }
 
     /// The buoy's derivatives at (t, y) into `dy` (both length [`Buoy::dim`]), with the
@@ -615,6 +609,38 @@ mod tests {
         (direct, traits)
     }
 
+    /// What a PTO with its own coupled mechanics reads ([`Buoy::loads_heave`]: the forces,
+    /// their sum, the radiation states' derivatives, the powers, and (M + A∞)⁻¹) is what
+    /// [`Buoy::rhs_heave`] integrates: the free buoy's accelerations are (M + A∞)⁻¹ times that
+    /// total, and the derivatives and rates are the same to the bit.
+    #[test]
+    fn test_consistency_of_the_loads_with_the_equations_of_motion() {
+        for dofs in [&["heave"][..], &["surge", "heave", "pitch"]] {
+            let (mut buoy, _) = buoys(dofs);
+            let (d, n) = (buoy.dim(), buoy.n_dofs());
+            let y: Vec<f64> = (0..d).map(|k| 0.2 * (k as f64 * 1.3).cos()).collect();
+            let (t, f) = (17.3, 2.5e4);
+            let mut dy = vec![f64::NAN; d];
+            let rates = buoy.rhs_heave(t, &y, &mut dy, f, false);
+            let mut dz = vec![f64::NAN; d - 2 * n];
+            let loads = buoy.loads_heave(t, &y, f, Some(&mut dz));
+            assert_eq!(rates, loads, "{dofs:?}");
+            assert_eq!(&dy[2 * n..], &dz[..], "{dofs:?}");
+            let p = buoy.parts();
+            let inv = buoy.inertia_inverse();
+            for i in 0..n {
+                let sum =
+                    p.excitation[i] + p.hydrostatic[i] + p.radiation[i] + p.drag[i] + p.external[i];
+                assert_eq!(buoy.total()[i], sum);
+                let acc: f64 = (0..n).map(|j| inv[i * n + j] * buoy.total()[j]).sum();
+                assert!(
+                    (dy[n + i] - acc).abs() <= 1e-15 * acc.abs().max(1e-12),
+                    "{dofs:?} {i}"
+                );
+            }
+        }
+    }
+
     /// The direct calls (and, heave-only, the loops unrolled for one DOF) are an
     /// optimisation only: free or held, with the forces per DOF or on heave alone, they give
     /// the trait path's derivatives, rates and forces to the last bit.
@@ -648,6 +674,11 @@ mod tests {
                         "{dofs:?} t = {t} held = {held}, heave"
                     );
                 }
+                let (mut za, mut zb) = (vec![f64::NAN; d], vec![f64::NAN; d]);
+                let la = a.loads_heave(t, &y, ext[h], Some(&mut za[2 * n..]));
+                let lb = b.loads_heave(t, &y, ext[h], Some(&mut zb[2 * n..]));
+                let (za, zb) = (&za[2 * n..], &zb[2 * n..]);
+                assert_eq!((la, za, a.total()), (lb, zb, b.total()), "{dofs:?} t = {t}");
                 assert_eq!(a.elevation(t), b.elevation(t));
                 assert_eq!(a.elevation_rate(t), b.elevation_rate(t));
             }
