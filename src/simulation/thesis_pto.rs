@@ -281,6 +281,8 @@ pub struct ThesisSystem<'a> {
     event_wire_loss: f64,
     /// Events after which a wire or clutch switch was left on the far side of its crossing.
     pub stale_switches: usize,
+    /// The last oscillator position whose gas force was evaluated, and that force, N.
+    gas_memo: (f64, f64),
     /// The last right-hand side's time, mode and state under error control, and what the
     /// switching functions read of its evaluation: the integrator evaluates the switches at
     /// each accepted step's end, where its last stage (FSAL) has just evaluated the same state.
@@ -367,6 +369,7 @@ impl<'a> ThesisSystem<'a> {
             latches: Vec::new(),
             event_wire_loss: 0.0,
             stale_switches: 0,
+            gas_memo: (f64::NAN, f64::NAN),
             last_t: f64::NAN,
             last_mode: Mode::TAUT_FREE,
             last_y: vec![0.0; layout.error_controlled()],
@@ -396,13 +399,19 @@ impl<'a> ThesisSystem<'a> {
             .loads_heave(t, &y[..self.layout.buoy_dim()], pto.pretension, dz);
         let wk = pto.wire.kinematics(&y[..n], &y[n..2 * n]);
         let s = self.pto_state(y, mode, &wk);
-        let acc = pto.accelerations(
+        // F_gas is a function of x alone and x is bit-constant while latched: evaluated once
+        // per latch instead of at every stage (its two powers are the costliest arithmetic here).
+        if s.x.to_bits() != self.gas_memo.0.to_bits() {
+            self.gas_memo = (s.x, pto.gas.force(s.x));
+        }
+        let acc = pto.accelerations_with_gas(
             mode,
             self.buoy.inertia_inverse(),
             n,
             self.buoy.total(),
             &wk,
             &s,
+            self.gas_memo.1,
             self.mu_damp,
         );
         Eval {

@@ -117,7 +117,17 @@ impl ThesisPto {
         s: &PtoState,
         mu_damp: f64,
     ) -> (f64, f64, f64, f64, f64) {
-        let gas = self.gas.force(s.x);
+        self.oscillator_forces_with_gas(engaged, s, self.gas.force(s.x), mu_damp)
+    }
+
+    /// [`ThesisPto::oscillator_forces`] with the gas force F_gas(s.x) given.
+    fn oscillator_forces_with_gas(
+        &self,
+        engaged: [bool; 2],
+        s: &PtoState,
+        gas: f64,
+        mu_damp: f64,
+    ) -> (f64, f64, f64, f64, f64) {
         let fr = super::converter::friction_force(self.friction, s.x_dot);
         let damp = super::converter::damping_force(mu_damp, s.x_dot);
         let mut gen_f = 0.0;
@@ -155,12 +165,32 @@ impl ThesisPto {
         s: &PtoState,
         mu_damp: f64,
     ) -> Accelerations {
+        let gas = self.gas.force(s.x);
+        self.accelerations_with_gas(mode, minv, n, fb, wk, s, gas, mu_damp)
+    }
+
+    /// [`ThesisPto::accelerations`] with the gas force F_gas(s.x) [2.52] given, for a caller
+    /// that meets the same x again and again (a latched oscillator's x does not change) and
+    /// evaluates the force once for it.
+    #[allow(clippy::too_many_arguments)]
+    pub fn accelerations_with_gas(
+        &self,
+        mode: Mode,
+        minv: &[f64],
+        n: usize,
+        fb: &[f64],
+        wk: &WireKinematics,
+        s: &PtoState,
+        gas_force: f64,
+        mu_damp: f64,
+    ) -> Accelerations {
         let engaged = if mode.latched || !self.flywheels {
             [false, false]
         } else {
             mode.engaged
         };
-        let (f_o, gas, fr, damp, _gen) = self.oscillator_forces(engaged, s, mu_damp);
+        let (f_o, gas, fr, damp, _gen) =
+            self.oscillator_forces_with_gas(engaged, s, gas_force, mu_damp);
         let m_eff = self.effective_mass(engaged);
         let a_b = quad(minv, n, &wk.w, fb);
         let beta = quad(minv, n, &wk.w, &wk.w);
