@@ -184,6 +184,7 @@ impl RunOutput {
                 "latched_fraction": s.latched_fraction,
                 "latches": s.latches,
                 "slack_fraction": s.slack_fraction,
+                "retightenings": s.retightenings,
                 "max_wire_tension_n": s.max_wire_tension_n,
                 "threshold_m": s.threshold_m,
                 "latch_duration_s": s.latch_duration_s,

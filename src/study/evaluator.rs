@@ -152,6 +152,7 @@ impl CellEvaluator for SimulationEvaluator {
             max_wire_tension_n: s.max_wire_tension_n,
             latched_fraction: s.latched_fraction,
             slack_fraction: s.slack_fraction,
+            retightenings: s.retightenings.map(|n| n as u64),
             outside_validity_fraction: ((s.submerged_time_s + s.emerged_time_s) / window).min(1.0),
             threshold_used_m: s.threshold_m,
             energy_residual: s.energy_residual,

@@ -9,7 +9,7 @@
 //! # Ok(()) }
 //! ```
 //!
-//! Format: a header `wecstudy-journal 2`, one `input <sha256> <path>` line per input file
+//! Format: a header `wecstudy-journal 4`, one `input <sha256> <path>` line per input file
 //! (the study file and its BEM data, [`crate::study::provenance`]), then one record a line:
 //! tab-separated fields, `END`, and a checksum (the first 16 hex digits of the SHA-256 of the
 //! line before it). Numbers are written with Rust's shortest round-trip formatting, so a
@@ -28,9 +28,9 @@ use crate::study::sweep::{CellMetrics, CellRecord, Status};
 use crate::{Error, Result};
 
 const MAGIC: &str = "wecstudy-journal";
-const VERSION: &str = "3";
+const VERSION: &str = "4";
 /// Fields of a record, `END` included (the checksum follows).
-const FIELDS: usize = 36;
+const FIELDS: usize = 37;
 /// Hex digits of the per-line checksum.
 const CHECK: usize = 16;
 
@@ -119,6 +119,7 @@ fn fields(r: &CellRecord) -> String {
         opt(m.and_then(|m| m.stroke_limit_w)),
         opt(r.damping_on_bound),
         opt(r.control_on_bound),
+        opt(m.and_then(|m| m.retightenings)),
         "END".into(),
     ];
     debug_assert_eq!(f.len(), FIELDS);
@@ -145,6 +146,13 @@ pub fn decode(line: &str) -> Option<CellRecord> {
             x(s).map(Some)
         }
     };
+    let ou = |s: &str| -> Option<Option<u64>> {
+        if s.is_empty() {
+            Some(None)
+        } else {
+            s.parse::<u64>().ok().map(Some)
+        }
+    };
     let ob = |s: &str| -> Option<Option<bool>> {
         match s {
             "" => Some(None),
@@ -162,6 +170,7 @@ pub fn decode(line: &str) -> Option<CellRecord> {
             max_wire_tension_n: ox(f[20])?,
             latched_fraction: x(f[21])?,
             slack_fraction: ox(f[22])?,
+            retightenings: ou(f[35])?,
             outside_validity_fraction: x(f[23])?,
             threshold_used_m: ox(f[24])?,
             energy_residual: x(f[25])?,

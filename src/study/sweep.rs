@@ -53,6 +53,8 @@ pub struct CellMetrics {
     pub latched_fraction: f64,
     /// Fraction of the averaged time with a slack wire (`None` without a wire).
     pub slack_fraction: Option<f64>,
+    /// Retightening impacts of the slack wire in the averaged time (`None` without a wire).
+    pub retightenings: Option<u64>,
     /// Fraction of the averaged time the buoy was outside the linear model's validity
     /// (fully submerged or out of the water).
     pub outside_validity_fraction: f64,

@@ -86,6 +86,8 @@ impl CellEvaluator for Analytic {
             max_wire_tension_n: Some(1.1e6 + F * a),
             latched_fraction: latched,
             slack_fraction: None,
+            // a count, so that the journal and cells.parquet carry one through a resume
+            retightenings: Some((3.0 * a) as u64),
             outside_validity_fraction: 0.0,
             threshold_used_m: thr,
             // A stand-in integration error: over the 1e-4 limit where a > 1 m (Hs = 3 m).

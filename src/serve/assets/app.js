@@ -71,6 +71,7 @@ const SUMMARY = [
   ["latched_fraction", "latched fraction", "%", 100],
   ["latches", "latches", "", 1],
   ["slack_fraction", "slack-wire fraction", "%", 100],
+  ["retightenings", "wire retightenings", "", 1],
   ["max_wire_tension_n", "max wire tension", "kN", 1e-3],
   ["threshold_m", "latching threshold", "m", 1],
   ["pto_damping_n_s_per_m", "PTO damping", "N·s/m", 1],
