@@ -404,7 +404,7 @@ impl<'a> ThesisSystem<'a> {
         if s.x.to_bits() != self.gas_memo.0.to_bits() {
             self.gas_memo = (s.x, pto.gas.force(s.x));
         }
-        let acc = pto.accelerations_with_gas(
+        let acc = pto.accelerations(
             mode,
             self.buoy.inertia_inverse(),
             n,

@@ -494,7 +494,7 @@ fn coupled_mechanics_conserve_power_in_every_mode() {
             xi_dot[0] = pto.converters[0].engaged_speed(x_dot);
         }
         let s = PtoState { x, x_dot, xi_dot };
-        let a = pto.accelerations(mode, &minv, 3, &fb, &wk, &s, mu_damp);
+        let a = pto.accelerations(mode, &minv, 3, &fb, &wk, &s, pto.gas.force(s.x), mu_damp);
         let mut ke_rate = 0.0;
         for i in 0..3 {
             for j in 0..3 {
@@ -556,7 +556,7 @@ fn heave_only_taut_mechanics_is_the_summed_mass_equation() {
         latched: false,
         engaged: [true, false],
     };
-    let a = pto.accelerations(mode, &minv, 1, &fb, &wk, &s, 0.0);
+    let a = pto.accelerations(mode, &minv, 1, &fb, &wk, &s, pto.gas.force(s.x), 0.0);
     let (f_o, ..) = pto.oscillator_forces(mode.engaged, &s, 0.0);
     let m_total = m + pto.m_osc + pto.converters[0].drivetrain.reflected_mass();
     let expected = (fb[0] + f_o) / m_total;

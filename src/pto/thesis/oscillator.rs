@@ -13,7 +13,8 @@
 //! let minv = [1.0 / 94_000.0];
 //! let fb = [pto.pretension];
 //! let wk = pto.wire.kinematics(&[0.0], &[0.0]);
-//! let a = pto.accelerations(Mode::TAUT_FREE, &minv, 1, &fb, &wk, &PtoState::REST, 0.0);
+//! let s = PtoState::REST;
+//! let a = pto.accelerations(Mode::TAUT_FREE, &minv, 1, &fb, &wk, &s, pto.gas.force(s.x), 0.0);
 //! assert!(a.qdd[0].abs() < 1e-9 && a.x_ddot.abs() < 1e-9);
 //! assert!((a.tension - pto.pretension).abs() < 1e-6 * pto.pretension);
 //! ```
@@ -151,29 +152,13 @@ impl ThesisPto {
     ///
     /// `minv` is M⁻¹ (n×n, row-major) for M = m_b I + A∞ over the model DOFs; `fb` the buoy's
     /// forces other than the wire (excitation, hydrostatics with the excess buoyancy, radiation,
-    /// drag); `wk` the wire's kinematics at the buoy's state; `mu_damp` the linear-damping
+    /// drag); `wk` the wire's kinematics at the buoy's state; `gas_force` F_gas(s.x) [2.52]
+    /// (`self.gas.force(s.x)`: the caller evaluates it, so that one that meets the same x again
+    /// and again, a latched oscillator's, evaluates it once); `mu_damp` the linear-damping
     /// coefficient (0 unless the damping baseline runs). While latched the converters run free
     /// whatever `mode.engaged` says.
     #[allow(clippy::too_many_arguments)]
     pub fn accelerations(
-        &self,
-        mode: Mode,
-        minv: &[f64],
-        n: usize,
-        fb: &[f64],
-        wk: &WireKinematics,
-        s: &PtoState,
-        mu_damp: f64,
-    ) -> Accelerations {
-        let gas = self.gas.force(s.x);
-        self.accelerations_with_gas(mode, minv, n, fb, wk, s, gas, mu_damp)
-    }
-
-    /// [`ThesisPto::accelerations`] with the gas force F_gas(s.x) [2.52] given, for a caller
-    /// that meets the same x again and again (a latched oscillator's x does not change) and
-    /// evaluates the force once for it.
-    #[allow(clippy::too_many_arguments)]
-    pub fn accelerations_with_gas(
         &self,
         mode: Mode,
         minv: &[f64],
