@@ -1528,3 +1528,62 @@ fn the_smallest_north_sea_seas_linear_damping_closes_its_energy_balance_at_the_d
         }
     }
 }
+
+/// Event location evaluates one switching function at a time (`HybridSystem::switch`),
+/// reading only what that function needs (positions and velocities for a latch, a release or
+/// a clutch catching up; the accelerations for the taut wire's tension and an engaged
+/// clutch's torque). Each must be the same function as the full evaluation gives
+/// (`switches`), to the bit, in every mode, or an event would be located on another function.
+#[test]
+fn test_consistency_of_each_switch_alone_with_all_switches_at_once() {
+    use std::sync::Arc;
+    use wecstudy::control::{ControlContext, Controller};
+    use wecstudy::integrator::HybridSystem;
+    use wecstudy::pto::thesis::oscillator::Mode;
+    use wecstudy::simulation::thesis_pto::ThesisSystem;
+    for dofs in [&["heave"][..], &["surge", "heave"]] {
+        let model = device(dofs, &ThesisPtoConfig::default(), true);
+        let sim = SimulationConfig::default();
+        let comps = model.components(&regular(), &sim).unwrap().components;
+        let exc = Arc::new(model.excitation(&comps, &sim).unwrap());
+        let ctx = ControlContext {
+            wave_height_m: 2.26,
+            wave_period_s: 8.0,
+            natural_period_s: model.natural_period,
+            pto_damping_n_s_per_m: 0.0,
+        };
+        let ctl = Controller::new(&latching(), &ctx).unwrap();
+        let mut sys = ThesisSystem::new(thesis(&model), &exc, ctl, 0.0).unwrap();
+        let d = sys.dim();
+        let (mut all, mut scratch) = ([f64::NAN; 4], [f64::NAN; 4]);
+        let mut compared = 0;
+        for (i, t) in [3.0, 47.1, 120.6].into_iter().enumerate() {
+            let y: Vec<f64> = (0..d)
+                .map(|k| 0.3 * ((i * d + k) as f64 * 0.61).sin())
+                .collect();
+            for taut in [true, false] {
+                for latched in [true, false] {
+                    for engaged in [[false, false], [true, false], [false, true]] {
+                        sys.mode = Mode {
+                            taut,
+                            latched,
+                            engaged,
+                        };
+                        sys.switches(t, &y, &mut all);
+                        for (k, g) in all.iter().enumerate() {
+                            let alone = sys.switch(k, t, &y, &mut scratch);
+                            assert_eq!(
+                                alone.to_bits(),
+                                g.to_bits(),
+                                "{dofs:?} t = {t}, {:?}, switch {k}: {alone} alone, {g} with all",
+                                sys.mode
+                            );
+                            compared += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(compared, 3 * 12 * 4);
+    }
+}
