@@ -28,7 +28,8 @@
 //!   a switching function crosses zero in its [`Direction`] within an accepted step.
 //! - The crossing is located on the step's continuous extension (Hairer's 4th-order
 //!   dense output of DOPRI5) by the Illinois variant of regula falsi, to
-//!   [`Options::event_time_tol`]. The step is cut at the event (the part after it is
+//!   [`Options::event_time_tol`]; each iterate evaluates only the function being located
+//!   ([`HybridSystem::switch`]). The step is cut at the event (the part after it is
 //!   discarded), [`HybridSystem::on_event`] switches the mode and may change the state
 //!   (an impact), and integration restarts there with a fresh first stage.
 //! - The event is placed at the end of the final bracket, on the far side of the
