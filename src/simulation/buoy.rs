@@ -333,51 +333,6 @@ impl Buoy {
         if N == 0 { self.n } else { N }
     }
 
-    /// Every force into [`Buoy::parts`] (`ext(k)` the external force on DOF k), and with
-    /// `dz` the radiation states' derivatives in the same pass; returns η(t).
-    #[inline(always)]
-    fn load<const N: usize>(
-        &mut self,
-        t: f64,
-        y: &[f64],
-        ext: impl Fn(usize) -> f64,
-        dz: Option<&mut [f64]>,
-    ) -> f64 {
-        let (n, nr) = (self.dofs::<N>(), self.nr);
-        let (q, rest) = y.split_at(n);
-        let (v, z) = rest.split_at(n);
-        let z = &z[..nr];
-        let p = &mut self.parts;
-        let eta = match &self.grid {
-            Some(w) => w.eval(t, &mut p.excitation[..n]),
-            None => self.excitation.eval(t, &mut p.excitation),
-        };
-        self.body.hydrostatic_force(q, &mut p.hydrostatic[..n]);
-        match &self.radiation {
-            Memory::Modal(m) => match dz {
-                Some(dz) => m.eval(z, v, &mut dz[..nr], &mut p.radiation),
-                None => m.force(z, v, &mut p.radiation),
-            },
-            Memory::StateSpace(r) => {
-                r.force(z, v, &mut p.radiation);
-                if let Some(dz) = dz {
-                    r.derivatives(z, v, &mut dz[..nr]);
-                }
-            }
-            Memory::Convolution(c) => {
-                let dt = t - c.t_k;
-                for k in 0..n {
-                    p.radiation[k] = c.mu_k[k] + c.slope[k] * dt;
-                }
-            }
-        }
-        self.body.drag_force(v, &mut p.drag[..n]);
-        for (k, e) in p.external[..n].iter_mut().enumerate() {
-            *e = ext(k);
-        }
-        eta
-    }
-
     /// The equations of motion behind [`Buoy::rhs`] and [`Buoy::rhs_heave`], with the DOF
     /// count a constant for a heave-only buoy.
     #[inline]
@@ -424,7 +379,9 @@ impl Buoy {
         &self.inv_free
     }
 
-    /// [`Buoy::load`], then the total force and the powers of the hydrodynamic forces.
+    /// Every force into [`Buoy::parts`] (`ext(k)` the external force on DOF k) and their sum
+    /// into [`Buoy::total`], with `dz` the radiation states' derivatives in the same pass;
+    /// returns η(t) and the powers of the hydrodynamic forces.
     #[inline(always)]
     fn loads_n<const N: usize>(
         &mut self,
@@ -433,19 +390,48 @@ impl Buoy {
         ext: impl Fn(usize) -> f64,
         dz: Option<&mut [f64]>,
     ) -> BuoyRates {
-        let n = self.dofs::<N>();
-        let eta = self.load::<N>(t, y, ext, dz);
-        let v = &y[n..2 * n];
+        let (n, nr) = (self.dofs::<N>(), self.nr);
+        let (q, rest) = y.split_at(n);
+        let (v, z) = rest.split_at(n);
+        let z = &z[..nr];
+        let p = &mut self.parts;
+        let eta = match &self.grid {
+            Some(w) => w.eval(t, &mut p.excitation[..n]),
+            None => self.excitation.eval(t, &mut p.excitation),
+        };
+        self.body.hydrostatic_force(q, &mut p.hydrostatic[..n]);
+        match &self.radiation {
+            Memory::Modal(m) => match dz {
+                Some(dz) => m.eval(z, v, &mut dz[..nr], &mut p.radiation),
+                None => m.force(z, v, &mut p.radiation),
+            },
+            Memory::StateSpace(r) => {
+                r.force(z, v, &mut p.radiation);
+                if let Some(dz) = dz {
+                    r.derivatives(z, v, &mut dz[..nr]);
+                }
+            }
+            Memory::Convolution(c) => {
+                let dt = t - c.t_k;
+                for k in 0..n {
+                    p.radiation[k] = c.mu_k[k] + c.slope[k] * dt;
+                }
+            }
+        }
+        self.body.drag_force(v, &mut p.drag[..n]);
+        for (k, e) in p.external[..n].iter_mut().enumerate() {
+            *e = ext(k);
+        }
         let mut r = BuoyRates {
             eta,
             ..BuoyRates::default()
         };
         let p = &self.parts;
         let (exc, hst, rad) = (&p.excitation[..n], &p.hydrostatic[..n], &p.radiation[..n]);
-        let (drag, ext) = (&p.drag[..n], &p.external[..n]);
+        let (drag, external) = (&p.drag[..n], &p.external[..n]);
         let total = &mut self.total[..n];
         for k in 0..n {
-            total[k] = exc[k] + hst[k] + rad[k] + drag[k] + ext[k];
+            total[k] = exc[k] + hst[k] + rad[k] + drag[k] + external[k];
             r.p_exc += exc[k] * v[k];
             r.p_rad -= rad[k] * v[k];
             r.p_drag -= drag[k] * v[k];

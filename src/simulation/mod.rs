@@ -18,6 +18,7 @@ pub mod layout;
 pub mod model;
 pub mod response;
 pub mod run;
+pub mod thesis_device;
 pub mod thesis_pto;
 pub mod thesis_response;
 
