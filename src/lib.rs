@@ -10,6 +10,7 @@
 //! | module | what it holds |
 //! | --- | --- |
 //! | [`hydro`] | the BEM database of a body: A(ω), B(ω), F̂exc(ω), C, readers for WAMIT and Capytaine, the built-in buoy |
+//! | [`geometry`] | the hull's shape: an axisymmetric profile with closed-form volumes |
 //! | [`waves`] | sea states, spectra, wave components, the excitation force and elevation in time |
 //! | [`radiation`] | the radiation kernel K(t), the passive state-space fit (clarabel), direct convolution |
 //! | [`body`] | the buoy: inertia, hydrostatics, drag, validity of the linear model |
@@ -41,6 +42,7 @@ pub mod atomic;
 pub mod error;
 
 pub mod hydro;
+pub mod geometry;
 pub mod waves;
 pub mod radiation;
 pub mod body;

@@ -17,8 +17,11 @@
 //! assert_eq!(f[0], 20.0);
 //! ```
 
+pub mod hydrostatics;
+
 use nalgebra::DMatrix;
 
+use self::hydrostatics::NonlinearHydrostatics;
 use crate::hydro::Dof;
 use crate::{Error, Result};
 
@@ -55,6 +58,9 @@ pub struct Body {
     pub draft_m: f64,
     /// Height of the hull's top above the waterline at rest, m.
     pub freeboard_m: f64,
+    /// Heave's hydrostatics on the instantaneous wetted surface instead of −C q
+    /// (`device.hydrostatics = "nonlinear"`; heave-only bodies).
+    pub nonlinear: Option<NonlinearHydrostatics>,
 }
 
 impl Body {
@@ -117,7 +123,27 @@ impl Body {
             drag,
             draft_m,
             freeboard_m,
+            nonlinear: None,
         })
+    }
+
+    /// The same body with heave's hydrostatics on its instantaneous wetted surface
+    /// ([`hydrostatics`]); the fast axisymmetric evaluation models heave alone, and the hull's
+    /// draft and freeboard become the profile's.
+    pub fn with_nonlinear_hydrostatics(mut self, nl: NonlinearHydrostatics) -> Result<Body> {
+        if self.dofs != [Dof::Heave] {
+            return Err(Error::invalid(
+                "device.hydrostatics",
+                format!(
+                    "the nonlinear hydrostatics of an axisymmetric hull are computed for heave alone; the device models {:?}",
+                    self.dofs.iter().map(|d| d.name()).collect::<Vec<_>>()
+                ),
+            ));
+        }
+        self.draft_m = -nl.profile().z_bottom();
+        self.freeboard_m = nl.profile().z_top();
+        self.nonlinear = Some(nl);
+        Ok(self)
     }
 
     /// Number of modelled DOFs.
@@ -125,8 +151,14 @@ impl Body {
         self.dofs.len()
     }
 
-    /// τhyst = −C q [2.45] into `f` (overwrites).
+    /// τhyst = −C q [2.45] into `f` (overwrites); with nonlinear hydrostatics the still-water
+    /// force ρ g [V(−q₃) − V₀] ([`NonlinearHydrostatics::still_water_force`]).
+    #[inline]
     pub fn hydrostatic_force(&self, q: &[f64], f: &mut [f64]) {
+        if let Some(nl) = &self.nonlinear {
+            f[self.heave] = nl.still_water_force(q[self.heave]);
+            return;
+        }
         let n = self.dofs.len();
         for (i, fi) in f.iter_mut().enumerate().take(n) {
             let mut s = 0.0;
@@ -157,9 +189,13 @@ impl Body {
             .ok_or_else(|| Error::numerical("the mass matrix M + A∞ is singular"))
     }
 
-    /// Hydrostatic potential energy ½ qᵀ C q, J.
+    /// Hydrostatic potential energy ½ qᵀ C q, J (with nonlinear hydrostatics the still-water
+    /// potential [`NonlinearHydrostatics::potential`]).
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
-        quadratic_form(&self.stiffness, q)
+        match &self.nonlinear {
+            Some(nl) => nl.potential(q[self.heave]),
+            None => quadratic_form(&self.stiffness, q),
+        }
     }
 
     /// Whether the hull is in the linear model's domain, from the heave `q3` and the

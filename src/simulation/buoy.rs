@@ -228,7 +228,26 @@ impl Buoy {
         };
         let inv_held: Vec<f64> = (0..m * m).map(|k| held_inv[(k / m, k % m)]).collect();
         let any: Arc<dyn Any + Send + Sync> = excitation.clone();
+        let calm = any.clone().downcast::<super::Calm>().is_ok();
         let grid = any.downcast::<WaveExcitation>().ok();
+        let with_fk = grid.as_ref().is_some_and(|g| g.has_froude_krylov());
+        match (&body.nonlinear, with_fk) {
+            (Some(_), false) if !calm => {
+                return Err(Error::invalid(
+                    "device.hydrostatics",
+                    "nonlinear hydrostatics need the record built with the hull's Froude–Krylov \
+                     transfer (Model::excitation)",
+                ));
+            }
+            (None, true) => {
+                return Err(Error::invalid(
+                    "device.hydrostatics",
+                    "a record built for nonlinear hydrostatics holds heave's diffraction force \
+                     only: it needs a body with nonlinear hydrostatics",
+                ));
+            }
+            _ => {}
+        }
         let z = vec![0.0; n];
         let parts = ForceParts {
             excitation: z.clone(),
@@ -400,6 +419,16 @@ impl Buoy {
             None => self.excitation.eval(t, &mut p.excitation),
         };
         self.body.hydrostatic_force(q, &mut p.hydrostatic[..n]);
+        if let Some(nl) = &self.body.nonlinear {
+            // The waves' part of the pressure force on the wetted surface (body::hydrostatics).
+            let h = self.body.heave;
+            let q3 = q[h];
+            let fk = match &self.grid {
+                Some(w) => w.froude_krylov(t, eta - q3),
+                None => 0.0,
+            };
+            p.excitation[h] += nl.surface_correction(q3, eta) + fk;
+        }
         match &self.radiation {
             Memory::Modal(m) => match dz {
                 Some(dz) => m.eval(z, v, &mut dz[..nr], &mut p.radiation),

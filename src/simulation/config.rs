@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use nalgebra::DMatrix;
 
+use super::hull::{HullConfig, Hydrostatics};
 use crate::body::Body;
 use crate::hydro::{Dof, HydroData};
 use crate::{Error, Result};
@@ -62,6 +63,11 @@ pub struct DeviceConfig {
     /// still waterline, m (default 2.5: the built-in data's centre of gravity). The thesis
     /// PTO's wire attachment is measured from it.
     pub reference_depth_m: f64,
+    /// Heave's hydrostatics and Froude–Krylov force: `"linear"` (default) or `"nonlinear"`,
+    /// on the hull's instantaneous wetted surface ([`super::hull`]).
+    pub hydrostatics: Hydrostatics,
+    /// The hull's shape, which nonlinear hydrostatics need (default: the built-in hull).
+    pub hull: HullConfig,
     /// Quadratic drag [2.46].
     pub drag: DragConfig,
     /// Radiation force model [2.40–2.41].
@@ -82,6 +88,8 @@ impl Default for DeviceConfig {
             draft_m: crate::hydro::builtin::DRAFT,
             freeboard_m: 9.0 - crate::hydro::builtin::DRAFT,
             reference_depth_m: crate::hydro::builtin::REFERENCE_DEPTH,
+            hydrostatics: Hydrostatics::Linear,
+            hull: HullConfig::default(),
             drag: DragConfig::default(),
             radiation: RadiationConfig::default(),
             pto: PtoConfig::default(),
@@ -132,7 +140,7 @@ impl DeviceConfig {
             .iter()
             .map(|&d| Ok(0.5 * hydro.rho * device.drag.cd_area(d, hydro)?))
             .collect::<Result<Vec<f64>>>()?;
-        Body::from_parts(
+        let body = Body::from_parts(
             dofs,
             mass,
             hydro.added_mass_inf.clone(),
@@ -140,7 +148,11 @@ impl DeviceConfig {
             drag,
             device.draft_m,
             device.freeboard_m,
-        )
+        )?;
+        match device.hydrostatics {
+            Hydrostatics::Linear => Ok(body),
+            Hydrostatics::Nonlinear => device.hull.attach(hydro, body),
+        }
     }
 
     /// The modelled DOFs in the order given, checked: known names, no repeats, heave present,

@@ -13,6 +13,7 @@ pub mod buoy;
 pub mod case;
 pub mod config;
 pub mod frequency_domain;
+pub mod hull;
 pub mod ideal;
 pub mod layout;
 pub mod model;

@@ -27,6 +27,7 @@ use crate::body::Body;
 use crate::control::{ControlContext, Controller, Strategy};
 use crate::hydro::{HydroData, LoadOptions};
 use crate::radiation::{Convolution, FitOptions, KernelOptions, RadiationFit, RadiationModel, fit};
+use crate::waves::froude_krylov::HullTransfer;
 use crate::waves::{Discretisation, Discretised, Ramp, SeaState, WaveComponents, WaveExcitation};
 use crate::{Error, Result};
 
@@ -91,6 +92,9 @@ pub struct Model {
     /// The thesis's PTO assembled on the same data and radiation fit, when
     /// `device.pto.kind = "thesis"` (see [`super::thesis_pto`]).
     pub thesis: Option<Arc<super::thesis_pto::ThesisDevice>>,
+    /// The hull's Froude–Krylov transfer when `device.hydrostatics = "nonlinear"`: every record
+    /// of the device is built with it ([`Model::excitation`]).
+    pub froude_krylov: Option<Arc<HullTransfer>>,
 }
 
 impl Model {
@@ -152,6 +156,16 @@ impl Model {
                 p,
             )?)),
         };
+        let froude_krylov = match &body.nonlinear {
+            Some(nl) => Some(Arc::new(HullTransfer::new(
+                nl.profile(),
+                hydro.omega_range().1,
+                hydro.rho,
+                hydro.g,
+                hydro.depth,
+            )?)),
+            None => None,
+        };
         Ok(Model {
             device: device.clone(),
             hydro,
@@ -161,6 +175,7 @@ impl Model {
             convolution,
             natural_period,
             thesis,
+            froude_krylov,
         })
     }
 
@@ -225,14 +240,19 @@ impl Model {
         components: &WaveComponents,
         config: &SimulationConfig,
     ) -> Result<WaveExcitation> {
-        WaveExcitation::new(
-            components,
-            &self.hydro,
-            config.duration_s,
-            Ramp {
-                duration: config.ramp_s,
-            },
-        )
+        let ramp = Ramp {
+            duration: config.ramp_s,
+        };
+        match &self.froude_krylov {
+            Some(t) => WaveExcitation::with_froude_krylov(
+                components,
+                &self.hydro,
+                t,
+                config.duration_s,
+                ramp,
+            ),
+            None => WaveExcitation::new(components, &self.hydro, config.duration_s, ramp),
+        }
     }
 
     /// Runs `strategy` on a prebuilt excitation (a sweep builds it once per sea state and

@@ -27,6 +27,7 @@
 
 use num_complex::Complex64;
 
+use super::froude_krylov::HullTransfer;
 use super::synthesis::{FFT_TOL, synthesise};
 use super::{Ramp, WaveComponents};
 use crate::hydro::HydroData;
@@ -70,6 +71,21 @@ pub struct WaveExcitation {
     /// Per grid point j: [η, η', τ₀, τ₀', …] (unramped), stride 2(1 + n_dofs).
     data: Vec<f64>,
     rel_bound: f64,
+    /// The nonlinear Froude–Krylov heave signals, when built with a hull (see
+    /// [`WaveExcitation::with_froude_krylov`]).
+    froude_krylov: Option<FkSignals>,
+}
+
+/// Per node height s_m of a [`HullTransfer`], the time signals ρ g Σₙ aₙ G(ωₙ, s_m) cos ψₙ(t)
+/// and the same with dG/ds (unramped), on the excitation's grid.
+#[derive(Debug, Clone)]
+struct FkSignals {
+    /// The node heights, m.
+    heights: Vec<f64>,
+    /// Per grid point: [G₀, G₀', Gs₀, Gs₀', G₁, …] (' = d/dt), stride 4 n_nodes.
+    data: Vec<f64>,
+    /// The DOF whose excitation is the diffraction part only.
+    heave: usize,
 }
 
 impl WaveExcitation {
@@ -80,6 +96,31 @@ impl WaveExcitation {
         hydro: &HydroData,
         t_end: f64,
         ramp: Ramp,
+    ) -> Result<WaveExcitation> {
+        WaveExcitation::build(components, hydro, t_end, ramp, None)
+    }
+
+    /// As [`WaveExcitation::new`] for a hull whose heave hydrostatics and Froude–Krylov force
+    /// are computed on its instantaneous wetted surface: heave's τexc is then the diffraction
+    /// force alone, F̂exc − ρ g G(ω, 0) (the BEM excitation less the linear FK force on the
+    /// mean wetted surface, from the same geometry), and the nonlinear FK force of the record
+    /// is available through [`WaveExcitation::froude_krylov`].
+    pub fn with_froude_krylov(
+        components: &WaveComponents,
+        hydro: &HydroData,
+        transfer: &HullTransfer,
+        t_end: f64,
+        ramp: Ramp,
+    ) -> Result<WaveExcitation> {
+        WaveExcitation::build(components, hydro, t_end, ramp, Some(transfer))
+    }
+
+    fn build(
+        components: &WaveComponents,
+        hydro: &HydroData,
+        t_end: f64,
+        ramp: Ramp,
+        transfer: Option<&HullTransfer>,
     ) -> Result<WaveExcitation> {
         components.validate()?;
         ramp.validate()?;
@@ -93,6 +134,10 @@ impl WaveExcitation {
         if nd == 0 {
             return Err(Error::file(&hydro.source, "no degrees of freedom"));
         }
+        let heave = match transfer {
+            Some(_) => Some(hydro.require_dof(crate::hydro::Dof::Heave)?),
+            None => None,
+        };
         let n_c = components.len();
         let stride = 2 * (1 + nd);
         // cₙ per signal: η then each DOF, [3.5].
@@ -112,7 +157,11 @@ impl WaveExcitation {
             let c = Complex64::from_polar(a, th);
             coef.push(c);
             for k in 0..nd {
-                coef.push(fexc[k] * c);
+                let fk_linear = match (transfer, heave) {
+                    (Some(t), Some(h)) if h == k => t.linear_heave(w),
+                    _ => 0.0,
+                };
+                coef.push((fexc[k] - fk_linear) * c);
             }
         }
         let w_max = components.omega.iter().cloned().fold(0.0, f64::max);
@@ -122,6 +171,10 @@ impl WaveExcitation {
         // Grid values err by ≤ ε Σ|cₙ| and derivatives by ≤ ε ω_max Σ|cₙ|; the Hermite weights
         // carry them with |h00| + |h01| = 1 and (|h10| + |h11|)/Δt ≤ 1/4.
         let rel_bound = (w_max * dt).powi(4) / 384.0 + eps * (1.0 + 0.25 * w_max * dt);
+        let froude_krylov = match (transfer, heave) {
+            (Some(t), Some(h)) => Some(fk_signals(components, t, h, dt, n_points)?),
+            _ => None,
+        };
         Ok(WaveExcitation {
             n_dofs: nd,
             dt,
@@ -132,7 +185,45 @@ impl WaveExcitation {
             ramp,
             data,
             rel_bound,
+            froude_krylov,
         })
+    }
+
+    /// Whether the record carries the nonlinear Froude–Krylov signals of a hull.
+    pub fn has_froude_krylov(&self) -> bool {
+        self.froude_krylov.is_some()
+    }
+
+    /// The incident wave's pressure force on the hull's wetted surface up to the local free
+    /// surface at body height `s` = η − q₃ (ramped), N: ρ g Σₙ aₙ G(ωₙ, s) cos ψₙ(t), by cubic
+    /// Hermite interpolation in t and in s between the transfer's node heights (held beyond
+    /// the last node, 0 below the keel or without a hull). Allocation-free, O(1).
+    #[inline]
+    pub fn froude_krylov(&self, t: f64, s: f64) -> f64 {
+        let Some(fk) = &self.froude_krylov else {
+            return 0.0;
+        };
+        let Some((m, u, len)) = super::froude_krylov::locate_height(&fk.heights, s) else {
+            return 0.0;
+        };
+        let (i, h) = self.locate(t);
+        let stride = 4 * fk.heights.len();
+        let a = &fk.data[i * stride..(i + 1) * stride];
+        let b = &fk.data[(i + 1) * stride..(i + 2) * stride];
+        let at = |o: usize| h[0] * a[o] + h[1] * a[o + 1] + h[2] * b[o] + h[3] * b[o + 1];
+        let o = 4 * m;
+        let (g0, d0, g1, d1) = (at(o), at(o + 2), at(o + 4), at(o + 6));
+        let (u2, u3) = (u * u, u * u * u);
+        let v = (2.0 * u3 - 3.0 * u2 + 1.0) * g0
+            + (u3 - 2.0 * u2 + u) * len * d0
+            + (-2.0 * u3 + 3.0 * u2) * g1
+            + (u3 - u2) * len * d1;
+        self.ramp.factor(t) * v
+    }
+
+    /// The DOF whose excitation holds diffraction only (heave), when built with a hull.
+    pub fn froude_krylov_dof(&self) -> Option<usize> {
+        self.froude_krylov.as_ref().map(|f| f.heave)
     }
 
     /// Number of DOFs (that of the `hydro` it was built with).
@@ -256,4 +347,36 @@ impl WaveExcitation {
         let (a, b) = self.rows(i);
         self.ramp.factor(t) * (h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1])
     }
+}
+
+/// The FK node signals of `components` on the grid (Δt `dt`, `n_points`).
+fn fk_signals(
+    components: &WaveComponents,
+    transfer: &HullTransfer,
+    heave: usize,
+    dt: f64,
+    n_points: usize,
+) -> Result<FkSignals> {
+    let heights = transfer.heights().to_vec();
+    let n_sig = 2 * heights.len();
+    if n_points.saturating_mul(2 * n_sig) > 4 * MAX_POINTS {
+        return Err(Error::invalid(
+            "t_end",
+            format!("{n_points} grid points × {n_sig} Froude–Krylov signals: too many"),
+        ));
+    }
+    let mut row = vec![0.0; n_sig];
+    let mut coef = Vec::with_capacity(components.len() * n_sig);
+    for n in 0..components.len() {
+        transfer.node_values(components.omega[n], &mut row);
+        let c = Complex64::from_polar(components.amplitude[n], components.phase[n]);
+        coef.extend(row.iter().map(|g| c * *g));
+    }
+    let mut data = vec![0.0; n_points * 2 * n_sig];
+    synthesise(&components.omega, &coef, n_sig, dt, n_points, &mut data);
+    Ok(FkSignals {
+        heights,
+        data,
+        heave,
+    })
 }

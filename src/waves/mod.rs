@@ -25,6 +25,7 @@
 
 pub mod excitation;
 pub mod flux;
+pub mod froude_krylov;
 pub mod measured;
 pub mod spectrum;
 pub mod synthesis;

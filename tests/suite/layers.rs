@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 /// The layer order, lowest first (docs/architecture.md).
 const ORDER: &[&str] = &[
     "hydro",
+    "geometry",
     "waves",
     "radiation",
     "body",

@@ -1,0 +1,143 @@
+//! Nonlinear hydrostatics of an axisymmetric hull in heave: the pressure −ρ g z integrated
+//! over the part of the hull below the incident free surface at its instantaneous position
+//! (docs/nonlinear-hydrostatics.md), in place of the linear −C₃₃ q₃ [2.45].
+//!
+//! ```
+//! use wecstudy::body::hydrostatics::NonlinearHydrostatics;
+//! use wecstudy::geometry::profile::HullProfile;
+//! let nl = NonlinearHydrostatics::new(HullProfile::builtin(), 1025.0, 9.81);
+//! // At rest the stiffness is ρ g A_wp = C33, and the still-water force vanishes.
+//! assert_eq!(nl.still_water_force(0.0), 0.0);
+//! let c33 = 1025.0 * 9.81 * std::f64::consts::PI * 16.0;
+//! assert!((nl.stiffness_at_rest() - c33).abs() < 1e-6 * c33);
+//! // Lifted 7 m the buoy is out of the water: the whole equilibrium buoyancy is lost.
+//! assert!((nl.still_water_force(7.0) + 1025.0 * 9.81 * nl.equilibrium_volume()).abs() < 1e-6);
+//! ```
+//!
+//! # Split of the force
+//! The hull's pressure force less its equilibrium buoyancy ρ g V₀ (which the weight and the
+//! PTO's pretension balance, as in the linear model) is
+//! F(q₃, η) = ρ g [V(s) − η A(s) − V₀] + F_FK(t, s), s = η − q₃ (the surface height on the
+//! hull), V and A the profile's volume below and cross-section at a height, F_FK the
+//! incident wave's dynamic pressure ([`crate::waves::WaveExcitation::froude_krylov`]). It is
+//! written as a still-water part, conservative with the potential below, plus what the waves
+//! add:
+//! - F_still(q₃) = ρ g [V(−q₃) − V₀], potential U(q₃) = ρ g [W(−q₃) − W(0) + V₀ q₃]
+//!   (W = ∫V; ½ C₃₃ q₃² for small q₃);
+//! - F_wave = ρ g [V(s) − η A(s) − V(−q₃)] + F_FK(t, s), 0 in still water.
+//!
+//! The energy balance books F_wave's work with the waves' and U with the stored energy.
+//! Fully submerged the buoyancy is ρ g V (the whole hull); out of the water it is 0.
+
+use crate::geometry::profile::HullProfile;
+
+/// The still-water and surface parts of the nonlinear heave force (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonlinearHydrostatics {
+    profile: HullProfile,
+    rho_g: f64,
+    /// V₀ = V(0), m³.
+    v0: f64,
+    /// W(0), m⁴.
+    w0: f64,
+}
+
+impl NonlinearHydrostatics {
+    /// The hydrostatics of `profile` in water of density `rho`, gravity `g`.
+    pub fn new(profile: HullProfile, rho: f64, g: f64) -> NonlinearHydrostatics {
+        let v0 = profile.volume_below(0.0);
+        let w0 = profile.volume_integral(0.0);
+        NonlinearHydrostatics {
+            profile,
+            rho_g: rho * g,
+            v0,
+            w0,
+        }
+    }
+
+    /// The hull.
+    pub fn profile(&self) -> &HullProfile {
+        &self.profile
+    }
+
+    /// The displaced volume at equilibrium V₀, m³.
+    pub fn equilibrium_volume(&self) -> f64 {
+        self.v0
+    }
+
+    /// ρ g A(0), N/m: the linear C₃₃ of the same hull.
+    pub fn stiffness_at_rest(&self) -> f64 {
+        self.rho_g * self.profile.area(0.0)
+    }
+
+    /// F_still(q₃) = ρ g [V(−q₃) − V₀], N (module docs).
+    #[inline]
+    pub fn still_water_force(&self, q3: f64) -> f64 {
+        self.rho_g * (self.profile.volume_below(-q3) - self.v0)
+    }
+
+    /// U(q₃) = ρ g [W(−q₃) − W(0) + V₀ q₃], J: the potential of [`Self::still_water_force`].
+    #[inline]
+    pub fn potential(&self, q3: f64) -> f64 {
+        self.rho_g * (self.profile.volume_integral(-q3) - self.w0 + self.v0 * q3)
+    }
+
+    /// ρ g [V(s) − η A(s) − V(−q₃)], s = η − q₃, N: the hydrostatic pressure's force on the
+    /// wetted surface under the wave beyond the still-water force (the dynamic pressure's part,
+    /// F_FK, comes from the record).
+    #[inline]
+    pub fn surface_correction(&self, q3: f64, eta: f64) -> f64 {
+        let s = eta - q3;
+        let p = &self.profile;
+        self.rho_g * (p.volume_below(s) - eta * p.area(s) - p.volume_below(-q3))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn builtin() -> NonlinearHydrostatics {
+        NonlinearHydrostatics::new(HullProfile::builtin(), 1025.0, 9.81)
+    }
+
+    #[test]
+    fn the_still_water_force_derives_from_its_potential() {
+        let nl = builtin();
+        for q in [-4.0, -2.9, -1.0, 0.0, 0.5, 2.5, 3.9, 5.5, 6.5] {
+            let d = 1e-5;
+            let f = -(nl.potential(q + d) - nl.potential(q - d)) / (2.0 * d);
+            let scale = nl.stiffness_at_rest();
+            assert!((f - nl.still_water_force(q)).abs() < 1e-6 * scale, "q {q}");
+        }
+        // Small motions: ½ C33 q².
+        let q = 1e-3;
+        let c = nl.stiffness_at_rest();
+        assert!((nl.potential(q) - 0.5 * c * q * q).abs() < 1e-9 * c * q * q);
+    }
+
+    #[test]
+    fn buoyancy_is_the_whole_hull_submerged_and_nothing_out_of_the_water() {
+        let nl = builtin();
+        let rho_g = 1025.0 * 9.81;
+        let v_total = nl.profile().total_volume();
+        assert!((nl.still_water_force(-3.5) - rho_g * (v_total - nl.v0)).abs() < 1e-6);
+        assert!((nl.still_water_force(6.5) + rho_g * nl.v0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_surface_correction_vanishes_in_still_water_and_is_second_order_in_waves() {
+        let nl = builtin();
+        for q in [-1.0, 0.0, 2.0] {
+            assert_eq!(nl.surface_correction(q, 0.0), 0.0);
+        }
+        // With the waterline on the vertical wall V(s) − ηA = V(−q₃) exactly: no correction.
+        assert!(nl.surface_correction(0.3, 0.8).abs() < 1e-6);
+        // On the hemisphere it is O(η²): halving η quarters it.
+        let (a, b) = (
+            nl.surface_correction(4.5, 0.4),
+            nl.surface_correction(4.5, 0.2),
+        );
+        assert!(a.abs() > 0.0 && (a / b - 4.0).abs() < 0.2, "{a} {b}");
+    }
+}
