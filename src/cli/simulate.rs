@@ -231,11 +231,23 @@ fn report(
         s.latches,
         100.0 * s.latched_fraction
     );
-    let _ = writeln!(
-        o,
-        "validity    fully submerged {:.2} s, out of the water {:.2} s",
-        s.submerged_time_s, s.emerged_time_s
-    );
+    let reentry = match s.reentry_speed_m_per_s {
+        Some(v) => format!(", fastest keel re-entry {v:.2} m/s"),
+        None => String::new(),
+    };
+    if s.hydrostatics == "nonlinear" {
+        let _ = writeln!(
+            o,
+            "wetting     nonlinear hydrostatics: fully submerged {:.2} s, out of the water {:.2} s{reentry}",
+            s.submerged_time_s, s.emerged_time_s
+        );
+    } else {
+        let _ = writeln!(
+            o,
+            "validity    linear hydrostatics: fully submerged {:.2} s, out of the water {:.2} s{reentry}",
+            s.submerged_time_s, s.emerged_time_s
+        );
+    }
     let e = &s.energy;
     let _ = writeln!(
         o,

@@ -42,6 +42,12 @@ pub struct Summary {
     pub submerged_time_s: f64,
     /// Time in the window with the hull out of the water, s (sampled at the output interval).
     pub emerged_time_s: f64,
+    /// The fastest re-entry of the keel into the water in the window, m/s: the relative
+    /// speed η̇ − q̇₃ where the hull's bottom crosses the local surface downwards (sampled at
+    /// the output interval; `None`: it never left the water). What a slamming load scales with.
+    pub reentry_speed_m_per_s: Option<f64>,
+    /// Which hydrostatics the run used: `linear` or `nonlinear`.
+    pub hydrostatics: &'static str,
     /// |W_exc − ΔE_stored − W_rad − W_drag − W_pto| / W_pto over the whole run (see [`EnergyBalance`]).
     pub energy_residual: f64,
     /// The run's energy terms.

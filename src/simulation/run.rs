@@ -150,6 +150,9 @@ pub fn run<S: PtoSystem>(
     let latches = sys.latches().to_vec();
     let (mut sum, mut sum2, mut cnt) = (0.0, 0.0, 0usize);
     let (mut sub, mut emer) = (0.0, 0.0);
+    let mut reentry: Option<f64> = None;
+    let draft = sys.body().draft_m;
+    let mut prev_rel: Option<(f64, f64)> = None;
     for i in 0..rec.len() {
         let t = rec.times[i];
         if t < wa || t > wb {
@@ -164,11 +167,24 @@ pub fn run<S: PtoSystem>(
         } else {
             0.0
         };
-        match sys.body().wetting(q3, sys.elevation(t)) {
+        let eta = sys.elevation(t);
+        match sys.body().wetting(q3, eta) {
             Wetting::Submerged => sub += dt,
             Wetting::Emerged => emer += dt,
             Wetting::InWater => {}
         }
+        // The keel re-enters where q₃ − η falls through the draft: its speed there, from the
+        // two samples around the crossing.
+        let rel = q3 - eta;
+        if let Some((t0, r0)) = prev_rel
+            && r0 > draft
+            && rel <= draft
+            && t > t0
+        {
+            let speed = (r0 - rel) / (t - t0);
+            reentry = Some(reentry.map_or(speed, |v: f64| v.max(speed)));
+        }
+        prev_rel = Some((t, rel));
     }
     let std = if cnt > 1 {
         let m = sum / cnt as f64;
@@ -199,6 +215,12 @@ pub fn run<S: PtoSystem>(
             .count(),
         submerged_time_s: sub,
         emerged_time_s: emer,
+        reentry_speed_m_per_s: reentry,
+        hydrostatics: if sys.body().nonlinear.is_some() {
+            "nonlinear"
+        } else {
+            "linear"
+        },
         energy_residual: report.energy.relative_residual(),
         energy: report.energy,
         steps: outcome.stats.accepted,

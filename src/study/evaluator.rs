@@ -153,7 +153,15 @@ impl CellEvaluator for SimulationEvaluator {
             latched_fraction: s.latched_fraction,
             slack_fraction: s.slack_fraction,
             retightenings: s.retightenings.map(|n| n as u64),
-            outside_validity_fraction: ((s.submerged_time_s + s.emerged_time_s) / window).min(1.0),
+            // Nonlinear hydrostatics answer for a hull under or out of the water.
+            outside_validity_fraction: if s.hydrostatics == "nonlinear" {
+                0.0
+            } else {
+                ((s.submerged_time_s + s.emerged_time_s) / window).min(1.0)
+            },
+            submerged_fraction: (s.submerged_time_s / window).min(1.0),
+            emerged_fraction: (s.emerged_time_s / window).min(1.0),
+            reentry_speed_m_per_s: s.reentry_speed_m_per_s,
             threshold_used_m: s.threshold_m,
             energy_residual: s.energy_residual,
             radiation_limit_w: p.bounds.map(|b| b.radiation_limit_w),

@@ -9,7 +9,7 @@
 //! # Ok(()) }
 //! ```
 //!
-//! Format: a header `wecstudy-journal 4`, one `input <sha256> <path>` line per input file
+//! Format: a header `wecstudy-journal 5`, one `input <sha256> <path>` line per input file
 //! (the study file and its BEM data, [`crate::study::provenance`]), then one record a line:
 //! tab-separated fields, `END`, and a checksum (the first 16 hex digits of the SHA-256 of the
 //! line before it). Numbers are written with Rust's shortest round-trip formatting, so a
@@ -28,9 +28,9 @@ use crate::study::sweep::{CellMetrics, CellRecord, Status};
 use crate::{Error, Result};
 
 const MAGIC: &str = "wecstudy-journal";
-const VERSION: &str = "4";
+const VERSION: &str = "5";
 /// Fields of a record, `END` included (the checksum follows).
-const FIELDS: usize = 37;
+const FIELDS: usize = 40;
 /// Hex digits of the per-line checksum.
 const CHECK: usize = 16;
 
@@ -120,6 +120,9 @@ fn fields(r: &CellRecord) -> String {
         opt(r.damping_on_bound),
         opt(r.control_on_bound),
         opt(m.and_then(|m| m.retightenings)),
+        opt(m.map(|m| m.submerged_fraction)),
+        opt(m.map(|m| m.emerged_fraction)),
+        opt(m.and_then(|m| m.reentry_speed_m_per_s)),
         "END".into(),
     ];
     debug_assert_eq!(f.len(), FIELDS);
@@ -176,6 +179,9 @@ pub fn decode(line: &str) -> Option<CellRecord> {
             energy_residual: x(f[25])?,
             radiation_limit_w: ox(f[31])?,
             stroke_limit_w: ox(f[32])?,
+            submerged_fraction: x(f[36])?,
+            emerged_fraction: x(f[37])?,
+            reentry_speed_m_per_s: ox(f[38])?,
         })
     } else {
         None

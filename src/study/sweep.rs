@@ -56,8 +56,15 @@ pub struct CellMetrics {
     /// Retightening impacts of the slack wire in the averaged time (`None` without a wire).
     pub retightenings: Option<u64>,
     /// Fraction of the averaged time the buoy was outside the linear model's validity
-    /// (fully submerged or out of the water).
+    /// (fully submerged or out of the water with linear hydrostatics; 0 with nonlinear ones,
+    /// which model those states).
     pub outside_validity_fraction: f64,
+    /// Fraction of the averaged time the hull's top was under the local surface.
+    pub submerged_fraction: f64,
+    /// Fraction of the averaged time the hull's bottom was above the local surface.
+    pub emerged_fraction: f64,
+    /// The fastest re-entry of the keel into the water, m/s (`None`: it never left it).
+    pub reentry_speed_m_per_s: Option<f64>,
     /// The threshold actually used, m (rules are resolved by the evaluator).
     pub threshold_used_m: Option<f64>,
     /// The run's energy-balance residual relative to the absorbed energy: its integration

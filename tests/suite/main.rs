@@ -15,6 +15,7 @@ mod hydro;
 mod integrator;
 mod layers;
 mod nemoh_aqwa;
+mod nonlinear_hydrostatics;
 mod pto;
 mod radiation;
 mod reliability;

@@ -89,6 +89,9 @@ impl CellEvaluator for Analytic {
             // a count, so that the journal and cells.parquet carry one through a resume
             retightenings: Some((3.0 * a) as u64),
             outside_validity_fraction: 0.0,
+            submerged_fraction: 0.0,
+            emerged_fraction: 0.0,
+            reentry_speed_m_per_s: None,
             threshold_used_m: thr,
             // A stand-in integration error: over the 1e-4 limit where a > 1 m (Hs = 3 m).
             energy_residual: 1e-4 * a,
