@@ -3,11 +3,13 @@
 //! ```no_run
 //! wecstudy::bench::waves::run().unwrap(); // excitation eval cost vs components, synthesis time
 //! wecstudy::bench::core::run().unwrap();  // one 1200 s irregular run with latching, ideal PTO
+//! wecstudy::bench::nonlinear::run().unwrap(); // the same case with nonlinear hydrostatics
 //! wecstudy::bench::pto::run().unwrap();   // 1200 s with the thesis PTO
 //! wecstudy::bench::sweep::run().unwrap(); // the north-sea study, 1 and 2 threads
 //! ```
 
 pub mod core;
+pub mod nonlinear;
 pub mod pto;
 pub mod sweep;
 pub mod waves;

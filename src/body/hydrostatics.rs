@@ -87,9 +87,20 @@ impl NonlinearHydrostatics {
     /// F_FK, comes from the record).
     #[inline]
     pub fn surface_correction(&self, q3: f64, eta: f64) -> f64 {
+        self.forces(q3, eta).1
+    }
+
+    /// ([`Self::still_water_force`], [`Self::surface_correction`]) with V(−q₃) looked up once.
+    #[inline]
+    pub fn forces(&self, q3: f64, eta: f64) -> (f64, f64) {
         let s = eta - q3;
         let p = &self.profile;
-        self.rho_g * (p.volume_below(s) - eta * p.area(s) - p.volume_below(-q3))
+        let v_still = p.volume_below(-q3);
+        let (v_s, a_s) = p.volume_and_area(s);
+        (
+            self.rho_g * (v_still - self.v0),
+            self.rho_g * (v_s - eta * a_s - v_still),
+        )
     }
 }
 

@@ -3,7 +3,7 @@
 /// Arguments of `wecstudy bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Which benchmark: `waves`, `core`, `pto`, `sweep`.
+    /// Which benchmark: `waves`, `core`, `nonlinear`, `pto`, `sweep`.
     pub name: String,
 }
 
@@ -12,8 +12,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     match args.name.as_str() {
         "waves" => crate::bench::waves::run(),
         "core" => crate::bench::core::run(),
+        "nonlinear" => crate::bench::nonlinear::run(),
         "pto" => crate::bench::pto::run(),
         "sweep" => crate::bench::sweep::run(),
-        other => anyhow::bail!("unknown benchmark `{other}` (available: waves, core, pto, sweep)"),
+        other => anyhow::bail!("unknown benchmark `{other}` (available: waves, core, nonlinear, pto, sweep)"),
     }
 }

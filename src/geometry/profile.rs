@@ -328,6 +328,7 @@ impl HullProfile {
     }
 
     /// The segment holding height z with z0 ≤ z < z1 (a disc never: it has no height).
+    #[inline]
     fn segment_at(&self, z: f64) -> Option<usize> {
         self.segments.iter().position(|s| {
             let (z0, z1) = s.heights();
@@ -354,6 +355,22 @@ impl HullProfile {
         match self.segment_at(s) {
             Some(i) => self.v_start[i] + self.segments[i].volume_to(s),
             None => self.total_volume(),
+        }
+    }
+
+    /// (V(s), A(s)) with one segment search.
+    #[inline]
+    pub fn volume_and_area(&self, s: f64) -> (f64, f64) {
+        if s <= self.z_bottom() {
+            return (0.0, 0.0);
+        }
+        match self.segment_at(s) {
+            Some(i) => {
+                let seg = &self.segments[i];
+                let r = seg.radius_at(s);
+                (self.v_start[i] + seg.volume_to(s), PI * r * r)
+            }
+            None => (self.total_volume(), 0.0),
         }
     }
 

@@ -418,16 +418,20 @@ impl Buoy {
             Some(w) => w.eval(t, &mut p.excitation[..n]),
             None => self.excitation.eval(t, &mut p.excitation),
         };
-        self.body.hydrostatic_force(q, &mut p.hydrostatic[..n]);
         if let Some(nl) = &self.body.nonlinear {
-            // The waves' part of the pressure force on the wetted surface (body::hydrostatics).
+            // The still-water force, and the waves' part of the pressure force on the wetted
+            // surface with the excitation (body::hydrostatics).
             let h = self.body.heave;
             let q3 = q[h];
             let fk = match &self.grid {
                 Some(w) => w.froude_krylov(t, eta - q3),
                 None => 0.0,
             };
-            p.excitation[h] += nl.surface_correction(q3, eta) + fk;
+            let (still, surface) = nl.forces(q3, eta);
+            p.hydrostatic[h] = still;
+            p.excitation[h] += surface + fk;
+        } else {
+            self.body.hydrostatic_force(q, &mut p.hydrostatic[..n]);
         }
         match &self.radiation {
             Memory::Modal(m) => match dz {

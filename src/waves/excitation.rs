@@ -82,8 +82,11 @@ pub struct WaveExcitation {
 struct FkSignals {
     /// The node heights, m.
     heights: Vec<f64>,
-    /// Per grid point: [G₀, G₀', Gs₀, Gs₀', G₁, …] (' = d/dt), stride 4 n_nodes.
+    /// Node-major: per node m, per grid point j, [G, G', Gs, Gs'] (' = d/dt) at
+    /// 4 (m n_points + j), so that a run, whose surface height moves slowly, reads each node's
+    /// signals in time order.
     data: Vec<f64>,
+    n_points: usize,
     /// The DOF whose excitation is the diffraction part only.
     heave: usize,
 }
@@ -207,12 +210,15 @@ impl WaveExcitation {
             return 0.0;
         };
         let (i, h) = self.locate(t);
-        let stride = 4 * fk.heights.len();
-        let a = &fk.data[i * stride..(i + 1) * stride];
-        let b = &fk.data[(i + 1) * stride..(i + 2) * stride];
-        let at = |o: usize| h[0] * a[o] + h[1] * a[o + 1] + h[2] * b[o] + h[3] * b[o + 1];
-        let o = 4 * m;
-        let (g0, d0, g1, d1) = (at(o), at(o + 2), at(o + 4), at(o + 6));
+        let at = |node: usize| {
+            let o = 4 * (node * fk.n_points + i);
+            let r = &fk.data[o..o + 8];
+            (
+                h[0] * r[0] + h[1] * r[1] + h[2] * r[4] + h[3] * r[5],
+                h[0] * r[2] + h[1] * r[3] + h[2] * r[6] + h[3] * r[7],
+            )
+        };
+        let ((g0, d0), (g1, d1)) = (at(m), at(m + 1));
         let (u2, u3) = (u * u, u * u * u);
         let v = (2.0 * u3 - 3.0 * u2 + 1.0) * g0
             + (u3 - 2.0 * u2 + u) * len * d0
@@ -372,11 +378,21 @@ fn fk_signals(
         let c = Complex64::from_polar(components.amplitude[n], components.phase[n]);
         coef.extend(row.iter().map(|g| c * *g));
     }
-    let mut data = vec![0.0; n_points * 2 * n_sig];
-    synthesise(&components.omega, &coef, n_sig, dt, n_points, &mut data);
+    let mut grid = vec![0.0; n_points * 2 * n_sig];
+    synthesise(&components.omega, &coef, n_sig, dt, n_points, &mut grid);
+    // Point-major from the synthesis to node-major.
+    let n_nodes = heights.len();
+    let mut data = vec![0.0; grid.len()];
+    for j in 0..n_points {
+        for m in 0..n_nodes {
+            let (src, dst) = (j * 2 * n_sig + 4 * m, 4 * (m * n_points + j));
+            data[dst..dst + 4].copy_from_slice(&grid[src..src + 4]);
+        }
+    }
     Ok(FkSignals {
         heights,
         data,
+        n_points,
         heave,
     })
 }

@@ -1,0 +1,80 @@
+//! Nonlinear hydrostatics against linear on the core benchmark's case (1200 s irregular,
+//! JONSWAP γ 3.3, Hs 2.26 m, Te 8 s, seed 1, threshold latching, ideal PTO, default
+//! tolerances) and on a large sea (Hs 5 m, Te 9 s): integration time and record build time,
+//! best of 10 runs each, the two hydrostatics alternating so that both see the same load.
+//! Target: the fast path's integration ≤ 1.5× the linear run's (issue 24).
+//!
+//! ```no_run
+//! wecstudy::bench::nonlinear::run().unwrap();
+//! ```
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use crate::control::Strategy;
+use crate::simulation::Model;
+use crate::simulation::config::{DeviceConfig, SimulationConfig};
+use crate::simulation::hull::Hydrostatics;
+use crate::waves::{SeaState, SpectrumShape};
+
+/// Runs the benchmark and prints its figures.
+pub fn run() -> anyhow::Result<()> {
+    let t0 = Instant::now();
+    let lin = Model::load(&DeviceConfig::default())?;
+    let t_lin = t0.elapsed().as_secs_f64();
+    let t0 = Instant::now();
+    let nl = Model::load(&DeviceConfig {
+        hydrostatics: Hydrostatics::Nonlinear,
+        ..DeviceConfig::default()
+    })?;
+    let t_nl = t0.elapsed().as_secs_f64();
+    println!(
+        "nonlinear: model set-up {:.1} ms linear, {:.1} ms nonlinear (the hull's FK transfer, {} node heights)",
+        t_lin * 1e3,
+        t_nl * 1e3,
+        nl.froude_krylov.as_ref().map_or(0, |t| t.heights().len())
+    );
+    let cfg = SimulationConfig {
+        duration_s: 1200.0,
+        keep_series: false,
+        ..SimulationConfig::default()
+    };
+    for (hs, te) in [(2.26, 8.0), (5.0, 9.0)] {
+        let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), hs, te);
+        let comps = lin.components(&sea, &cfg)?;
+        let (h, t) = (hs, te);
+        let mut best = [[f64::INFINITY; 2]; 2]; // [model][integration, record build]
+        let mut last = [None, None];
+        for _ in 0..10 {
+            for (k, m) in [&lin, &nl].into_iter().enumerate() {
+                let b = Instant::now();
+                let exc = Arc::new(m.excitation(&comps.components, &cfg)?);
+                let build = b.elapsed().as_secs_f64();
+                let r = m.simulate_excitation(&exc, h, t, None, &Strategy::default(), &cfg)?;
+                best[k][0] = best[k][0].min(r.summary.wall_time_s);
+                best[k][1] = best[k][1].min(build);
+                last[k] = Some(r.summary);
+            }
+        }
+        for (k, name) in ["linear", "nonlinear"].into_iter().enumerate() {
+            let Some(s) = &last[k] else { continue };
+            println!(
+                "nonlinear: Hs {hs} m Te {te} s, {name:>9}: integration best {:.2} ms, record build best {:.2} ms; {} steps, {} events, {:.1} kW, submerged {:.1} s, out {:.1} s, residual {:.1e}",
+                best[k][0] * 1e3,
+                best[k][1] * 1e3,
+                s.steps,
+                s.events,
+                s.mean_power_mech_w / 1e3,
+                s.submerged_time_s,
+                s.emerged_time_s,
+                s.energy_residual
+            );
+        }
+        println!(
+            "nonlinear: Hs {hs} m Te {te} s: integration ratio {:.2} (target ≤ 1.5), record build ratio {:.2}",
+            best[1][0] / best[0][0],
+            best[1][1] / best[0][1]
+        );
+    }
+    Ok(())
+}
