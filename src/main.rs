@@ -30,6 +30,8 @@ enum Command {
     Figures(cli::figures::Args),
     /// Plot power matrices, capture width and AEP contributions of a sweep's results.
     Plot(cli::plot::Args),
+    /// Compare two sweeps' results: AEP per strategy, power ratio maps (e.g. linear against nonlinear hydrostatics).
+    Compare(cli::compare::Args),
     /// Write one self-contained report.html of a sweep's results.
     Report(cli::report::Args),
     /// Serve the local web app: run cases, browse studies, run a study.
@@ -49,6 +51,7 @@ fn main() -> std::process::ExitCode {
         Command::Merge(a) => cli::merge::run(a),
         Command::Figures(a) => ok(cli::figures::run(a)),
         Command::Plot(a) => ok(cli::plot::run(a)),
+        Command::Compare(a) => ok(cli::compare::run(a)),
         Command::Report(a) => ok(cli::report::run(a)),
         Command::Serve(a) => ok(cli::serve::run(a)),
         Command::Bench(a) => ok(cli::bench::run(a)),

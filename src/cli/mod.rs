@@ -4,6 +4,7 @@
 //! physics lives in the library modules these call.
 
 pub mod bench;
+pub mod compare;
 pub mod figures;
 pub mod fit;
 pub mod hydro;

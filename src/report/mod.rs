@@ -10,6 +10,7 @@
 //! # Ok::<(), wecstudy::Error>(())
 //! ```
 
+pub mod compare;
 pub mod results;
 pub mod svg;
 
