@@ -10,7 +10,8 @@
 //! | module | what it holds |
 //! | --- | --- |
 //! | [`hydro`] | the BEM database of a body: A(ω), B(ω), F̂exc(ω), C, readers for WAMIT and Capytaine, the built-in buoy |
-//! | [`waves`] | sea states, spectra, wave components, the excitation force and elevation in time |
+//! | [`waves`] | sea states, spectra, wave components, the excitation force and elevation in time, the incident field in space |
+//! | [`geometry`] | panel meshes of the hull (revolved, GDF, NEMOH, STL), hydrostatics, the pressure integrated over the instantaneous wetted surface, linear Froude–Krylov |
 //! | [`radiation`] | the radiation kernel K(t), the passive state-space fit (clarabel), direct convolution |
 //! | [`body`] | the buoy: inertia, hydrostatics, drag, validity of the linear model |
 //! | [`pto`] | power take-offs: the ideal damper and latch, the thesis's oscillator, gas spring, clutched flywheels and wire |
@@ -42,6 +43,7 @@ pub mod error;
 
 pub mod hydro;
 pub mod waves;
+pub mod geometry;
 pub mod radiation;
 pub mod body;
 pub mod pto;

@@ -82,6 +82,7 @@ pub fn synthetic_buoy() -> HydroData {
             &[0.0, 0.0, 0.0, rho * g * std::f64::consts::PI * 16.0],
         ),
         displaced_volume: Some(vol),
+        froude_krylov: None,
         mass_matrix: None,
         checks: Vec::new(),
     }

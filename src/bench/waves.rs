@@ -45,6 +45,7 @@ fn synthetic_hydro() -> HydroData {
         added_mass_inf_estimated: true,
         hydrostatic: DMatrix::zeros(n, n),
         displaced_volume: None,
+        froude_krylov: None,
         mass_matrix: None,
         checks: Vec::new(),
     }

@@ -439,6 +439,7 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
         added_mass_inf_estimated: estimated,
         hydrostatic: stiffness,
         displaced_volume: Some(volume),
+        froude_krylov: None,
         mass_matrix: Some(mass),
         checks: notes,
     };

@@ -508,6 +508,28 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
             })
         })
         .collect();
+    // The Froude–Krylov part alone, when saved (with or without `excitation_force`).
+    let fk = match fk {
+        Some(f) => Some(f),
+        None => ds.var("Froude_Krylov_force")?,
+    };
+    let froude_krylov = match fk {
+        Some(f) if f.has_dims(&["omega", "wave_direction", "influenced_dof", "complex"]) => Some(
+            rows.iter()
+                .map(|&(_, k)| DVector::from_fn(n, |i, _| cplx(&f, k, i).conj()))
+                .collect(),
+        ),
+        Some(f) => {
+            return Err(Error::file(
+                file,
+                format!(
+                    "`Froude_Krylov_force` has dimensions {:?}, expected omega × wave_direction × influenced_dof × complex",
+                    f.dims
+                ),
+            ));
+        }
+        None => None,
+    };
 
     let c_mat = |v: &Var| -> Result<DMatrix<f64>> {
         if v.dims.len() != 2 {
@@ -557,6 +579,7 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         added_mass: added,
         damping,
         excitation,
+        froude_krylov,
         heading_deg: dirs[di].to_degrees(),
         added_mass_zero: a0,
         added_mass_inf: ainf,

@@ -200,6 +200,11 @@ pub struct HydroData {
     pub damping: Vec<DMatrix<f64>>,
     /// F̂exc(ωᵢ) per unit wave amplitude at [`HydroData::heading_deg`], one n-vector per frequency.
     pub excitation: Vec<DVector<Complex64>>,
+    /// The Froude–Krylov part of [`HydroData::excitation`] (the incident wave's pressure on
+    /// the mean wetted surface; same units, heading, frequencies and e^{+iωt} convention),
+    /// where the source gives it: Capytaine's `Froude_Krylov_force`, NEMOH's `FKForce.tec`,
+    /// WAMIT's `.3fk` beside the numeric files.
+    pub froude_krylov: Option<Vec<DVector<Complex64>>>,
     /// The wave heading β the excitation is for, degrees (0: waves travelling along +x).
     pub heading_deg: f64,
     /// A(ω = 0) where the source gives it.
@@ -530,6 +535,11 @@ impl HydroData {
                 .iter()
                 .map(|v| DVector::from_fn(n, |r, _| v[idx[r]]))
                 .collect(),
+            froude_krylov: self.froude_krylov.as_ref().map(|fk| {
+                fk.iter()
+                    .map(|v| DVector::from_fn(n, |r, _| v[idx[r]]))
+                    .collect()
+            }),
             heading_deg: self.heading_deg,
             added_mass_zero: self.added_mass_zero.as_ref().map(sub),
             added_mass_inf: sub(&self.added_mass_inf),

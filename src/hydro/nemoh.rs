@@ -682,7 +682,13 @@ fn read_radiation(results: &Path, cal: &Cal, cal_file: &str) -> Result<Radiation
 
 /// The excitation at the requested heading (ExcitationForce.tec, else diffraction +
 /// Froude–Krylov), in the file's DOF and frequency order (checked against the radiation
-/// file's frequencies `omega_file` of `rad_file`), and the heading found (°).
+/// file's frequencies `omega_file` of `rad_file`), the heading found (°), and the
+/// Froude–Krylov part alone when `FKForce.tec` is there.
+type Excitation = (
+    Vec<DVector<Complex64>>,
+    f64,
+    Option<Vec<DVector<Complex64>>>,
+);
 fn read_excitation(
     results: &Path,
     n: usize,
@@ -690,10 +696,34 @@ fn read_excitation(
     rad_file: &str,
     cal_file: &str,
     opts: &LoadOptions,
+) -> Result<Excitation> {
+    let (x, heading) = read_forces(results, n, omega_file, rad_file, cal_file, opts, None)?;
+    let fk_path = results.join("FKForce.tec");
+    let fk = if fk_path.is_file() {
+        let only = Some(fk_path.as_path());
+        Some(read_forces(results, n, omega_file, rad_file, cal_file, opts, only)?.0)
+    } else {
+        None
+    };
+    Ok((x, heading, fk))
+}
+
+/// The sum of the force files (`only`, else ExcitationForce.tec, else diffraction +
+/// Froude–Krylov) at the requested heading, and the heading found.
+fn read_forces(
+    results: &Path,
+    n: usize,
+    omega_file: &[f64],
+    rad_file: &str,
+    cal_file: &str,
+    opts: &LoadOptions,
+    only: Option<&Path>,
 ) -> Result<(Vec<DVector<Complex64>>, f64)> {
     let nw = omega_file.len();
     let exc_path = results.join("ExcitationForce.tec");
-    let parts: Vec<PathBuf> = if exc_path.is_file() {
+    let parts: Vec<PathBuf> = if let Some(p) = only {
+        vec![p.to_path_buf()]
+    } else if exc_path.is_file() {
         vec![exc_path]
     } else {
         vec![
@@ -783,7 +813,7 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         }
     }
 
-    let (x, heading) = read_excitation(&results, n, &omega_file, &rad_file, &cal_file, opts)?;
+    let (x, heading, fk) = read_excitation(&results, n, &omega_file, &rad_file, &cal_file, opts)?;
     // Hydrostatics: KH.dat is 6×6 whatever the DOFs.
     let kh_path = mesh.join("KH.dat");
     let kh_file = kh_path.display().to_string();
@@ -817,10 +847,13 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     let perm = |m: &DMatrix<f64>| DMatrix::from_fn(n, n, |r, c| m[(order[r], order[c])]);
     let added: Vec<DMatrix<f64>> = rows.iter().map(|&k| perm(&a[k])).collect();
     let damping: Vec<DMatrix<f64>> = rows.iter().map(|&k| perm(&b[k])).collect();
-    let excitation: Vec<DVector<Complex64>> = rows
-        .iter()
-        .map(|&k| DVector::from_fn(n, |r, _| x[k][order[r]]))
-        .collect();
+    let sorted = |x: &[DVector<Complex64>]| -> Vec<DVector<Complex64>> {
+        rows.iter()
+            .map(|&k| DVector::from_fn(n, |r, _| x[k][order[r]]))
+            .collect()
+    };
+    let excitation = sorted(&x);
+    let froude_krylov = fk.as_deref().map(sorted);
     let dofs: Vec<Dof> = order.iter().map(|&i| cal.dofs[i].dof).collect();
     let hydrostatic = DMatrix::from_fn(n, n, |r, c| kh[(dofs[r].wamit() - 1, dofs[c].wamit() - 1)]);
 
@@ -842,6 +875,7 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         added_mass: added,
         damping,
         excitation,
+        froude_krylov,
         heading_deg: heading,
         added_mass_zero: None,
         added_mass_inf: ainf,

@@ -360,7 +360,7 @@ fn hst_complete(file: &str, hst: &BTreeMap<(usize, usize), f64>, modes: &[usize]
 
 /// Reads the numeric files of a WAMIT run given its stem (`dir/sphere`) or any of
 /// its files (`dir/sphere.1`): `stem.1`, `stem.3` (or `stem.2` when there is no
-/// `.3`) and `stem.hst`.
+/// `.3`) and `stem.hst`, and the Froude–Krylov part `stem.3fk` when it is there.
 pub fn read_numeric(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     let p = std::path::Path::new(path);
     let stem = match p.extension().and_then(|e| e.to_str()) {
@@ -385,14 +385,58 @@ pub fn read_numeric(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| path.to_string());
-    parse_numeric_named(
+    let mut h = parse_numeric_named(
         &name,
         &stem.display().to_string(),
         (&f1, &t1),
         (&f3, &t3),
         (&fh, &th),
         opts,
-    )
+    )?;
+    let ffk = file("3fk");
+    if std::path::Path::new(&ffk).is_file() {
+        let ulen = opts.ulen.unwrap_or(1.0);
+        h.froude_krylov = Some(froude_krylov(&h, &ffk, &read(&ffk)?, ulen)?);
+    }
+    Ok(h)
+}
+
+/// A `.3fk` file (the `.3` layout) at the frequencies and heading of `h`, dimensional.
+fn froude_krylov(
+    h: &HydroData,
+    file: &str,
+    text: &str,
+    ulen: f64,
+) -> Result<Vec<DVector<Complex64>>> {
+    let blocks = parse_three(file, text)?;
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(1.0);
+    h.omega
+        .iter()
+        .map(|&w| {
+            let per = TAU / w;
+            let blk = blocks
+                .iter()
+                .find(|b| close(b.per, per) && close(b.heading, h.heading_deg))
+                .ok_or_else(|| {
+                    Error::file(
+                        file,
+                        format!(
+                            "no Froude–Krylov force for PER = {per} s, heading {}° of the .3 file",
+                            h.heading_deg
+                        ),
+                    )
+                })?;
+            let mut v = DVector::from_element(h.n_dofs(), Complex64::new(0.0, 0.0));
+            for (r, d) in h.dofs.iter().enumerate() {
+                let i = d.wamit();
+                let x = blk.x.get(&i).ok_or_else(|| {
+                    Error::parse(file, blk.line, format!("missing mode {i} at PER = {per} s"))
+                })?;
+                v[r] = x * (h.rho * h.g * ulen.powi(2 + rot(i)));
+            }
+            Ok(v)
+        })
+        .collect()
 }
 
 /// The numbers after the last `:` or `=` of a report line.
@@ -970,6 +1014,7 @@ fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<Hy
         added_mass_inf_estimated: estimated,
         hydrostatic: c,
         displaced_volume: raw.volume.map(|v| v * ulen.powi(3)),
+        froude_krylov: None,
         mass_matrix: None,
         checks: Vec::new(),
     };

@@ -19,11 +19,13 @@
 //! - [`synthesis`]: the sums of sinusoids on the excitation's grid, by inverse FFT.
 //! - [`measured`]: a measured elevation record or a tabulated spectrum from CSV text.
 //! - [`flux`]: the wave power flux per metre of crest.
+//! - [`field`]: the incident field in space: η(x, y, t) and the pressure p(x, y, z, t).
 //!
 //! Warnings (energy lost outside the BEM range, …) are returned as data in
 //! [`Discretised::warnings`]; nothing here prints.
 
 pub mod excitation;
+pub mod field;
 pub mod flux;
 pub mod measured;
 pub mod spectrum;

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 const ORDER: &[&str] = &[
     "hydro",
     "waves",
+    "geometry",
     "radiation",
     "body",
     "pto",

@@ -11,6 +11,7 @@ mod control;
 mod data_quality;
 mod figures;
 mod fuzz;
+mod geometry;
 mod hydro;
 mod integrator;
 mod layers;

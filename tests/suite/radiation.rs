@@ -61,6 +61,7 @@ fn synthetic(omega: Vec<f64>) -> HydroData {
         added_mass_inf_estimated: false,
         hydrostatic: m(1.0e5),
         displaced_volume: None,
+        froude_krylov: None,
         mass_matrix: None,
         checks: vec![],
     }

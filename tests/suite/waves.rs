@@ -46,6 +46,7 @@ fn hydro(w_max: f64) -> HydroData {
         added_mass_inf_estimated: true,
         hydrostatic: DMatrix::zeros(n, n),
         displaced_volume: None,
+        froude_krylov: None,
         mass_matrix: None,
         checks: Vec::new(),
     }

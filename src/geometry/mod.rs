@@ -1,0 +1,24 @@
+//! The hull's geometry: panel meshes in the body frame, their readers, and the pressure
+//! integrated over the instantaneous wetted surface (issue 24: nonlinear hydrostatics and
+//! Froude–Krylov forces).
+//!
+//! ```
+//! use wecstudy::geometry::mesh::Mesh;
+//! use wecstudy::geometry::panel::{PanelIntegrator, Pose, StillWater};
+//! # fn main() -> wecstudy::Result<()> {
+//! let hull = Mesh::revolve(&[(0.0, -3.0), (2.0, -3.0), (2.0, 1.0), (0.0, 1.0)], 128)?;
+//! let mut p = PanelIntegrator::new(hull, 0.0);
+//! let water = StillWater { rho: 1025.0, g: 9.81 };
+//! let loads = p.loads(&Pose { surge: 0.0, heave: -0.5, pitch: 0.0 }, &water, 0.0);
+//! assert!(loads.force[2] > 0.0); // buoyancy of 3.5 m of draft
+//! # Ok(()) }
+//! ```
+//!
+//! - [`mesh`]: the [`mesh::Mesh`] of panels, surfaces of revolution, the hydrostatics below z = 0.
+//! - [`mesh_io`]: WAMIT GDF, NEMOH and STL meshes read into a [`mesh::Mesh`].
+//! - [`panel`]: the reference integration of −∫ p n dS over the part below the incident
+//!   free surface, and the linear Froude–Krylov force on the mean wetted surface.
+
+pub mod mesh;
+pub mod mesh_io;
+pub mod panel;
