@@ -225,9 +225,10 @@ fn rm3_float_linear_froude_krylov_matches_wamits_3fk_for_the_same_panels() {
             peak[m]
         );
         // WAMIT's low-order panels carry the incident pressure at one point each, ours at
-        // six: the difference is the quadrature's, O((k Δ)²) for panels Δ ≈ 0.5 m, < 1 %.
+        // six: the difference is the quadrature's, ~(k Δ)²/24 ≈ 2e-3 at T = 3 s for panels
+        // Δ ≈ 0.5 m (measured 1.6e-3 in surge), so 5e-3.
         assert!(
-            worst[m] < 1e-2 * peak[m],
+            worst[m] < 5e-3 * peak[m],
             "{name}: {} of {}",
             worst[m],
             peak[m]
@@ -285,8 +286,11 @@ fn nemoh_coer_comp_mesh_hydrostatics_and_froude_krylov_match_nemohs_files() {
             worst[m] / peak[m],
             peak[m]
         );
+        // NEMOH and we integrate the same panels, it at its own Gauss points: the difference
+        // is the quadratures', ≤ (k Δ)²/24 ≈ 7e-4 in force; the pitch moment about a point
+        // 0.2 m down sums arms of both signs, so its relative difference is larger (1.8e-3).
         assert!(
-            worst[m] < 1e-2 * peak[m],
+            worst[m] < 5e-3 * peak[m],
             "{name}: {} of {}",
             worst[m],
             peak[m]
@@ -333,9 +337,10 @@ fn capytaine_sphere_froude_krylov_matches_a_fine_revolved_hemisphere() {
     );
     // Capytaine's own mesh of the sphere is coarser: its displaced volume, and so its
     // FK at long waves (ρ g A_wp in heave), is short by its mesh's inscribed-polygon
-    // deficit, a few tenths of a percent; 2 % holds that with margin, a sign or
-    // phase error (100 %) or a wrong depth profile (> 10 % at 0.5 rad/s) does not.
-    assert!(worst[0] < 2e-2 * peak[0] && worst[1] < 2e-2 * peak[1]);
+    // deficit, a few tenths of a percent (WAMIT's mesh of it: 261.36 m³, 0.17 % short);
+    // 1 % holds that with margin, a sign or phase error (100 %) or a wrong depth profile
+    // (> 10 % at 0.5 rad/s) does not.
+    assert!(worst[0] < 1e-2 * peak[0] && worst[1] < 1e-2 * peak[1]);
 }
 
 #[test]
