@@ -15,6 +15,7 @@ use crate::control::Strategy;
 use crate::simulation::Model;
 use crate::simulation::config::{DeviceConfig, SimulationConfig};
 use crate::simulation::hull::Hydrostatics;
+use crate::waves::excitation::FroudeKrylovTransfer;
 use crate::waves::{SeaState, SpectrumShape};
 
 /// Runs the benchmark and prints its figures.

@@ -27,7 +27,7 @@ use crate::body::Body;
 use crate::control::{ControlContext, Controller, Strategy};
 use crate::hydro::{HydroData, LoadOptions};
 use crate::radiation::{Convolution, FitOptions, KernelOptions, RadiationFit, RadiationModel, fit};
-use crate::waves::froude_krylov::HullTransfer;
+use crate::geometry::froude_krylov::HullTransfer;
 use crate::waves::{Discretisation, Discretised, Ramp, SeaState, WaveComponents, WaveExcitation};
 use crate::{Error, Result};
 
@@ -247,7 +247,7 @@ impl Model {
             Some(t) => WaveExcitation::with_froude_krylov(
                 components,
                 &self.hydro,
-                t,
+                t.as_ref(),
                 config.duration_s,
                 ramp,
             ),

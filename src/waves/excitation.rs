@@ -27,7 +27,6 @@
 
 use num_complex::Complex64;
 
-use super::froude_krylov::HullTransfer;
 use super::synthesis::{FFT_TOL, synthesise};
 use super::{Ramp, WaveComponents};
 use crate::hydro::HydroData;
@@ -76,7 +75,22 @@ pub struct WaveExcitation {
     froude_krylov: Option<FkSignals>,
 }
 
-/// Per node height s_m of a [`HullTransfer`], the time signals ρ g Σₙ aₙ G(ωₙ, s_m) cos ψₙ(t)
+/// A hull's Froude–Krylov heave transfer per frequency and surface height (implemented by
+/// `geometry::froude_krylov::HullTransfer`): what [`WaveExcitation::with_froude_krylov`] turns
+/// into time signals. Heights s are of the free surface on the hull, in the body frame.
+pub trait FroudeKrylovTransfer {
+    /// The node heights s_m, m, ascending (a height repeated where the force jumps or kinks:
+    /// the first of a pair is the limit from below).
+    fn heights(&self) -> &[f64];
+    /// The force per metre of amplitude at every node and its derivative in s,
+    /// [F(s₀), F′(s₀), F(s₁), …] (N/m, N/m²), into `out` (length 2 × nodes).
+    fn node_values(&self, omega: f64, out: &mut [f64]);
+    /// The linear FK heave force per metre of amplitude on the mean wetted surface, N/m
+    /// (real: in phase with the elevation on the axis).
+    fn linear_heave(&self, omega: f64) -> f64;
+}
+
+/// Per node height s_m of a [`FroudeKrylovTransfer`], the time signals ρ g Σₙ aₙ G(ωₙ, s_m) cos ψₙ(t)
 /// and the same with dG/ds (unramped), on the excitation's grid.
 #[derive(Debug, Clone)]
 struct FkSignals {
@@ -111,7 +125,7 @@ impl WaveExcitation {
     pub fn with_froude_krylov(
         components: &WaveComponents,
         hydro: &HydroData,
-        transfer: &HullTransfer,
+        transfer: &dyn FroudeKrylovTransfer,
         t_end: f64,
         ramp: Ramp,
     ) -> Result<WaveExcitation> {
@@ -123,7 +137,7 @@ impl WaveExcitation {
         hydro: &HydroData,
         t_end: f64,
         ramp: Ramp,
-        transfer: Option<&HullTransfer>,
+        transfer: Option<&dyn FroudeKrylovTransfer>,
     ) -> Result<WaveExcitation> {
         components.validate()?;
         ramp.validate()?;
@@ -206,7 +220,7 @@ impl WaveExcitation {
         let Some(fk) = &self.froude_krylov else {
             return 0.0;
         };
-        let Some((m, u, len)) = super::froude_krylov::locate_height(&fk.heights, s) else {
+        let Some((m, u, len)) = locate_height(&fk.heights, s) else {
             return 0.0;
         };
         let (i, h) = self.locate(t);
@@ -355,10 +369,27 @@ impl WaveExcitation {
     }
 }
 
+/// Position of height `s` among ascending node `heights`: the interval [m, m + 1] with
+/// heights[m] ≤ s < heights[m + 1] and the two distinct, or `None` below the first node;
+/// at or above the last, the last interval with u clamped to 1. Returns (m, u, length).
+#[inline]
+pub fn locate_height(heights: &[f64], s: f64) -> Option<(usize, f64, f64)> {
+    let n = heights.len();
+    if !(s >= heights[0]) {
+        return None;
+    }
+    let m = heights.partition_point(|&h| h <= s);
+    // heights[m − 1] ≤ s < heights[m] (m = n: at or above the last node).
+    let m = if m >= n { n - 2 } else { m - 1 };
+    let len = heights[m + 1] - heights[m];
+    let u = ((s - heights[m]) / len).min(1.0);
+    Some((m, u, len))
+}
+
 /// The FK node signals of `components` on the grid (Δt `dt`, `n_points`).
 fn fk_signals(
     components: &WaveComponents,
-    transfer: &HullTransfer,
+    transfer: &dyn FroudeKrylovTransfer,
     heave: usize,
     dt: f64,
     n_points: usize,

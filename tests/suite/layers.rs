@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 /// The layer order, lowest first (docs/architecture.md).
 const ORDER: &[&str] = &[
     "hydro",
-    "geometry",
     "waves",
+    "geometry",
     "radiation",
     "body",
     "pto",

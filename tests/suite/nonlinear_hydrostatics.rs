@@ -12,7 +12,8 @@ use wecstudy::pto::thesis::ThesisPtoConfig;
 use wecstudy::simulation::Model;
 use wecstudy::simulation::config::{DeviceConfig, PtoConfig, SimulationConfig};
 use wecstudy::simulation::hull::Hydrostatics;
-use wecstudy::waves::froude_krylov::HullTransfer;
+use wecstudy::geometry::froude_krylov::HullTransfer;
+use wecstudy::waves::excitation::FroudeKrylovTransfer;
 use wecstudy::waves::{SeaState, SpectrumShape};
 
 const RHO_G: f64 = 1025.0 * 9.81;

@@ -5,7 +5,8 @@
 //!
 //! ```
 //! use wecstudy::geometry::profile::HullProfile;
-//! use wecstudy::waves::froude_krylov::HullTransfer;
+//! use wecstudy::geometry::froude_krylov::HullTransfer;
+//! use wecstudy::waves::excitation::FroudeKrylovTransfer;
 //! # fn main() -> wecstudy::Result<()> {
 //! let t = HullTransfer::new(&HullProfile::builtin(), 3.0, 1025.0, 9.81, None)?;
 //! // Long waves: the linear FK heave force per metre of amplitude tends to ρ g A_wp = C33.
@@ -29,12 +30,13 @@
 //! hull is taken at its value on the axis (the hull is small against the wave length).
 //!
 //! G and dG/ds are tabulated here per frequency on a uniform ω grid and per node height s;
-//! [`super::WaveExcitation`] turns them into time signals per node for a record.
+//! [`crate::waves::WaveExcitation`] turns them into time signals per node for a record.
 
 use std::f64::consts::PI;
 
-use crate::geometry::profile::HullProfile;
+use super::profile::HullProfile;
 use crate::hydro::dispersion::wave_number;
+use crate::waves::excitation::FroudeKrylovTransfer;
 use crate::{Error, Result};
 
 /// Gauss–Legendre points per generator piece (and per partial piece).
@@ -126,25 +128,6 @@ impl HullTransfer {
         })
     }
 
-    /// The node heights s, m, ascending (repeated where G jumps or kinks).
-    pub fn heights(&self) -> &[f64] {
-        &self.heights
-    }
-
-    /// The linear FK heave force per metre of amplitude on the mean wetted surface, ρ g G(ω, 0),
-    /// N/m: real, in phase with the elevation at the axis.
-    pub fn linear_heave(&self, omega: f64) -> f64 {
-        let stride = 2 * self.nodes.len() + 1;
-        self.rho_g * self.interpolate(omega, stride - 1)
-    }
-
-    /// ρ g G(ω, s_m) and ρ g dG/ds(ω, s_m) for every node m into `out` (length 2 n_nodes).
-    pub fn node_values(&self, omega: f64, out: &mut [f64]) {
-        for (c, o) in out.iter_mut().enumerate() {
-            *o = self.rho_g * self.interpolate(omega, c);
-        }
-    }
-
     /// Column `c` of the table at ω by 4-point Lagrange interpolation on the uniform grid.
     fn interpolate(&self, omega: f64, c: usize) -> f64 {
         let stride = 2 * self.nodes.len() + 1;
@@ -159,6 +142,26 @@ impl HullTransfer {
         let wc = -(u + 1.0) * u * (u - 2.0) / 2.0;
         let wd = (u + 1.0) * u * (u - 1.0) / 6.0;
         wa * a + wb * b + wc * cc + wd * d
+    }
+}
+
+impl FroudeKrylovTransfer for HullTransfer {
+    /// The node heights s, m, ascending (repeated where G jumps or kinks).
+    fn heights(&self) -> &[f64] {
+        &self.heights
+    }
+
+    /// ρ g G(ω, 0), N/m: the linear FK heave force on the mean wetted surface.
+    fn linear_heave(&self, omega: f64) -> f64 {
+        let stride = 2 * self.nodes.len() + 1;
+        self.rho_g * self.interpolate(omega, stride - 1)
+    }
+
+    /// ρ g G(ω, s_m) and ρ g dG/ds(ω, s_m) for every node m.
+    fn node_values(&self, omega: f64, out: &mut [f64]) {
+        for (c, o) in out.iter_mut().enumerate() {
+            *o = self.rho_g * self.interpolate(omega, c);
+        }
     }
 }
 
@@ -316,26 +319,10 @@ fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     (x, w)
 }
 
-/// Position of height `s` among ascending node `heights`: the interval [m, m + 1] with
-/// heights[m] ≤ s < heights[m + 1] and the two distinct, or `None` below the first node;
-/// at or above the last, the last interval with u clamped to 1. Returns (m, u, length).
-#[inline]
-pub(crate) fn locate_height(heights: &[f64], s: f64) -> Option<(usize, f64, f64)> {
-    let n = heights.len();
-    if !(s >= heights[0]) {
-        return None;
-    }
-    let m = heights.partition_point(|&h| h <= s);
-    // heights[m − 1] ≤ s < heights[m] (m = n: at or above the last node).
-    let m = if m >= n { n - 2 } else { m - 1 };
-    let len = heights[m + 1] - heights[m];
-    let u = ((s - heights[m]) / len).min(1.0);
-    Some((m, u, len))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::waves::excitation::locate_height;
 
     fn builtin(depth: Option<f64>) -> HullTransfer {
         HullTransfer::new(&HullProfile::builtin(), 3.0, 1025.0, 9.81, depth).unwrap()
