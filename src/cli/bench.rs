@@ -15,6 +15,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "nonlinear" => crate::bench::nonlinear::run(),
         "pto" => crate::bench::pto::run(),
         "sweep" => crate::bench::sweep::run(),
-        other => anyhow::bail!("unknown benchmark `{other}` (available: waves, core, nonlinear, pto, sweep)"),
+        other => anyhow::bail!(
+            "unknown benchmark `{other}` (available: waves, core, nonlinear, pto, sweep)"
+        ),
     }
 }

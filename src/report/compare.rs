@@ -55,9 +55,11 @@ pub fn compare(a: &StudyResults, b: &StudyResults) -> Result<Comparison> {
     let mut strategies = Vec::new();
     let mut ratios = Vec::new();
     for pa in a.matrices.iter().filter(|m| m.quantity == "power_w") {
-        let Some(pb) = b.matrices.iter().find(|m| {
-            m.quantity == "power_w" && m.grid == pa.grid && m.strategy == pa.strategy
-        }) else {
+        let Some(pb) = b
+            .matrices
+            .iter()
+            .find(|m| m.quantity == "power_w" && m.grid == pa.grid && m.strategy == pa.strategy)
+        else {
             continue;
         };
         if pa.heights != pb.heights || pa.periods != pb.periods {

@@ -25,9 +25,9 @@ use super::frequency_domain::FrequencyDomain;
 use super::{Calm, Response, RunInfo, prepare_hydro, run_ideal};
 use crate::body::Body;
 use crate::control::{ControlContext, Controller, Strategy};
+use crate::geometry::froude_krylov::HullTransfer;
 use crate::hydro::{HydroData, LoadOptions};
 use crate::radiation::{Convolution, FitOptions, KernelOptions, RadiationFit, RadiationModel, fit};
-use crate::geometry::froude_krylov::HullTransfer;
 use crate::waves::{Discretisation, Discretised, Ramp, SeaState, WaveComponents, WaveExcitation};
 use crate::{Error, Result};
 

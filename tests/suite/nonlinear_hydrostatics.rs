@@ -6,13 +6,13 @@
 use std::f64::consts::PI;
 
 use wecstudy::control::{Strategy, ThresholdRule};
+use wecstudy::geometry::froude_krylov::HullTransfer;
 use wecstudy::geometry::profile::HullProfile;
 use wecstudy::hydro::HydroData;
 use wecstudy::pto::thesis::ThesisPtoConfig;
 use wecstudy::simulation::Model;
 use wecstudy::simulation::config::{DeviceConfig, PtoConfig, SimulationConfig};
 use wecstudy::simulation::hull::Hydrostatics;
-use wecstudy::geometry::froude_krylov::HullTransfer;
 use wecstudy::waves::excitation::FroudeKrylovTransfer;
 use wecstudy::waves::{SeaState, SpectrumShape};
 
@@ -255,4 +255,105 @@ fn a_record_and_a_body_of_different_hydrostatics_are_refused() {
         .to_string();
     assert!(e.contains("device.hydrostatics"), "{e}");
     assert!(nl.froude_krylov.is_some() && lin.froude_krylov.is_none());
+}
+
+/// The built-in hull as a panel mesh: the hemisphere by `n_arc` points, the cylinder and the
+/// top, revolved by `n_theta` panels.
+fn builtin_mesh(n_arc: usize, n_theta: usize) -> wecstudy::geometry::mesh::Mesh {
+    let mut pts: Vec<(f64, f64)> = (0..=n_arc)
+        .map(|i| {
+            let a = -PI / 2.0 + PI / 2.0 * i as f64 / n_arc as f64;
+            (4.0 * a.cos(), -2.0 + 4.0 * a.sin())
+        })
+        .collect();
+    pts[0].0 = 0.0;
+    for i in 1..=10 {
+        pts.push((4.0, -2.0 + 0.5 * i as f64));
+    }
+    pts.push((0.0, 3.0));
+    wecstudy::geometry::mesh::Mesh::revolve(&pts, n_theta).unwrap()
+}
+
+#[test]
+fn the_fast_axisymmetric_path_agrees_with_the_panel_integration_along_latched_runs() {
+    // Along the trajectory of a fast-path run, the hydrostatic + FK heave force of the fast path
+    // (the record's axis-clipped, ring-averaged integrals) against the reference panel
+    // integration of the Wheeler-stretched pressure, spatially varying across the hull and
+    // clipped per panel at the local surface: RMS difference ≤ 1 % of the force's range.
+    use wecstudy::geometry::panel::{PanelIntegrator, Pose};
+    use wecstudy::waves::Ramp;
+    use wecstudy::waves::field::IncidentWave;
+    let m = model(Hydrostatics::Nonlinear, false);
+    let cfg = SimulationConfig {
+        duration_s: 300.0,
+        output_dt_s: 0.25,
+        keep_series: true,
+        ..SimulationConfig::default()
+    };
+    let mesh = builtin_mesh(48, 128);
+    let v0 = mesh.volume();
+    let mut panels = PanelIntegrator::new(mesh, 0.0);
+    for (h, threshold) in [(2.26, None), (6.0, Some(2.0))] {
+        let sea = SeaState::Regular {
+            height: h,
+            period: 8.0,
+        };
+        let latch = Strategy::LatchThreshold {
+            threshold_m: threshold,
+            rule: ThresholdRule::default(),
+            damping_n_s_per_m: None,
+        };
+        let r = m.simulate(&sea, &latch, &cfg).unwrap();
+        let s = r.series.as_ref().unwrap();
+        let comps = m.components(&sea, &cfg).unwrap().components;
+        let record = m.excitation(&comps, &cfg).unwrap();
+        let wave = IncidentWave::new(
+            &comps,
+            0.0,
+            None,
+            1025.0,
+            9.81,
+            Ramp {
+                duration: cfg.ramp_s,
+            },
+        )
+        .unwrap();
+        let (t, q, fe, fh) = (
+            s.column("t").unwrap(),
+            s.column("q_heave").unwrap(),
+            s.column("f_exc_heave").unwrap(),
+            s.column("f_hst_heave").unwrap(),
+        );
+        let (mut sq, mut n, mut lo, mut hi) = (0.0, 0, f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..t.len() {
+            if t[i] < cfg.transient_s {
+                continue;
+            }
+            let mut diffraction = [0.0];
+            record.eval(t[i], &mut diffraction);
+            let fast = fe[i] + fh[i] - diffraction[0];
+            let pose = Pose {
+                surge: 0.0,
+                heave: q[i],
+                pitch: 0.0,
+            };
+            let panel = panels.loads(&pose, &wave, t[i]).force[2] - RHO_G * v0;
+            sq += (fast - panel).powi(2);
+            n += 1;
+            lo = lo.min(panel);
+            hi = hi.max(panel);
+        }
+        let rms = (sq / n as f64).sqrt();
+        println!(
+            "H {h} m: fast vs panel heave force RMS {rms:.3e} N over a range of {:.3e} N ({:.3} %); top under {:.1} s",
+            hi - lo,
+            100.0 * rms / (hi - lo),
+            r.summary.submerged_time_s
+        );
+        assert!(
+            rms <= 0.01 * (hi - lo),
+            "H {h}: RMS {rms} vs range {}",
+            hi - lo
+        );
+    }
 }
