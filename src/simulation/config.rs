@@ -140,14 +140,22 @@ impl DeviceConfig {
             .iter()
             .map(|&d| Ok(0.5 * hydro.rho * device.drag.cd_area(d, hydro)?))
             .collect::<Result<Vec<f64>>>()?;
+        // A hull given by its profile sets the draft and freeboard the wetting is judged by.
+        let (draft, freeboard) = match &device.hull.profile {
+            Some(_) => {
+                let p = device.hull.profile()?;
+                (-p.z_bottom(), p.z_top())
+            }
+            None => (device.draft_m, device.freeboard_m),
+        };
         let body = Body::from_parts(
             dofs,
             mass,
             hydro.added_mass_inf.clone(),
             hydro.hydrostatic.clone(),
             drag,
-            device.draft_m,
-            device.freeboard_m,
+            draft,
+            freeboard,
         )?;
         match device.hydrostatics {
             Hydrostatics::Linear => Ok(body),
