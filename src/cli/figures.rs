@@ -77,6 +77,10 @@ pub const FIGURES: &[(&str, &str)] = &[
         "4.7",
         "mean power against T (H = 2 m) and H (T = 8 s): optimal linear damping vs phase control",
     ),
+    (
+        "nl",
+        "linear against nonlinear hydrostatics: mean power against H at T = 8 s, and the heave of a 6 m wave",
+    ),
 ];
 
 type Maker = fn(&Args, &Context) -> Result<Made>;
@@ -113,6 +117,11 @@ fn maker(id: &str) -> Option<Maker> {
         )),
         "4.6" => Some(figure!("4.6", reproduce::heave::fig_4_6, thesis::fig_4_6)),
         "4.7" => Some(figure!("4.7", reproduce::power::fig_4_7, thesis::fig_4_7)),
+        "nl" => Some(figure!(
+            "nl",
+            reproduce::large_motions::hydrostatics,
+            crate::figures::large_motions::draw
+        )),
         _ => None,
     }
 }

@@ -24,6 +24,7 @@
 //!   library.
 
 pub mod heatmap;
+pub mod large_motions;
 pub mod line;
 pub mod matrix;
 pub mod thesis;

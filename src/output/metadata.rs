@@ -75,6 +75,10 @@ pub fn study_metadata(
         ),
         ("wecstudy.started_utc".into(), started.into()),
         ("wecstudy.objective".into(), study.objective.name().into()),
+        (
+            "wecstudy.hydrostatics".into(),
+            study.device.hydrostatics.name().into(),
+        ),
         ("wecstudy.rtol".into(), study.simulation.rtol.to_string()),
         ("wecstudy.atol".into(), study.simulation.atol.to_string()),
         ("wecstudy.seeds".into(), seeds.join(",")),

@@ -51,11 +51,12 @@ pub fn summary_markdown(study: &Study, records: &[CellRecord], m: &Matrices) -> 
     let evals: usize = records.iter().map(|r| r.evaluations).sum();
     let mut s = format!("# {}\n\n{}\n\n", study.name, study.description);
     s.push_str(&format!(
-        "{} cells ({} failed, {} tuned on a bound), {} simulations; {} mean power; {} (Te/Tp = {:.4}), {} s records, seeds {:?}; integrator rtol {:e}, atol {:e}; worst energy-balance residual {:.1e}.\n\n",
+        "{} cells ({} failed, {} tuned on a bound), {} simulations; {} hydrostatics; {} mean power; {} (Te/Tp = {:.4}), {} s records, seeds {:?}; integrator rtol {:e}, atol {:e}; worst energy-balance residual {:.1e}.\n\n",
         records.len(),
         failed,
         on_bound,
         evals,
+        study.device.hydrostatics.name(),
         study.objective.name(),
         study.spectrum.describe(),
         study.te_over_tp,

@@ -26,13 +26,14 @@ use svg::{caption, esc_html};
 pub const CSS: &str = include_str!("report.css");
 
 /// Metadata keys shown as provenance, with their label.
-pub const PROVENANCE: [(&str, &str); 16] = [
+pub const PROVENANCE: [(&str, &str); 17] = [
     ("wecstudy.version", "wecstudy version"),
     ("wecstudy.git_commit", "git commit"),
     ("wecstudy.study_file", "study file"),
     ("wecstudy.study_sha256", "study file SHA-256"),
     ("wecstudy.started_utc", "sweep started (UTC)"),
     ("wecstudy.objective", "objective"),
+    ("wecstudy.hydrostatics", "hydrostatics"),
     ("wecstudy.rtol", "rtol"),
     ("wecstudy.atol", "atol"),
     ("wecstudy.seeds", "seeds"),

@@ -15,6 +15,7 @@
 //! [`radiation`]: fig. 4.5; [`power`]: fig. 4.7.
 
 pub mod heave;
+pub mod large_motions;
 pub mod power;
 pub mod radiation;
 pub mod records;

@@ -26,7 +26,7 @@ fn damping_of(model: &Model) -> f64 {
 /// The best mean power over the linear damping coefficient, tuned as a study tunes it
 /// (`study::tuning::maximise`: Brent's method on ln B) in [1 kN·s/m, 10 MN·s/m].
 /// Returns (power, damping).
-fn optimal_damping(
+pub(crate) fn optimal_damping(
     model: &Model,
     sea: &SeaState,
     cfg: &SimulationConfig,
@@ -49,7 +49,7 @@ fn optimal_damping(
 
 /// Latching with its threshold (0 … 1.2 H/2) and damping (10⁴ … 10⁷ N·s/m) tuned jointly
 /// for the highest mean power (the study's Nelder–Mead); returns that power, W.
-fn tuned_latching(
+pub(crate) fn tuned_latching(
     model: &Model,
     sea: &SeaState,
     cfg: &SimulationConfig,

@@ -143,3 +143,25 @@ pub struct PowerCurves {
     /// `regular waves` or `irregular seas (H = Hs, T = Te)`.
     pub waves: String,
 }
+
+/// Large motions: linear against nonlinear hydrostatics on the built-in buoy (ideal PTO) —
+/// mean power against H at T = 8 s (fig. 4.7's lower panel) and the design wave's heave.
+#[derive(Debug, Clone)]
+pub struct HydrostaticsComparison {
+    /// Wave period of the height sweep, s.
+    pub period: f64,
+    /// Heights, m.
+    pub heights: Vec<f64>,
+    /// Optimal linear damping: linear and nonlinear hydrostatics, W.
+    pub damping: [Vec<f64>; 2],
+    /// Latching with threshold and damping tuned: linear and nonlinear, W.
+    pub tuned: [Vec<f64>; 2],
+    /// The heave record's sea state, for the title.
+    pub sea: String,
+    /// Times of the heave record, s.
+    pub t: Vec<f64>,
+    /// Surface elevation at the buoy, m.
+    pub eta: Vec<f64>,
+    /// Heave with latching by [2.60]: linear and nonlinear, m.
+    pub heave: [Vec<f64>; 2],
+}
