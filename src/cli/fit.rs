@@ -4,10 +4,14 @@
 //! ```text
 //! wecstudy fit ../shared/data/wamit/sphere_r5_h50/sphere.out --dof heave --out sphere_fit.parquet
 //! wecstudy fit builtin --dof surge,heave,pitch --couplings --order 2
+//! wecstudy fit ../shared/data/nemoh/v2.3/coer_comp --band 2,5 --omega-max 8 --rho 1025
 //! ```
 //!
 //! Prints, per DOF pair: the order, the poles, R² of A − A∞, B and K(t), the passivity margin
-//! (min Re K̂ over the certified grid) and the high-frequency asymptotes. `--out` writes a
+//! (min Re K̂ over the certified grid) and the high-frequency asymptotes; then the power check
+//! of [`crate::simulation::fit_check`]: the optimal damper's frequency-domain power with the
+//! fit against the data over the band (`--band`, default 0.5–2 ω_N for the body of `--mass`),
+//! with the order raised or the band weighted until it is within `--tolerance`. `--out` writes a
 //! long-format Parquet table (columns `pair`, `domain` = `frequency` | `time` | `grid`, `x` in
 //! rad/s or s, `quantity` = `B` | `A_minus_Ainf` | `K` | `ReK`, `data` (null where there is
 //! none) and `fit`), through a temporary file renamed at the end.
@@ -17,8 +21,12 @@ use std::path::Path;
 
 use anyhow::Context;
 
+use nalgebra::DMatrix;
+
+use crate::body::Body;
 use crate::hydro::{Dof, HydroData, LoadOptions};
-use crate::radiation::{FitOptions, PairSelection, RadiationFit, fit};
+use crate::radiation::{FitOptions, PairSelection, RadiationFit};
+use crate::simulation::fit_check::fit_checked;
 
 /// Arguments of `wecstudy fit`.
 #[derive(Debug, clap::Args)]
@@ -43,6 +51,57 @@ pub struct Args {
     /// Parquet file for the data and the fit, in the frequency and time domains.
     #[arg(long)]
     pub out: Option<String>,
+    /// Highest data frequency fitted, rad/s (a cut-off below irregular frequencies).
+    #[arg(long)]
+    pub omega_max: Option<f64>,
+    /// Structural mass for the power check, kg (default: the data's mass matrix, else ρV).
+    #[arg(long)]
+    pub mass: Option<f64>,
+    /// Band of the power check, rad/s, `LOW,HIGH` (default 0.5–2 ω_N within the data).
+    #[arg(long, value_delimiter = ',', num_args = 2)]
+    pub band: Option<Vec<f64>>,
+    /// Tolerance on the optimal damper's power error over the band (fraction).
+    #[arg(long, default_value_t = crate::simulation::fit_check::DEFAULT_POWER_TOLERANCE)]
+    pub tolerance: f64,
+    /// How to read the data: ρ, g, ULEN, heading and depth as for `wecstudy hydro`.
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+/// The options of reading a dataset: what the files may lack, the heading, the body.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LoadArgs {
+    /// Water density, kg/m³ (default: the source's, else 1025).
+    #[arg(long)]
+    pub rho: Option<f64>,
+    /// Gravity, m/s² (default: the source's, else 9.81).
+    #[arg(long)]
+    pub g: Option<f64>,
+    /// WAMIT length scale ULEN, m (default: the file's, else 1).
+    #[arg(long)]
+    pub ulen: Option<f64>,
+    /// Wave heading of the excitation, degrees.
+    #[arg(long, default_value_t = 0.0)]
+    pub heading: f64,
+    /// Water depth, m, where the files do not give it.
+    #[arg(long)]
+    pub depth: Option<f64>,
+    /// One body of a multi-body file, by name or 1-based number (the others held fixed).
+    #[arg(long)]
+    pub body: Option<String>,
+}
+
+impl LoadArgs {
+    /// As [`LoadOptions`].
+    pub fn options(&self) -> LoadOptions {
+        LoadOptions {
+            rho: self.rho,
+            g: self.g,
+            ulen: self.ulen,
+            heading_deg: self.heading,
+            depth: self.depth,
+        }
+    }
 }
 
 /// Runs `wecstudy fit`.
@@ -55,8 +114,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !(args.r2 > 0.0 && args.r2 < 1.0) {
         anyhow::bail!("invalid `--r2`: must be in (0, 1), got {}", args.r2);
     }
-    let hydro = HydroData::load(&args.source, &LoadOptions::default())?.select_dofs(&dofs)?;
+    if !dofs.contains(&Dof::Heave) {
+        anyhow::bail!("invalid `--dof`: the power check needs heave among the modes");
+    }
+    let hydro = HydroData::load_body(
+        &args.source,
+        &args.load.options(),
+        args.load.body.as_deref(),
+    )?
+    .select_dofs(&dofs)?;
     let opts = FitOptions {
+        omega_max: args.omega_max,
         order: args.order,
         r2_target: args.r2,
         max_order: args.max_order,
@@ -67,13 +135,77 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         },
         ..FitOptions::default()
     };
-    let rf = fit(&hydro, &opts)?;
+    let body = check_body(&hydro, args.mass)?;
+    let band = match args.band.as_deref() {
+        Some([lo, hi]) => (*lo, *hi),
+        _ => default_band(&body, &hydro),
+    };
+    let (rf, check) = fit_checked(&body, &hydro, &opts, band, 0.0, args.tolerance)?;
     print!("{}", report(&hydro, &rf));
+    println!(
+        "power check ({} kg, optimal damper): {}{}",
+        body.mass[(body.heave, body.heave)],
+        check.describe(),
+        if check.passed() {
+            String::new()
+        } else {
+            format!(
+                "\nwarning: above the {:.2} % tolerance at every order tried: a run in this band absorbs that much more or less than the data say",
+                100.0 * check.tolerance
+            )
+        }
+    );
     if let Some(out) = &args.out {
         crate::output::fit::write_fit(&rf, Path::new(out))?;
         println!("wrote {out}");
     }
     Ok(())
+}
+
+/// The body the power check puts on `hydro`: mass `mass`, else the data's mass matrix (heave),
+/// else the displaced mass ρV; pitch inertia from the mass matrix when pitch is fitted.
+fn check_body(hydro: &HydroData, mass: Option<f64>) -> anyhow::Result<Body> {
+    let k = hydro.require_dof(Dof::Heave)?;
+    let m = mass
+        .or_else(|| hydro.mass_matrix.as_ref().map(|m| m[(k, k)]))
+        .or_else(|| hydro.displaced_volume.map(|v| hydro.rho * v))
+        .context("no mass for the power check: the data give neither a mass matrix nor a displaced volume; give --mass")?;
+    if !(m.is_finite() && m > 0.0) {
+        anyhow::bail!("invalid `--mass`: {m} must be a finite mass > 0 kg");
+    }
+    let n = hydro.n_dofs();
+    let mut mass_m = DMatrix::zeros(n, n);
+    for (i, d) in hydro.dofs.iter().enumerate() {
+        mass_m[(i, i)] = match (d.is_rotation(), &hydro.mass_matrix) {
+            (false, _) => m,
+            (true, Some(mm)) => mm[(i, i)],
+            (true, None) => anyhow::bail!(
+                "the power check with {d} needs the body's inertia, which {} does not give: fit heave alone",
+                hydro.source
+            ),
+        };
+    }
+    Ok(Body::from_parts(
+        hydro.dofs.clone(),
+        mass_m,
+        hydro.added_mass_inf.clone(),
+        hydro.hydrostatic.clone(),
+        vec![0.0; n],
+        1.0,
+        1.0,
+    )?)
+}
+
+/// 0.5–2 ω_N of `body` within the data (the whole data band without a resonance there).
+fn default_band(body: &Body, hydro: &HydroData) -> (f64, f64) {
+    let h = body.heave;
+    let wn = (body.stiffness[(h, h)] / body.inertia[(h, h)]).sqrt();
+    let (lo, hi) = hydro.omega_range();
+    if wn.is_finite() && 2.0 * wn >= lo && 0.5 * wn <= hi {
+        ((0.5 * wn).max(lo), (2.0 * wn).min(hi))
+    } else {
+        (lo, hi)
+    }
 }
 
 /// The text report printed by `wecstudy fit`.

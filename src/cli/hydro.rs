@@ -8,7 +8,7 @@
 
 use std::fmt::Write as _;
 
-use crate::hydro::{Dof, Format, HydroData, LoadOptions};
+use crate::hydro::{Dof, Format, HydroData, LoadOptions, checks};
 
 /// Arguments of `wecstudy hydro`.
 #[derive(Debug, clap::Args)]
@@ -16,7 +16,7 @@ pub struct Args {
     /// `builtin`, a WAMIT `.out`, a WAMIT `.1`/`.3`/`.hst` file or stem, a Capytaine `.nc`,
     /// a NEMOH run folder (or its `Nemoh.cal`), or an AQWA `.AH1`.
     pub source: String,
-    /// Water density, kg/m³ (WAMIT files do not record it; default 1025).
+    /// Water density, kg/m³ (default: the source's; WAMIT's numeric files do not record it: 1025).
     #[arg(long)]
     pub rho: Option<f64>,
     /// Gravity, m/s² (default: the file's, else 9.81).
@@ -34,6 +34,9 @@ pub struct Args {
     /// Structural mass for the heave natural period, kg (default: the displaced mass ρV).
     #[arg(long)]
     pub mass: Option<f64>,
+    /// One body of a multi-body file, by name or 1-based number (the others held fixed).
+    #[arg(long)]
+    pub body: Option<String>,
 }
 
 /// Runs `wecstudy hydro`.
@@ -50,20 +53,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     {
         anyhow::bail!("invalid `--mass`: {m} must be a finite mass > 0 kg");
     }
-    let h = HydroData::load(&args.source, &opts)?;
-    print!(
-        "{}",
-        summary(
-            &h,
-            args.mass,
-            args.rho.is_none() && !Format::detect(&args.source)?.records_rho()
-        )?
-    );
+    let h = HydroData::load_body(&args.source, &opts, args.body.as_deref())?;
+    let rho_defaulted = h.checks.iter().any(|c| c.name == checks::RHO_ASSUMED);
+    print!("{}", summary(&h, args.mass, rho_defaulted)?);
     Ok(())
 }
 
 /// The text `wecstudy hydro` prints. `rho_defaulted` says ρ was not given and is
-/// not in the source (WAMIT), so the summary says it was assumed.
+/// not in the source (a WAMIT numeric file, or a `.out` without `Water density:`), so the
+/// summary says it was assumed.
 pub fn summary(h: &HydroData, mass: Option<f64>, rho_defaulted: bool) -> anyhow::Result<String> {
     let mut s = String::new();
     let (lo, hi) = h.omega_range();
@@ -76,7 +74,10 @@ pub fn summary(h: &HydroData, mass: Option<f64>, rho_defaulted: bool) -> anyhow:
         .map(|d| format!("{d} ({})", d.wamit()))
         .collect();
     writeln!(s, "Hydrodynamic data: {} ({})", h.name, h.source)?;
-    writeln!(s, "  bodies          1")?;
+    match h.checks.iter().find(|c| c.name == "one body of several") {
+        Some(c) => writeln!(s, "  bodies          {}", c.detail)?,
+        None => writeln!(s, "  bodies          1")?,
+    }
     writeln!(s, "  modes           {}", dofs.join(", "))?;
     writeln!(
         s,
@@ -149,13 +150,17 @@ pub fn summary(h: &HydroData, mass: Option<f64>, rho_defaulted: bool) -> anyhow:
             (None, None) => (None, String::new()),
         };
         match m {
-            Some(m) => {
-                let tn = h.heave_natural_period(m)?;
-                writeln!(
+            // A flap or a body held by its mooring has C33 ≈ 0: no natural period, still data.
+            Some(m) => match h.heave_natural_period(m) {
+                Ok(tn) => writeln!(
                     s,
                     "  heave T_N       {tn:.3} s  (eq. 2.59, T_N = 2π √((m + A33(∞)) / C33), {what})"
-                )?;
-            }
+                )?,
+                Err(_) => writeln!(
+                    s,
+                    "  heave T_N       n/a (C33 = {c33:.4e} N/m: no hydrostatic restoring in heave)"
+                )?,
+            },
             None => writeln!(s, "  heave T_N       needs a mass: give --mass")?,
         }
     }

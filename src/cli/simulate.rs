@@ -59,6 +59,9 @@ pub struct Args {
     /// Parquet file for the time series.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Wave heading, degrees (sets `device.heading_deg`: one of the data's headings).
+    #[arg(long)]
+    pub heading: Option<f64>,
 }
 
 /// Runs `wecstudy simulate`.
@@ -71,6 +74,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         settings.push(Setting {
             path: "control.kind".into(),
             value: toml::Value::String(s.clone()),
+        });
+    }
+    if let Some(h) = args.heading {
+        settings.push(Setting {
+            path: "device.heading_deg".into(),
+            value: toml::Value::Float(h),
         });
     }
     for p in &args.params {
@@ -90,6 +99,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .clone()
             .context("no sea state: give --hs/--te or --height/--period, or a [sea] table")?,
     };
+    // The radiation fit is checked (and refitted if need be) on the band this sea spans.
+    if case.device.radiation.check_band_rad_s.is_none()
+        && let Some((lo, hi)) = crate::simulation::fit_check::sea_band(&sea)?
+    {
+        case.device.radiation.check_band_rad_s = Some([lo, hi]);
+    }
     let (model, resp) = case.run(&sea)?;
     print!(
         "{}",
@@ -139,12 +154,13 @@ fn report(
     };
     let _ = writeln!(
         o,
-        "device      {} ({} DOFs: {:?}), m = {} kg, T_N = {:.3} s",
+        "device      {} ({} DOFs: {:?}), m = {} kg, T_N = {:.3} s, waves from {}°",
         model.hydro.name,
         model.body.n_dofs(),
         model.device.dofs,
         model.device.mass_kg,
-        s.natural_period_s
+        s.natural_period_s,
+        model.hydro.heading_deg
     );
     let orders: Vec<String> = model
         .fit
@@ -169,6 +185,7 @@ fn report(
             );
         }
     }
+    let _ = writeln!(o, "fit check   {}", model.fit_check.describe());
     if let Ok(d) = model.device.drag.describe(&model.hydro) {
         let _ = writeln!(o, "drag        {d}");
     }

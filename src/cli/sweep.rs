@@ -65,6 +65,10 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let evaluator = crate::study::evaluator::SimulationEvaluator::new(&study)?;
     let model = evaluator.model();
     println!("drag: {}", model.device.drag.describe(&model.hydro)?);
+    println!("radiation fit: {}", model.fit_check.describe());
+    for w in model.warnings() {
+        println!("warning: {w}");
+    }
     let w_max = evaluator.model().hydro.omega_range().1;
     crate::waves::excitation::grid(study.simulation.duration_s, w_max).map_err(|e| {
         crate::Error::invalid(
@@ -117,6 +121,9 @@ pub fn sweep<E: CellEvaluator>(
     let mut meta =
         output::study_metadata(study, &started, output::metadata::git_commit().as_deref());
     meta.push(("wecstudy.shard".into(), format!("{}/{}", shard.k, shard.n)));
+    if let Some(note) = evaluator.radiation_fit_note(study) {
+        meta.push((output::RADIATION_FIT_KEY.into(), note));
+    }
     output::write_outputs(unit.staging(), study, &records, &meta, whole)?;
     let files = unit.commit()?;
     Ok((records, files))

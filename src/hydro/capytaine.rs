@@ -246,6 +246,26 @@ fn dof_index(ds: &Dataset<'_>) -> Result<DofIndex> {
     dofs.sort();
     dofs.dedup();
     if dofs.len() != inf_dofs.len() {
+        // Several bodies name their DOFs `body__Heave`: say so, not "repeated".
+        let mut bodies: Vec<&str> = Vec::new();
+        for b in influenced
+            .iter()
+            .filter_map(|s| s.rsplit_once("__").map(|(b, _)| b))
+        {
+            if !bodies.contains(&b) {
+                bodies.push(b);
+            }
+        }
+        if bodies.len() > 1 {
+            return Err(Error::file(
+                file,
+                format!(
+                    "{} bodies ({}): a multi-body Capytaine dataset; choosing one body is implemented for WAMIT files only — select it in Capytaine (`dataset.sel(radiating_dof=…, influenced_dof=…)`) and save that",
+                    bodies.len(),
+                    bodies.join(", ")
+                ),
+            ));
+        }
         return Err(Error::file(
             file,
             format!("repeated DOFs in `influenced_dof` {influenced:?}: one body only"),

@@ -76,6 +76,28 @@ pub fn ainf_estimated_check(detail: String) -> Check {
     )
 }
 
+/// Name of the check a WAMIT dataset carries when ρ is in neither the source nor the options
+/// (the default [`super::DEFAULT_RHO`] was taken: every dimensional value scales with it).
+pub const RHO_ASSUMED: &str = "water density assumed";
+/// Name of the check a dataset carries when its report states ρ (WAMIT 7's `Water density:`).
+pub const RHO_FROM_SOURCE: &str = "water density from the source";
+
+/// Where a WAMIT dataset's ρ came from: `stated` (`"1000 kg/m³ at file:line"`) by the source,
+/// else given by the user (`user`), else the default (the [`RHO_ASSUMED`] check, a note, not
+/// a failure: the numeric files never state it).
+pub fn rho_check(stated: Option<String>, rho: f64, user: bool) -> Check {
+    match stated {
+        Some(at) => check(RHO_FROM_SOURCE, true, false, at),
+        None if user => check("water density given", true, false, format!("{rho} kg/m³")),
+        None => check(
+            RHO_ASSUMED,
+            true,
+            false,
+            format!("not in the source: the default {rho} kg/m³ (give rho / --rho)"),
+        ),
+    }
+}
+
 /// Estimates A∞ from the highest frequencies by a least-squares fit of
 /// A(ω) ≈ A∞ + α/ω² to each element over the top quarter of the frequencies
 /// (at least 4 of them): the leading term of the high-frequency expansion of the

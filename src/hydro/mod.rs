@@ -16,10 +16,12 @@
 //! [`aqwa`] (`.AH1` databases). Checks run on load are in [`checks`].
 
 pub mod aqwa;
+pub mod body;
 pub mod builtin;
 pub mod capytaine;
 pub mod checks;
 pub mod dispersion;
+pub mod hams;
 pub mod nemoh;
 pub mod wamit;
 
@@ -401,8 +403,31 @@ impl HydroData {
     /// other than WAMIT's and Capytaine's are recognised by their content, not
     /// their name. The checks of [`checks::run`] are run; a fatal failure is an error.
     pub fn load(source: &str, opts: &LoadOptions) -> Result<HydroData> {
+        HydroData::load_body(source, opts, None)
+    }
+
+    /// [`HydroData::load`] of one body of a multi-body source, by name or 1-based number,
+    /// the others held fixed ([`body`]); `None` as `load`. WAMIT files only: for the other
+    /// readers a choice other than the single body they read is an error.
+    pub fn load_body(source: &str, opts: &LoadOptions, body: Option<&str>) -> Result<HydroData> {
         opts.validate()?;
-        match Format::detect(source)? {
+        let format = Format::detect(source)?;
+        match format {
+            Format::WamitOut => return wamit::read_out_body(source, opts, body),
+            Format::WamitNumeric => return wamit::read_numeric_body(source, opts, body),
+            _ => {}
+        }
+        if let Some(b) = body.map(str::trim)
+            && b != "1"
+        {
+            return Err(Error::invalid(
+                "device.body",
+                format!(
+                    "`{b}`: choosing one body is implemented for WAMIT files (`.out`, `.1`/`.3`/`.hst`); {source} is read as a single body"
+                ),
+            ));
+        }
+        match format {
             Format::Builtin => {
                 builtin::load(source.strip_prefix("builtin:").unwrap_or(builtin::DEFAULT))
             }

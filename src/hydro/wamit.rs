@@ -13,10 +13,14 @@
 //!
 //! Non-dimensional forms (L = ULEN, k and m as in model.md section 2):
 //! A = Ā ρ Lᵏ, B = B̄ ρ ω Lᵏ, X = X̄ ρ g Lᵐ, C = C̄ ρ g Lᵏ. PER = −1 is ω = 0 and
-//! PER = 0 is ω = ∞; the other periods are in seconds. WAMIT writes neither ρ
-//! nor (in the numeric files) g, ULEN or the depth: those come from
-//! [`LoadOptions`], with ρ = 1025 kg/m³, g = 9.81 m/s², ULEN = 1 m by default.
-//! Only single-body files are read (modes 1–6); a body with fewer modes is fine.
+//! PER = 0 is ω = ∞; the other periods are in seconds. The numeric files state neither
+//! ρ, g, ULEN nor the depth, and a `.out` report of WAMIT 6 no ρ: those come from
+//! [`LoadOptions`], with ρ = 1025 kg/m³, g = 9.81 m/s², ULEN = 1 m by default. A `.out`
+//! whose header states `Water density:` (WAMIT 7) is read at that ρ, and a different
+//! `rho` given for it is an error, as for g and ULEN.
+//! A single-body file (modes 1–6; fewer is fine) is read as it is; of a multi-body one (modes
+//! 7–12 are the second body's, …) one body is read, chosen by name or number
+//! ([`read_out_body`], [`read_numeric_body`], [`super::body`]).
 
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
@@ -60,7 +64,14 @@ struct Raw {
     ulen: Option<f64>,
     g: Option<f64>,
     depth: Option<Option<f64>>,
-    volume: Option<f64>,
+    /// Displaced volume VOLZ per body (a `.out` lists one per body).
+    volumes: Vec<f64>,
+    /// Body names: the mesh files' stems of a `.out` (`N=  1     float.gdf`).
+    names: Vec<String>,
+    /// The body whose parameters the `.out` header is listing (1-based).
+    cur_body: usize,
+    /// `Water density:` of a `.out` header and its line (WAMIT 7 prints it beside the depth).
+    rho: Option<(f64, usize)>,
 }
 
 /// Parses a number as WAMIT prints it (`1.0E+00`, also Fortran `1.0D+00`);
@@ -83,7 +94,10 @@ pub(super) fn num(tok: &str, file: &str, line: usize, what: &str) -> Result<f64>
     Ok(v)
 }
 
-/// Parses a WAMIT mode number 1–6.
+/// The highest mode number read: 6 modes each for up to 20 bodies (or generalized modes).
+const MAX_MODE: usize = 120;
+
+/// Parses a WAMIT mode number (1–6 for the first body, 7–12 for the second, …).
 fn mode(tok: &str, file: &str, line: usize) -> Result<usize> {
     let m: usize = tok.parse().map_err(|_| {
         Error::parse(
@@ -92,13 +106,11 @@ fn mode(tok: &str, file: &str, line: usize) -> Result<usize> {
             format!("`{tok}` is not a mode number (expected 1–6)"),
         )
     })?;
-    if !(1..=6).contains(&m) {
+    if !(1..=MAX_MODE).contains(&m) {
         return Err(Error::parse(
             file,
             line,
-            format!(
-                "mode {m}: only single-body data with modes 1–6 can be read (multi-body files are not supported)"
-            ),
+            format!("mode {m}: WAMIT numbers modes from 1 (6 per body, at most {MAX_MODE})"),
         ));
     }
     Ok(m)
@@ -281,6 +293,8 @@ pub fn parse_numeric(
         (&format!("{name}.3"), three),
         (&format!("{name}.hst"), hst),
         opts,
+        None,
+        None,
     )
 }
 
@@ -291,9 +305,11 @@ fn parse_numeric_named(
     three: (&str, &str),
     hst: (&str, &str),
     opts: &LoadOptions,
+    hams: Option<&super::hams::Control>,
+    body: Option<&str>,
 ) -> Result<HydroData> {
     opts.validate()?;
-    let raw = Raw {
+    let mut raw = Raw {
         rad_file: one.0.to_string(),
         exc_file: three.0.to_string(),
         rad: parse_one(one.0, one.1)?,
@@ -302,10 +318,23 @@ fn parse_numeric_named(
         ulen: None,
         g: None,
         depth: None,
-        volume: None,
+        volumes: Vec::new(),
+        names: Vec::new(),
+        cur_body: 1,
+        rho: None,
     };
     for (f, text) in [one, three, hst] {
         ends_with_line_end(f, text)?;
+    }
+    if let Some(ctl) = hams {
+        // HAMS's first column is what its control file says (see `hams`): periods from here on.
+        let g = opts.g.unwrap_or(DEFAULT_G);
+        for b in raw.rad.iter_mut() {
+            b.per = ctl.period(b.per, g)?;
+        }
+        for b in raw.exc.iter_mut() {
+            b.per = ctl.period(b.per, g)?;
+        }
     }
     let mut modes: Vec<usize> = raw
         .rad
@@ -315,7 +344,7 @@ fn parse_numeric_named(
     modes.sort_unstable();
     modes.dedup();
     hst_complete(hst.0, &raw.hst, &modes)?;
-    assemble(name, source, raw, opts)
+    assemble(name, source, raw, opts, body)
 }
 
 /// WAMIT ends every line of its numeric files with a line end: a file that stops inside a
@@ -362,6 +391,12 @@ fn hst_complete(file: &str, hst: &BTreeMap<(usize, usize), f64>, modes: &[usize]
 /// its files (`dir/sphere.1`): `stem.1`, `stem.3` (or `stem.2` when there is no
 /// `.3`) and `stem.hst`.
 pub fn read_numeric(path: &str, opts: &LoadOptions) -> Result<HydroData> {
+    read_numeric_body(path, opts, None)
+}
+
+/// [`read_numeric`] of one body (a name or 1-based number) of a multi-body run (see
+/// [`super::body`]); `None` for a single-body run.
+pub fn read_numeric_body(path: &str, opts: &LoadOptions, body: Option<&str>) -> Result<HydroData> {
     let p = std::path::Path::new(path);
     let stem = match p.extension().and_then(|e| e.to_str()) {
         Some("1" | "2" | "3" | "hst") => p.with_extension(""),
@@ -385,13 +420,21 @@ pub fn read_numeric(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| path.to_string());
+    let hams = super::hams::control_for(&stem)?;
+    let mut opts = opts.clone();
+    if let Some(ctl) = &hams {
+        super::check_depth(opts.depth, ctl.depth, &ctl.file, ctl.depth_line)?;
+        opts.depth = Some(ctl.depth.unwrap_or(f64::INFINITY));
+    }
     parse_numeric_named(
         &name,
         &stem.display().to_string(),
         (&f1, &t1),
         (&f3, &t3),
         (&fh, &th),
-        opts,
+        &opts,
+        hams.as_ref(),
+        body,
     )
 }
 
@@ -405,11 +448,17 @@ fn numbers_after(s: &str, sep: char, file: &str, line: usize, what: &str) -> Res
 
 /// Reads a WAMIT `.out` report: the added-mass/damping tables, the diffraction
 /// (or, failing that, Haskind) exciting forces, the hydrostatic coefficients,
-/// g, ULEN, the depth and the displaced volume. ρ comes from `opts` (WAMIT does
-/// not print it; default 1025 kg/m³).
+/// g, ULEN, the depth, ρ where the header states it (`Water density:`) and the displaced
+/// volume. Otherwise ρ comes from `opts` (default 1025 kg/m³).
 pub fn read_out(path: &str, opts: &LoadOptions) -> Result<HydroData> {
+    read_out_body(path, opts, None)
+}
+
+/// [`read_out`] of one body (a name — its mesh file's stem — or 1-based number) of a
+/// multi-body report (see [`super::body`]); `None` for a single-body report.
+pub fn read_out_body(path: &str, opts: &LoadOptions, body: Option<&str>) -> Result<HydroData> {
     let (name, text) = super::read_named(path)?;
-    parse_out(&name, path, &text, opts)
+    parse_out_body(&name, path, &text, opts, body)
 }
 
 /// What the `.out` reader is in the middle of.
@@ -444,6 +493,15 @@ fn header_line(raw: &mut Raw, s: &str, file: &str, line: usize) -> Result<bool> 
         return Ok(true);
     }
     if let Some(v) = s.strip_prefix("Water depth:") {
+        // " Water depth:        infinite       Water density:     1000.00000"
+        let (v, density) = match v.split_once("Water density:") {
+            Some((d, r)) => (d, Some(r)),
+            None => (v, None),
+        };
+        if let Some(r) = density {
+            let tok = r.split_whitespace().next().unwrap_or("");
+            raw.rho = Some((num(tok, file, line, "the water density")?, line));
+        }
         let v = v.trim();
         raw.depth = Some(if v.to_ascii_lowercase().starts_with("infinite") {
             None
@@ -457,14 +515,27 @@ fn header_line(raw: &mut Raw, s: &str, file: &str, line: usize) -> Result<bool> 
         });
         return Ok(true);
     }
-    if s.starts_with("Volumes (VOLX,VOLY,VOLZ):") {
-        if raw.volume.is_some() {
-            return Err(Error::parse(
-                file,
-                line,
-                "a second body: multi-body .out reports are not supported",
-            ));
+    if let Some(rest) = s.strip_prefix("Body number: N=") {
+        let k = rest.split_whitespace().next().unwrap_or("");
+        raw.cur_body = k
+            .parse()
+            .map_err(|_| Error::parse(file, line, format!("`{k}` is not a body number")))?;
+        return Ok(true);
+    }
+    if let Some(rest) = s.strip_prefix("N=") {
+        // "N=  1     float.gdf": the mesh of each body, named in the header.
+        let toks: Vec<&str> = rest.split_whitespace().collect();
+        if let [_, mesh, ..] = toks.as_slice()
+            && mesh.to_ascii_lowercase().ends_with(".gdf")
+        {
+            let stem = std::path::Path::new(mesh)
+                .file_stem()
+                .map_or(mesh.to_string(), |x| x.to_string_lossy().into_owned());
+            raw.names.push(stem);
+            return Ok(true);
         }
+    }
+    if s.starts_with("Volumes (VOLX,VOLY,VOLZ):") {
         let v = numbers_after(s, ':', file, line, "a volume")?;
         if v.len() != 3 {
             return Err(Error::parse(
@@ -473,7 +544,7 @@ fn header_line(raw: &mut Raw, s: &str, file: &str, line: usize) -> Result<bool> 
                 format!("expected 3 volumes, found {}", v.len()),
             ));
         }
-        raw.volume = Some(v[2]);
+        raw.volumes.push(v[2]);
         return Ok(true);
     }
     for (prefix, i, cols) in [
@@ -483,9 +554,11 @@ fn header_line(raw: &mut Raw, s: &str, file: &str, line: usize) -> Result<bool> 
     ] {
         if let Some(rest) = s.strip_prefix(prefix) {
             let v = numbers_after(rest, ':', file, line, "a hydrostatic coefficient")?;
+            // Each body lists its own C in its modes 1–6: here in WAMIT's global numbers.
+            let o = 6 * (raw.cur_body.max(1) - 1);
             for (&j, c) in cols.iter().zip(v) {
-                raw.hst.insert((i, j), c);
-                raw.hst.insert((j, i), c);
+                raw.hst.insert((i + o, j + o), c);
+                raw.hst.insert((j + o, i + o), c);
             }
             return Ok(true);
         }
@@ -580,6 +653,17 @@ fn excitation_row(list: &mut [ExcBlock], toks: &[&str], file: &str, line: usize)
 
 /// Parses the text of a WAMIT `.out` report (see [`read_out`]); `file` names it in errors.
 pub fn parse_out(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<HydroData> {
+    parse_out_body(name, file, text, opts, None)
+}
+
+/// [`parse_out`] of one body of a multi-body report (`None`: a single-body one).
+pub fn parse_out_body(
+    name: &str,
+    file: &str,
+    text: &str,
+    opts: &LoadOptions,
+    body: Option<&str>,
+) -> Result<HydroData> {
     opts.validate()?;
     let mut raw = Raw {
         rad_file: file.to_string(),
@@ -590,7 +674,10 @@ pub fn parse_out(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Resu
         ulen: None,
         g: None,
         depth: None,
-        volume: None,
+        volumes: Vec::new(),
+        names: Vec::new(),
+        cur_body: 1,
+        rho: None,
     };
     let mut per: Option<f64> = None;
     let mut table = Table::None;
@@ -717,7 +804,7 @@ pub fn parse_out(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Resu
             "no hydrostatic coefficients (`C(3,3),C(3,4),C(3,5):`): truncated or not a WAMIT .out report",
         ));
     }
-    assemble(name, file, raw, opts)
+    assemble(name, file, raw, opts, body)
 }
 
 /// 1 for a rotation, 0 for a translation (the extra power of L it carries).
@@ -795,13 +882,22 @@ fn choose_heading(raw: &Raw, want: f64) -> Result<f64> {
 }
 
 /// Dimensionalises and orders the raw blocks (model.md section 2).
-fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<HydroData> {
+fn assemble(
+    name: &str,
+    source: &str,
+    raw: Raw,
+    opts: &LoadOptions,
+    body: Option<&str>,
+) -> Result<HydroData> {
     let ulen = reconcile(opts.ulen, raw.ulen, 1.0, "ulen", &raw.rad_file)?;
     let g = reconcile(opts.g, raw.g, DEFAULT_G, "g", &raw.rad_file)?;
-    let rho = opts.rho.unwrap_or(DEFAULT_RHO);
+    let rho = match raw.rho {
+        Some((r, line)) => super::file_value(opts.rho, r, "rho", &raw.rad_file, line)?,
+        None => opts.rho.unwrap_or(DEFAULT_RHO),
+    };
     let depth = reconcile_depth(opts.depth, raw.depth, &raw.rad_file)?;
 
-    // Modes: every mode with a diagonal entry anywhere.
+    // Modes: every mode with a diagonal entry anywhere; of one body when there are several.
     let mut modes: Vec<usize> = raw
         .rad
         .iter()
@@ -809,8 +905,31 @@ fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<Hy
         .collect();
     modes.sort_unstable();
     modes.dedup();
-    let dofs: Vec<Dof> = modes.iter().filter_map(|&m| Dof::from_wamit(m)).collect();
+    let max_mode = modes.last().copied().unwrap_or(0);
+    // A report lists its bodies; the numeric files only have mode numbers (6 per body).
+    let listed = raw.names.len().max(raw.volumes.len());
+    let count = if listed > 0 {
+        listed
+    } else {
+        super::body::count_from_modes(max_mode)
+    };
+    let choice = super::body::choose(body, count, &raw.names, &raw.rad_file, max_mode, listed > 0)?;
+    let offset = choice.as_ref().map_or(0, |c| c.offset());
+    if let Some(c) = &choice {
+        modes.retain(|&m| c.owns(m));
+    }
+    let dofs: Vec<Dof> = modes
+        .iter()
+        .filter_map(|&m| Dof::from_wamit(m - offset))
+        .collect();
     let n = dofs.len();
+    if n == 0 {
+        return Err(Error::file(
+            &raw.rad_file,
+            format!("no modes of body {} in the data", offset / 6 + 1),
+        ));
+    }
+    let rot = |m: usize| rot(m - offset);
     let scale_a = |i: usize, j: usize| rho * ulen.powi(3 + rot(i) + rot(j));
 
     let mat = |blk: &RadBlock,
@@ -969,13 +1088,33 @@ fn assemble(name: &str, source: &str, raw: Raw, opts: &LoadOptions) -> Result<Hy
         added_mass_inf: ainf,
         added_mass_inf_estimated: estimated,
         hydrostatic: c,
-        displaced_volume: raw.volume.map(|v| v * ulen.powi(3)),
+        displaced_volume: raw.volumes.get(offset / 6).map(|v| v * ulen.powi(3)),
         mass_matrix: None,
         checks: Vec::new(),
     };
     if let Some(detail) = note {
         h.checks.push(checks::ainf_estimated_check(detail));
     }
+    if let Some(c) = &choice {
+        let mut b: BTreeMap<(usize, usize), Vec<f64>> = BTreeMap::new();
+        for (_, blk) in &freqs {
+            for (&k, &v) in &blk.b {
+                b.entry(k).or_default().push(v);
+            }
+        }
+        h.checks.push(super::Check {
+            name: "one body of several".into(),
+            passed: true,
+            fatal: false,
+            detail: super::body::dropped_detail(c, &b),
+        });
+    }
+    h.checks.push(checks::rho_check(
+        raw.rho
+            .map(|(r, line)| format!("{r} kg/m³ at {}:{line}", raw.rad_file)),
+        rho,
+        opts.rho.is_some(),
+    ));
     checks::run(&mut h)?;
     Ok(h)
 }

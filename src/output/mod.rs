@@ -94,10 +94,17 @@ pub fn write_outputs(
         written.push(p);
     }
     let p = dir.join("summary.md");
-    write_atomic(&p, summary_markdown(study, records, &m).as_bytes())?;
+    let mut md = summary_markdown(study, records, &m);
+    if let Some((_, note)) = meta.iter().find(|(k, _)| k == RADIATION_FIT_KEY) {
+        md.push_str(&format!("\n## Radiation fit\n\n{note}\n"));
+    }
+    write_atomic(&p, md.as_bytes())?;
     written.push(p);
     Ok(written)
 }
+
+/// The metadata key of the radiation fit's power check (also the summary's last section).
+pub const RADIATION_FIT_KEY: &str = "wecstudy.radiation_fit";
 
 /// Reads every `shard-K-of-N/cells.parquet` of the study ([`crate::study::shards`] finds them
 /// and checks that all N are there, each run on the same input files as `study` and holding

@@ -52,6 +52,16 @@ pub struct DeviceConfig {
     pub rho: Option<f64>,
     /// Gravity override, m/s² (default: the database's, normally 9.81).
     pub g: Option<f64>,
+    /// Wave heading β, degrees (default 0: waves along +x): the excitation read is the
+    /// data's at this heading (it must be one of theirs).
+    pub heading_deg: f64,
+    /// WAMIT length scale ULEN, m, and water depth, m, where the files do not state them.
+    pub ulen_m: Option<f64>,
+    /// See `ulen_m`; `inf` for deep water.
+    pub depth_m: Option<f64>,
+    /// One body of a multi-body dataset, by name or 1-based number; the others are held
+    /// fixed and their couplings dropped (`hydro::body`).
+    pub body: Option<String>,
     /// Depth of the hull's bottom below the still waterline at equilibrium, m (default 6:
     /// the built-in hull's). Used only to report time out of the water.
     pub draft_m: f64,
@@ -79,6 +89,10 @@ impl Default for DeviceConfig {
             pitch_inertia_kg_m2: None,
             rho: None,
             g: None,
+            heading_deg: 0.0,
+            ulen_m: None,
+            depth_m: None,
+            body: None,
             draft_m: crate::hydro::builtin::DRAFT,
             freeboard_m: 9.0 - crate::hydro::builtin::DRAFT,
             reference_depth_m: crate::hydro::builtin::REFERENCE_DEPTH,
@@ -202,6 +216,18 @@ impl DeviceConfig {
         }
         if let Some(v) = self.g {
             positive("device.g", v)?;
+        }
+        if !self.heading_deg.is_finite() {
+            return Err(Error::invalid(
+                "device.heading_deg",
+                "must be a finite angle",
+            ));
+        }
+        if let Some(v) = self.ulen_m {
+            positive("device.ulen_m", v)?;
+        }
+        if let Some(v) = self.depth_m.filter(|d| !d.is_infinite()) {
+            positive("device.depth_m", v)?;
         }
         positive("device.draft_m", self.draft_m)?;
         positive("device.freeboard_m", self.freeboard_m)?;
@@ -479,6 +505,14 @@ pub struct RadiationConfig {
     /// Memory length of the direct convolution, s (default 60: K(t) of the built-in buoy
     /// has decayed by many orders there).
     pub convolution_memory_s: f64,
+    /// Highest data frequency the fit uses, rad/s (default: all); see `FitOptions::omega_max`.
+    pub omega_max_rad_s: Option<f64>,
+    /// Largest error of the optimal damper's frequency-domain power, fitted against data, over
+    /// the band the fit is checked on (default 0.01; see `simulation::fit_check`).
+    pub power_tolerance: f64,
+    /// That band, rad/s, `[low, high]` (default: the sea states' of `simulate` and `sweep`,
+    /// else 0.5–2 ω_N).
+    pub check_band_rad_s: Option<[f64; 2]>,
 }
 
 impl Default for RadiationConfig {
@@ -489,6 +523,9 @@ impl Default for RadiationConfig {
             r2_target: crate::radiation::fit::DEFAULT_R2_TARGET,
             convolution_dt_s: 0.02,
             convolution_memory_s: 60.0,
+            omega_max_rad_s: None,
+            power_tolerance: crate::simulation::fit_check::DEFAULT_POWER_TOLERANCE,
+            check_band_rad_s: None,
         }
     }
 }
@@ -514,6 +551,19 @@ impl RadiationConfig {
                 "device.radiation.convolution_memory_s",
                 "must be at least convolution_dt_s",
             ));
+        }
+        if let Some(w) = self.omega_max_rad_s {
+            positive("device.radiation.omega_max_rad_s", w)?;
+        }
+        positive("device.radiation.power_tolerance", self.power_tolerance)?;
+        if let Some([lo, hi]) = self.check_band_rad_s {
+            positive("device.radiation.check_band_rad_s", lo)?;
+            if !(hi.is_finite() && hi >= lo) {
+                return Err(Error::invalid(
+                    "device.radiation.check_band_rad_s",
+                    format!("[{lo}, {hi}]: the high end must be ≥ the low one"),
+                ));
+            }
         }
         if !(self.r2_target > 0.0 && self.r2_target < 1.0) {
             return Err(Error::invalid(

@@ -12,6 +12,7 @@
 pub mod buoy;
 pub mod case;
 pub mod config;
+pub mod fit_check;
 pub mod frequency_domain;
 pub mod ideal;
 pub mod layout;

@@ -21,6 +21,7 @@ use num_complex::Complex64;
 
 use super::buoy::{Buoy, ConvolutionMemory, Excitation, RadiationForce};
 use super::config::{DeviceConfig, PtoConfig, RadiationMethod, SimulationConfig};
+use super::fit_check::{FitCheck, check, fit_checked};
 use super::frequency_domain::FrequencyDomain;
 use super::{Calm, Response, RunInfo, prepare_hydro, run_ideal};
 use crate::body::Body;
@@ -68,6 +69,45 @@ pub fn sea_height_period(sea: &SeaState, components: &WaveComponents) -> (f64, f
     }
 }
 
+/// The radiation fit of `device` on `hydro` (reduced) and its check ([`fit_checked`]) on
+/// `device.radiation.check_band_rad_s`, else on 0.5–2 ω_N (ω_N of the body with the ideal
+/// PTO's spring) within the data; with direct convolution the fit is only checked.
+fn fit_for_device(
+    device: &DeviceConfig,
+    body: &Body,
+    hydro: &HydroData,
+    opts: &FitOptions,
+) -> Result<(RadiationFit, FitCheck)> {
+    let k_pto = match &device.pto {
+        PtoConfig::Ideal(p) => p.stiffness_n_per_m,
+        PtoConfig::Thesis(_) => 0.0,
+    };
+    let h = body.heave;
+    let (lo, hi) = hydro.omega_range();
+    let band = match device.radiation.check_band_rad_s {
+        Some([a, b]) => (a, b),
+        None => {
+            let wn = ((body.stiffness[(h, h)] + k_pto) / body.inertia[(h, h)]).sqrt();
+            let (a, b) = (0.5 * wn, 2.0 * wn);
+            // A body without restoring, or resonant outside the data: the whole data band.
+            if wn.is_finite() && b >= lo && a <= hi {
+                (a.max(lo), b.min(hi))
+            } else {
+                (lo, hi)
+            }
+        }
+    };
+    let tol = device.radiation.power_tolerance;
+    match device.radiation.method {
+        RadiationMethod::StateSpace => fit_checked(body, hydro, opts, band, k_pto, tol),
+        RadiationMethod::Convolution => {
+            let rf = fit(hydro, opts)?;
+            let c = check(body, hydro, &rf, band, k_pto, tol)?;
+            Ok((rf, c))
+        }
+    }
+}
+
 /// A device ready to run.
 #[derive(Debug, Clone)]
 pub struct Model {
@@ -79,6 +119,9 @@ pub struct Model {
     pub body: Body,
     /// The radiation fit (orders, poles, R², passivity per pair).
     pub fit: RadiationFit,
+    /// The fit's error where it is used: the optimal damper's frequency-domain power, fit
+    /// against data, over `device.radiation.check_band_rad_s` (see [`super::fit_check`]).
+    pub fit_check: FitCheck,
     /// The stacked state-space model the simulation integrates (always fitted: also used for
     /// the linear eigenvalues).
     pub radiation: Arc<RadiationModel>,
@@ -100,9 +143,11 @@ impl Model {
         let opts = LoadOptions {
             rho: device.rho,
             g: device.g,
-            ..LoadOptions::default()
+            ulen: device.ulen_m,
+            heading_deg: device.heading_deg,
+            depth: device.depth_m,
         };
-        let hydro = HydroData::load(&device.hydro, &opts)?;
+        let hydro = HydroData::load_body(&device.hydro, &opts, device.body.as_deref())?;
         Model::new(device, &hydro)
     }
 
@@ -112,12 +157,13 @@ impl Model {
         device.validate()?;
         let hydro = prepare_hydro(device, hydro)?;
         let body = device.body(&hydro)?;
-        let opts = FitOptions::for_body(
+        let mut opts = FitOptions::for_body(
             device.radiation.order.into(),
             device.radiation.r2_target,
             hydro.n_dofs(),
         );
-        let rf = fit(&hydro, &opts)?;
+        opts.omega_max = device.radiation.omega_max_rad_s;
+        let (rf, fit_check) = fit_for_device(device, &body, &hydro, &opts)?;
         let convolution = match device.radiation.method {
             RadiationMethod::StateSpace => None,
             RadiationMethod::Convolution => Some(Convolution::new(
@@ -157,6 +203,7 @@ impl Model {
             hydro,
             body,
             fit: rf,
+            fit_check,
             radiation,
             convolution,
             natural_period,
@@ -164,13 +211,19 @@ impl Model {
         })
     }
 
-    /// What the device's configuration leaves doubtful without being wrong, in words: today
-    /// the thesis PTO's water depths when the data are deep water and the anchor is not (see
-    /// [`crate::pto::thesis::water_depth_warning`]).
+    /// What the device's configuration leaves doubtful without being wrong, in words: the
+    /// thesis PTO's water depths when the data are deep water and the anchor is not (see
+    /// [`crate::pto::thesis::water_depth_warning`]), and a state-space radiation fit whose
+    /// power error over the checked band exceeds `device.radiation.power_tolerance`.
     pub fn warnings(&self) -> Vec<String> {
+        let fit = match self.convolution {
+            None => self.fit_check.warning(),
+            Some(_) => None,
+        };
         self.thesis
             .iter()
             .filter_map(|d| d.depth_warning.clone())
+            .chain(fit)
             .collect()
     }
 

@@ -68,11 +68,12 @@ impl ThesisDevice {
         // override applied to A, B, A∞, C and F̂ before the fit, so the pretension and the drag
         // (from `from_parts`) see the same fluid as the hydrodynamics.
         let h = crate::simulation::prepare_hydro(dev, hydro)?;
-        let opts = FitOptions::for_body(
+        let mut opts = FitOptions::for_body(
             dev.radiation.order.into(),
             dev.radiation.r2_target,
             h.n_dofs(),
         );
+        opts.omega_max = dev.radiation.omega_max_rad_s;
         let rf = fit(&h, &opts)?;
         let radiation = Arc::new(RadiationModel::from_fit(&rf));
         Self::from_parts(h, radiation, dev, pto_cfg)

@@ -19,6 +19,7 @@ use std::sync::Arc;
 
 use crate::control::{self, Strategy};
 use crate::simulation::config::SimulationConfig;
+use crate::simulation::fit_check;
 use crate::simulation::frequency_domain::FrequencyDomain;
 use crate::simulation::{Model, Response};
 use crate::study::bounds::PowerBounds;
@@ -58,7 +59,17 @@ impl SimulationEvaluator {
     /// Loads the device's hydrodynamics and fits its radiation model — before any cell, so a
     /// bad `[device]` fails the study at once, naming `[device]`'s line.
     pub fn new(study: &Study) -> Result<SimulationEvaluator> {
-        let model = Model::load(&study.device)
+        let mut device = study.device.clone();
+        // The radiation fit is checked (and refitted if need be) on the band the grid spans.
+        if device.radiation.check_band_rad_s.is_none() {
+            let mut band = None;
+            for cell in study.cells() {
+                let sea = sea_of(&study.spectrum, &cell.sea);
+                band = fit_check::band_union(band, fit_check::sea_band(&sea)?);
+            }
+            device.radiation.check_band_rad_s = band.map(|(lo, hi)| [lo, hi]);
+        }
+        let model = Model::load(&device)
             .map_err(|e| Error::parse(&study.file, study.device_line, format!("`device`: {e}")))?;
         let config = SimulationConfig {
             keep_series: false,
@@ -80,12 +91,7 @@ impl SimulationEvaluator {
     }
 
     fn sea(&self, sea: &SeaStateSpec) -> SeaState {
-        match *sea {
-            SeaStateSpec::Regular { height, period } => SeaState::Regular { height, period },
-            SeaStateSpec::Irregular { hs, te, .. } => {
-                SeaState::irregular(self.shape.clone(), hs, te)
-            }
-        }
+        sea_of(&self.shape, sea)
     }
 
     /// One run of `strategy` on the cell's shared excitation (built once per sea state and
@@ -102,8 +108,66 @@ impl SimulationEvaluator {
     }
 }
 
+/// The sea state of a grid point, irregular ones of spectrum `shape`.
+fn sea_of(shape: &waves::SpectrumShape, sea: &SeaStateSpec) -> SeaState {
+    match *sea {
+        SeaStateSpec::Regular { height, period } => SeaState::Regular { height, period },
+        SeaStateSpec::Irregular { hs, te, .. } => SeaState::irregular(shape.clone(), hs, te),
+    }
+}
+
 impl CellEvaluator for SimulationEvaluator {
     type Prepared = PreparedCell;
+
+    fn radiation_fit_note(&self, study: &Study) -> Option<String> {
+        let m = &self.model;
+        let c = &m.fit_check;
+        let mut s = match c.warning() {
+            Some(w) if m.convolution.is_none() => format!("**warning**: {w}"),
+            _ => c.describe(),
+        };
+        // Each sea state's own band (they differ by period only): the cells it flags.
+        let k_pto = match &m.device.pto {
+            crate::simulation::PtoConfig::Ideal(p) => p.stiffness_n_per_m,
+            crate::simulation::PtoConfig::Thesis(_) => 0.0,
+        };
+        let mut seen: Vec<(usize, u64)> = Vec::new();
+        let mut flagged = Vec::new();
+        for cell in study.cells() {
+            let key = (cell.key.grid, cell.sea.period().to_bits());
+            if seen.contains(&key) {
+                continue;
+            }
+            seen.push(key);
+            let Ok(Some(band)) = fit_check::sea_band(&self.sea(&cell.sea)) else {
+                continue;
+            };
+            let Ok(cc) = fit_check::check(&m.body, &m.hydro, &m.fit, band, k_pto, c.tolerance)
+            else {
+                continue;
+            };
+            if !cc.passed() {
+                flagged.push(format!(
+                    "- grid `{}`, T = {} s (every height): {:+.2} % at ω = {:.4} rad/s",
+                    study
+                        .grids
+                        .get(cell.key.grid)
+                        .map_or("?", |g| g.name.as_str()),
+                    cell.sea.period(),
+                    100.0 * cc.worst.power_error,
+                    cc.worst.omega
+                ));
+            }
+        }
+        if !flagged.is_empty() {
+            s.push_str(&format!(
+                "\n\nCells whose band the fit misses by more than {:.2} % in the optimal damper's power:\n\n{}",
+                100.0 * c.tolerance,
+                flagged.join("\n")
+            ));
+        }
+        Some(s)
+    }
 
     fn prepare(&self, _study: &Study, cell: &Cell) -> Result<PreparedCell> {
         let config = SimulationConfig {

@@ -150,6 +150,13 @@ pub trait CellEvaluator: Sync {
     fn wave_power_flux(&self, sea: &SeaStateSpec) -> f64 {
         deep_water_flux(1025.0, 9.81, sea)
     }
+
+    /// What the study's radiation model is worth where it is used (the power check of
+    /// `simulation::fit_check` over the grid's band, and the cells whose own band it misses),
+    /// for the summary; `None` without one.
+    fn radiation_fit_note(&self, _study: &Study) -> Option<String> {
+        None
+    }
 }
 
 /// Deep-water wave power flux, W/m (see [`CellEvaluator::wave_power_flux`]).

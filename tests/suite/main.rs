@@ -4,6 +4,7 @@
 
 mod common;
 
+mod bem_users;
 mod browser;
 mod capytaine;
 mod consistency;

@@ -58,6 +58,7 @@ use crate::{Error, Result};
 
 mod order;
 mod poles;
+pub mod quality;
 mod residues;
 mod vector_fit;
 
@@ -65,6 +66,7 @@ use order::{PairProblem, kernel_window, select_order};
 pub(crate) use poles::Block;
 pub use poles::StateSpace;
 use poles::{ITERATION_LIMIT, eval_blocks, impulse_blocks};
+pub use quality::{BandWeight, fitted_hydro, spike_frequencies};
 
 /// Which DOF pairs are fitted.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,6 +129,13 @@ pub struct FitOptions {
     /// Length of the window on which R² of K(t) is measured, s; `None`: where |K| has fallen
     /// below 1 % of its peak, times 1.5 (at most 200 s).
     pub t_max: Option<f64>,
+    /// Highest data frequency fitted, rad/s (`None`: all): the data above it are left out, as
+    /// if the BEM run had stopped there (irregular frequencies and unresolved short waves are
+    /// at the top of a run; the tail continues from the last kept frequency).
+    pub omega_max: Option<f64>,
+    /// Extra weight on the band where the fit is used ([`BandWeight`]); `None`: the rows
+    /// measure R² only.
+    pub band_weight: Option<BandWeight>,
 }
 
 impl Default for FitOptions {
@@ -144,6 +153,8 @@ impl Default for FitOptions {
             grid_extension: 100.0,
             kernel: KernelOptions::default(),
             t_max: None,
+            omega_max: None,
+            band_weight: None,
         }
     }
 }
@@ -274,6 +285,9 @@ struct Scaled {
     /// Row weights of the B and A residuals.
     wb: f64,
     wa: f64,
+    /// Per-frequency factors on those rows (1 but in a weighted band: [`BandWeight`]).
+    rb: Vec<f64>,
+    ra: Vec<f64>,
     /// For a coupling (i ≠ j): the bounds from the diagonal fits.
     coupling: Option<CouplingBound>,
 }
@@ -356,7 +370,19 @@ fn fit_pair_bounded(
             format!("element ({i}, {j}) has no radiation (A − A∞ and B are zero)"),
         ));
     }
+    let (rb, ra) = match &opts.band_weight {
+        Some(bw) => bw.rows(
+            i,
+            j,
+            &d.omega,
+            spread(&d.damping),
+            spread(&d.added_mass_rel),
+        ),
+        None => (vec![1.0; d.omega.len()], vec![1.0; d.omega.len()]),
+    };
     let sd = Scaled {
+        rb,
+        ra,
         w: d.omega.iter().map(|w| w / ws).collect(),
         b: d.damping.iter().map(|b| b / fs).collect(),
         a: d.added_mass_rel.iter().map(|a| a * ws / fs).collect(),
@@ -413,6 +439,14 @@ fn fit_pair_bounded(
 
 /// Fits every selected pair of `hydro` (see [`FitOptions`] and the module docs).
 pub fn fit(hydro: &HydroData, opts: &FitOptions) -> Result<RadiationFit> {
+    let cut;
+    let hydro = match opts.omega_max {
+        Some(w) => {
+            cut = cut_off(hydro, w)?;
+            &cut
+        }
+        None => hydro,
+    };
     let n = hydro.n_dofs();
     let mut list: Vec<(usize, usize)> = (0..n).map(|k| (k, k)).collect();
     match &opts.pairs {
@@ -462,6 +496,35 @@ pub fn fit(hydro: &HydroData, opts: &FitOptions) -> Result<RadiationFit> {
         pairs,
         matrix_passivity_margin,
     })
+}
+
+/// `hydro` without its frequencies above `omega_max` (rad/s): an error naming the field when
+/// fewer than 3 remain or the value is not a frequency.
+pub fn cut_off(hydro: &HydroData, omega_max: f64) -> Result<HydroData> {
+    if !(omega_max.is_finite() && omega_max > 0.0) {
+        return Err(Error::invalid(
+            "omega_max",
+            format!("{omega_max} rad/s must be a finite frequency > 0"),
+        ));
+    }
+    let keep = hydro.omega.partition_point(|&w| w <= omega_max);
+    if keep < 3 {
+        return Err(Error::invalid(
+            "omega_max",
+            format!(
+                "{omega_max} rad/s keeps {keep} of the frequencies of {} ({:.4} … {:.4} rad/s): a radiation fit needs at least 3",
+                hydro.source,
+                hydro.omega[0],
+                hydro.omega[hydro.omega.len() - 1]
+            ),
+        ));
+    }
+    let mut h = hydro.clone();
+    h.omega.truncate(keep);
+    h.added_mass.truncate(keep);
+    h.damping.truncate(keep);
+    h.excitation.truncate(keep);
+    Ok(h)
 }
 
 /// Smallest eigenvalue of the symmetric Re K̂(iω) over the union of the pairs' grids (NaN when

@@ -18,7 +18,7 @@ use super::Scaled;
 use super::poles::{Block, eigenvalues, eval_blocks};
 use crate::{Error, Result};
 
-/// Real design matrix: rows [Re rows weighted wb; Im rows weighted wa/ω], one column per basis function.
+/// Real design matrix: rows [Re rows weighted wb·rb; Im rows weighted wa·ra/ω], one column per basis function.
 fn design(blocks: &[Block], sd: &Scaled) -> DMatrix<f64> {
     let ncol: usize = blocks.iter().map(Block::states).sum();
     let nw = sd.w.len();
@@ -29,8 +29,8 @@ fn design(blocks: &[Block], sd: &Scaled) -> DMatrix<f64> {
         for b in blocks {
             let ph = b.basis(s);
             for p in ph.iter().take(b.states()) {
-                m[(r, col)] = sd.wb * p.re;
-                m[(nw + r, col)] = sd.wa * p.im / w;
+                m[(r, col)] = sd.wb * sd.rb[r] * p.re;
+                m[(nw + r, col)] = sd.wa * sd.ra[r] * p.im / w;
                 col += 1;
             }
         }
@@ -70,8 +70,8 @@ pub(super) fn solve_residues(
     let nw = sd.w.len();
     let mut d = DVector::zeros(2 * nw);
     for r in 0..nw {
-        d[r] = sd.wb * sd.b[r];
-        d[nw + r] = sd.wa * sd.a[r];
+        d[r] = sd.wb * sd.rb[r] * sd.b[r];
+        d[nw + r] = sd.wa * sd.ra[r] * sd.a[r];
     }
     // Column scaling x = D y for conditioning.
     let norms: Vec<f64> = (0..n)

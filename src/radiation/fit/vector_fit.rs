@@ -28,7 +28,7 @@ pub(super) fn vector_fit(
         for (r, &w) in sd.w.iter().enumerate() {
             let s = Complex64::new(0.0, w);
             let f = Complex64::new(sd.b[r], w * sd.a[r]);
-            let (wr, wi) = (sd.wb, sd.wa / w);
+            let (wr, wi) = (sd.wb * sd.rb[r], sd.wa * sd.ra[r] / w);
             let mut col = 0;
             for b in &blocks {
                 let ph = b.basis(s);
