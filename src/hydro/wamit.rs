@@ -287,8 +287,7 @@ pub fn parse_numeric(
     opts: &LoadOptions,
 ) -> Result<HydroData> {
     parse_numeric_named(
-        name,
-        name,
+        (name, name),
         (&format!("{name}.1"), one),
         (&format!("{name}.3"), three),
         (&format!("{name}.hst"), hst),
@@ -298,9 +297,10 @@ pub fn parse_numeric(
     )
 }
 
+/// [`parse_numeric`] with the files' own names, the dataset's `(name, source)`, a HAMS
+/// control file's reading of the first column and the body chosen.
 fn parse_numeric_named(
-    name: &str,
-    source: &str,
+    (name, source): (&str, &str),
     one: (&str, &str),
     three: (&str, &str),
     hst: (&str, &str),
@@ -427,8 +427,7 @@ pub fn read_numeric_body(path: &str, opts: &LoadOptions, body: Option<&str>) -> 
         opts.depth = Some(ctl.depth.unwrap_or(f64::INFINITY));
     }
     parse_numeric_named(
-        &name,
-        &stem.display().to_string(),
+        (&name, &stem.display().to_string()),
         (&f1, &t1),
         (&f3, &t3),
         (&fh, &th),
