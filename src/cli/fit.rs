@@ -58,7 +58,7 @@ pub struct Args {
     #[arg(long)]
     pub mass: Option<f64>,
     /// Band of the power check, rad/s, `LOW,HIGH` (default 0.5–2 ω_N within the data).
-    #[arg(long, value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_delimiter = ',')]
     pub band: Option<Vec<f64>>,
     /// Tolerance on the optimal damper's power error over the band (fraction).
     #[arg(long, default_value_t = crate::simulation::fit_check::DEFAULT_POWER_TOLERANCE)]
@@ -135,11 +135,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         },
         ..FitOptions::default()
     };
-    let body = check_body(&hydro, args.mass)?;
     let band = match args.band.as_deref() {
-        Some([lo, hi]) => (*lo, *hi),
-        _ => default_band(&body, &hydro),
+        None => None,
+        Some([lo, hi]) => Some((*lo, *hi)),
+        Some(v) => anyhow::bail!("invalid `--band`: LOW,HIGH in rad/s, got {v:?}"),
     };
+    let Some(body) = check_body(&hydro, args.mass)? else {
+        // Without a mass there is no body to check the power of: the fit alone.
+        let rf = crate::radiation::fit(&hydro, &opts)?;
+        print!("{}", report(&hydro, &rf));
+        println!("power check: skipped, the data give no mass (give --mass)");
+        return write_out(&rf, args);
+    };
+    let band = band.unwrap_or_else(|| default_band(&body, &hydro));
     let (rf, check) = fit_checked(&body, &hydro, &opts, band, 0.0, args.tolerance)?;
     print!("{}", report(&hydro, &rf));
     println!(
@@ -155,21 +163,29 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             )
         }
     );
+    write_out(&rf, args)
+}
+
+/// `--out`, when given.
+fn write_out(rf: &RadiationFit, args: &Args) -> anyhow::Result<()> {
     if let Some(out) = &args.out {
-        crate::output::fit::write_fit(&rf, Path::new(out))?;
+        crate::output::fit::write_fit(rf, Path::new(out))?;
         println!("wrote {out}");
     }
     Ok(())
 }
 
 /// The body the power check puts on `hydro`: mass `mass`, else the data's mass matrix (heave),
-/// else the displaced mass ρV; pitch inertia from the mass matrix when pitch is fitted.
-fn check_body(hydro: &HydroData, mass: Option<f64>) -> anyhow::Result<Body> {
+/// else the displaced mass ρV (`None` without any); pitch inertia from the mass matrix when
+/// pitch is fitted.
+pub fn check_body(hydro: &HydroData, mass: Option<f64>) -> anyhow::Result<Option<Body>> {
     let k = hydro.require_dof(Dof::Heave)?;
-    let m = mass
+    let Some(m) = mass
         .or_else(|| hydro.mass_matrix.as_ref().map(|m| m[(k, k)]))
         .or_else(|| hydro.displaced_volume.map(|v| hydro.rho * v))
-        .context("no mass for the power check: the data give neither a mass matrix nor a displaced volume; give --mass")?;
+    else {
+        return Ok(None);
+    };
     if !(m.is_finite() && m > 0.0) {
         anyhow::bail!("invalid `--mass`: {m} must be a finite mass > 0 kg");
     }
@@ -185,7 +201,7 @@ fn check_body(hydro: &HydroData, mass: Option<f64>) -> anyhow::Result<Body> {
             ),
         };
     }
-    Ok(Body::from_parts(
+    Ok(Some(Body::from_parts(
         hydro.dofs.clone(),
         mass_m,
         hydro.added_mass_inf.clone(),
@@ -193,11 +209,12 @@ fn check_body(hydro: &HydroData, mass: Option<f64>) -> anyhow::Result<Body> {
         vec![0.0; n],
         1.0,
         1.0,
-    )?)
+    )?))
 }
 
-/// 0.5–2 ω_N of `body` within the data (the whole data band without a resonance there).
-fn default_band(body: &Body, hydro: &HydroData) -> (f64, f64) {
+/// 0.5–2 ω_N of `body` within the data (the whole data band without a resonance there), as a
+/// `Model` without a sea takes it.
+pub fn default_band(body: &Body, hydro: &HydroData) -> (f64, f64) {
     let h = body.heave;
     let wn = (body.stiffness[(h, h)] / body.inertia[(h, h)]).sqrt();
     let (lo, hi) = hydro.omega_range();

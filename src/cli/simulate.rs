@@ -99,12 +99,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .clone()
             .context("no sea state: give --hs/--te or --height/--period, or a [sea] table")?,
     };
-    // The radiation fit is checked (and refitted if need be) on the band this sea spans.
-    if case.device.radiation.check_band_rad_s.is_none()
-        && let Some((lo, hi)) = crate::simulation::fit_check::sea_band(&sea)?
-    {
-        case.device.radiation.check_band_rad_s = Some([lo, hi]);
-    }
     let (model, resp) = case.run(&sea)?;
     print!(
         "{}",

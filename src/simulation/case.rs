@@ -124,7 +124,14 @@ impl Case {
     /// Loads the device's model and runs it in `sea` (validated here too).
     pub fn run(&self, sea: &SeaState) -> Result<(Model, Response)> {
         sea.validate()?;
-        let model = Model::load(&self.device)?;
+        // The radiation fit is checked (and refitted if need be) on the band this sea spans.
+        let mut device = self.device.clone();
+        if device.radiation.check_band_rad_s.is_none()
+            && let Some((lo, hi)) = super::fit_check::sea_band(sea)?
+        {
+            device.radiation.check_band_rad_s = Some([lo, hi]);
+        }
+        let model = Model::load(&device)?;
         let resp = model.simulate(sea, &self.strategy, &self.simulation)?;
         Ok((model, resp))
     }

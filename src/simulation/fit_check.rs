@@ -116,9 +116,9 @@ impl FitCheck {
 }
 
 /// The spectral density, as a fraction of its peak, above which an irregular sea's
-/// frequencies count in its band: 5 % keeps 0.75–1.9 ω_p of a JONSWAP (γ = 3.3) spectrum,
-/// which carries 97 % of m₀ (and of the power a damper absorbs from it, at most a few per
-/// cent of which then comes from outside the band).
+/// frequencies count in its band: 5 % keeps 0.72–1.80 ω_p of a JONSWAP (γ = 3.3) spectrum,
+/// 92 % of its m₀ (Pierson–Moskowitz: 0.67–2.32 ω_p, 96 %); the tails outside carry little
+/// power, and a per-frequency tolerance there would fail fits for nothing.
 pub const BAND_DENSITY_FRACTION: f64 = 0.05;
 
 /// The band of wave frequencies (rad/s) a sea state spans: ω of a regular wave; the

@@ -72,7 +72,7 @@ pub fn sea_height_period(sea: &SeaState, components: &WaveComponents) -> (f64, f
 /// The radiation fit of `device` on `hydro` (reduced) and its check ([`fit_checked`]) on
 /// `device.radiation.check_band_rad_s`, else on 0.5–2 ω_N (ω_N of the body with the ideal
 /// PTO's spring) within the data; with direct convolution the fit is only checked.
-fn fit_for_device(
+pub(crate) fn fit_for_device(
     device: &DeviceConfig,
     body: &Body,
     hydro: &HydroData,

@@ -17,7 +17,7 @@ use std::sync::Arc;
 use crate::body::Body;
 use crate::hydro::{Dof, HydroData};
 use crate::pto::thesis::{BuoyStatics, ThesisPto, ThesisPtoConfig};
-use crate::radiation::{FitOptions, RadiationModel, fit};
+use crate::radiation::{FitOptions, RadiationModel};
 use crate::simulation::config::{DeviceConfig, RadiationMethod};
 use crate::{Error, Result};
 
@@ -74,7 +74,9 @@ impl ThesisDevice {
             h.n_dofs(),
         );
         opts.omega_max = dev.radiation.omega_max_rad_s;
-        let rf = fit(&h, &opts)?;
+        // The same fit, checked on the same band, as the ideal PTO's `Model`.
+        let body = dev.body(&h)?;
+        let (rf, _) = crate::simulation::model::fit_for_device(dev, &body, &h, &opts)?;
         let radiation = Arc::new(RadiationModel::from_fit(&rf));
         Self::from_parts(h, radiation, dev, pto_cfg)
     }

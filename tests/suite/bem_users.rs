@@ -390,6 +390,94 @@ fn irregular_frequency_spikes_are_named_in_the_check() {
     assert!(c.describe().contains("irregular-frequency spike"));
 }
 
+#[test]
+fn fit_prints_the_power_check_of_the_coer_float_within_tolerance() {
+    let Some(dir) = shared_data() else { return };
+    let src = dir.join("nemoh/v2.3/coer_comp").display().to_string();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_wecstudy"))
+        .args(["fit", &src, "--rho", "1000"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("power check"))
+        .unwrap_or_else(|| panic!("no power check in:\n{text}"));
+    // "optimal-damper power error +0.75 % at …": within the 1 % default tolerance.
+    let pct: f64 = line
+        .split("power error ")
+        .nth(1)
+        .and_then(|r| r.split(" %").next())
+        .and_then(|x| x.trim().parse().ok())
+        .unwrap_or_else(|| panic!("{line}"));
+    assert!(pct.abs() <= 1.0, "{line}");
+    assert!(!text.contains("warning"), "{text}");
+    // A ρ that contradicts NEMOH's 1000 is refused (the run's ρ is the file's).
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_wecstudy"))
+        .args(["fit", &src, "--rho", "1025"])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("rho"));
+}
+
+#[test]
+fn a_study_whose_fit_misses_its_cells_says_which_in_its_summary() {
+    use wecstudy::study::sweep::CellEvaluator;
+    let Some(dir) = shared_data() else { return };
+    let src = dir.join("nemoh/v2.3/coer_comp").display().to_string();
+    let tmp = temp_dir("study-fit-note");
+    let file = tmp.join("coer.toml");
+    // The thesis's 2 states, fixed: off at the float's resonance (ρV = 26.8 kg, T_N = 2.25 s).
+    std::fs::write(
+        &file,
+        format!(
+            r#"[study]
+name = "coer"
+output_dir = "{out}"
+characteristic_width_m = 2.2
+
+[device]
+hydro = "{src}"
+mass_kg = 26.81777
+[device.radiation]
+order = 2
+[device.pto]
+kind = "ideal"
+
+[waves]
+seeds = [1]
+
+[[grid]]
+name = "reg"
+kind = "regular"
+height_m = [0.1]
+period_s = [2.25, 3.5]
+
+[[strategy]]
+name = "linear_damping"
+kind = "linear_damping"
+tune = {{ lower = 1.0, upper = 1.0e4, max_evaluations = 10, tolerance = 0.02 }}
+"#,
+            out = tmp.display(),
+            src = src
+        ),
+    )
+    .unwrap();
+    let study = wecstudy::study::Study::load(&file).unwrap();
+    let ev = wecstudy::study::evaluator::SimulationEvaluator::new(&study).unwrap();
+    let c = &ev.model().fit_check;
+    assert!(!c.passed(), "{}", c.describe());
+    let note = ev.radiation_fit_note(&study).unwrap();
+    assert!(note.starts_with("**warning**"), "{note}");
+    assert!(note.contains("grid `reg`, T = 2.25 s"), "{note}");
+}
+
 // ---------------------------------------------------------------- one body of several
 
 /// The WAMIT hemisphere's numeric files doubled into a two-body run with no coupling: body 2

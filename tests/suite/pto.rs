@@ -1385,11 +1385,14 @@ fn no_switch_is_left_past_its_crossing_after_an_event() {
 fn an_unconverged_pitching_run_is_flagged_by_its_energy_balance_as_every_run_is() {
     use wecstudy::simulation::response::energy_balance_closes;
     let builtin = wecstudy::hydro::HydroData::builtin().unwrap();
-    let dev = DeviceConfig {
+    let mut dev = DeviceConfig {
         dofs: vec!["surge".into(), "heave".into(), "pitch".into()],
         pto: PtoConfig::Thesis(ThesisPtoConfig::default()),
         ..Default::default()
     };
+    // The R² fit as it stands (no refit for the power check): this holds the integrator's
+    // flag, on a model whose loose-tolerance run is known not to converge.
+    dev.radiation.power_tolerance = 1.0;
     let model = Model::new(&dev, &builtin).unwrap();
     let sim = |rtol: f64| SimulationConfig {
         duration_s: 300.0,

@@ -718,8 +718,9 @@ fn fit_parquet_holds_data_and_fit_and_leaves_no_temporary_file() {
 }
 
 /// `wecstudy simulate` (through `Model::load`) and `wecstudy fit` with its defaults
-/// (`FitOptions::default()`: automatic order to R² 0.9999, diagonal pairs, at most 20 states)
-/// fit a heave-only body identically: the same order, poles and residues.
+/// (`FitOptions::default()`: automatic order to R² 0.9999, diagonal pairs, at most 20 states,
+/// then the power check on 0.5–2 ω_N of the same body, `simulation::fit_check`) fit a
+/// heave-only body identically: the same order, poles and residues.
 #[test]
 fn the_simulation_and_the_fit_command_choose_the_same_radiation_model() {
     use wecstudy::simulation::Model;
@@ -746,7 +747,20 @@ fn the_simulation_and_the_fit_command_choose_the_same_radiation_model() {
             FitOptions::for_body(None, wecstudy::radiation::fit::DEFAULT_R2_TARGET, 1),
             FitOptions::default()
         );
-        let cli = fit(&hydro, &FitOptions::default()).unwrap();
+        // `wecstudy fit SRC --mass 25000`: the device's mass, the band a model without a sea takes.
+        let body = wecstudy::cli::fit::check_body(&hydro, Some(25_000.0))
+            .unwrap()
+            .unwrap();
+        let band = wecstudy::cli::fit::default_band(&body, &hydro);
+        let (cli, _) = wecstudy::simulation::fit_check::fit_checked(
+            &body,
+            &hydro,
+            &FitOptions::default(),
+            band,
+            0.0,
+            wecstudy::simulation::fit_check::DEFAULT_POWER_TOLERANCE,
+        )
+        .unwrap();
         let (a, b) = (&model.fit.pairs[0], &cli.pairs[0]);
         println!("{src}: simulation order {}, fit order {}", a.order, b.order);
         assert_eq!(a.order, b.order, "{src}");
