@@ -41,7 +41,7 @@ pub const DEFAULT_POWER_TOLERANCE: f64 = 0.01;
 
 /// The band weights tried (κ of [`BandWeight`]) when more states alone do not meet the
 /// tolerance.
-const STRENGTHS: [f64; 2] = [1.0, 10.0];
+pub const STRENGTHS: [f64; 2] = [1.0, 10.0];
 
 /// The fit's error at one frequency.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -280,9 +280,9 @@ fn heave_weight(
 
 /// Orders in a row without a gain of [`SIGNIFICANT_GAIN`] in the worst power error after
 /// which the search of [`fit_checked`] stops (as the R² search does, `radiation::fit`).
-const PATIENCE: usize = 3;
+pub const PATIENCE: usize = 3;
 /// A fit counts as better when it removes this fraction of the best worst error so far.
-const SIGNIFICANT_GAIN: f64 = 0.25;
+pub const SIGNIFICANT_GAIN: f64 = 0.25;
 
 /// Fits the radiation of `hydro` with `opts` and checks it on `band` ([`check`]). When the
 /// check fails and the order is automatic, tries, order by order from the one chosen, the
