@@ -17,7 +17,7 @@ use std::sync::Arc;
 use crate::body::Body;
 use crate::hydro::{Dof, HydroData};
 use crate::pto::thesis::{BuoyStatics, ThesisPto, ThesisPtoConfig};
-use crate::radiation::{FitOptions, RadiationModel, fit};
+use crate::radiation::{FitOptions, RadiationModel};
 use crate::simulation::config::{DeviceConfig, RadiationMethod};
 use crate::{Error, Result};
 
@@ -68,12 +68,15 @@ impl ThesisDevice {
         // override applied to A, B, A∞, C and F̂ before the fit, so the pretension and the drag
         // (from `from_parts`) see the same fluid as the hydrodynamics.
         let h = crate::simulation::prepare_hydro(dev, hydro)?;
-        let opts = FitOptions::for_body(
+        let mut opts = FitOptions::for_body(
             dev.radiation.order.into(),
             dev.radiation.r2_target,
             h.n_dofs(),
         );
-        let rf = fit(&h, &opts)?;
+        opts.omega_max = dev.radiation.omega_max_rad_s;
+        // The same fit, checked on the same band, as the ideal PTO's `Model`.
+        let body = dev.body(&h)?;
+        let (rf, _) = crate::simulation::model::fit_for_device(dev, &body, &h, &opts)?;
         let radiation = Arc::new(RadiationModel::from_fit(&rf));
         Self::from_parts(h, radiation, dev, pto_cfg)
     }
