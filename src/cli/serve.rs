@@ -27,6 +27,12 @@ pub struct Args {
     /// Study file whose device, numerics, control and sea prefill the run form.
     #[arg(long)]
     pub study: Option<PathBuf>,
+    /// Folder whose .toml study files the page may sweep (default: the folder of --study, else studies).
+    #[arg(long)]
+    pub studies: Option<PathBuf>,
+    /// Run one case read from standard input (the server's worker process; not for people).
+    #[arg(long, hide = true)]
+    pub worker: bool,
     /// Open the page in a browser (xdg-open), when there is one.
     #[arg(long)]
     pub open: bool,
@@ -41,12 +47,16 @@ fn is_loopback(host: &str) -> bool {
 
 /// Runs `wecstudy serve` (until interrupted).
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    if args.worker {
+        return Ok(crate::serve::runner::worker_main()?);
+    }
     let program = std::env::current_exe().context("locating the wecstudy program")?;
     let opts = ServeOptions {
         host: args.host.clone(),
         port: args.port,
         results: args.results.clone(),
         study: args.study.clone(),
+        studies: args.studies.clone(),
         program,
     };
     let (open, loopback) = (args.open, is_loopback(&args.host));

@@ -141,6 +141,11 @@ fn carry(from: &Path, to: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The staging folder of the results folder `dest` (where a running sweep's journal grows).
+pub fn staging_dir(dest: &Path) -> PathBuf {
+    sibling(dest, "staging")
+}
+
 /// A results folder being written (see the module docs).
 #[derive(Debug)]
 pub struct Unit {
@@ -159,7 +164,7 @@ impl Unit {
         let parent_lock = parent.map(|p| lock(p, true)).transpose()?;
         let own = lock(dest, false)?;
         repair(dest)?;
-        let staging = sibling(dest, "staging");
+        let staging = staging_dir(dest);
         if staging.exists() {
             let entries = std::fs::read_dir(&staging).map_err(|e| io(&staging, "list", e))?;
             for e in entries.flatten() {

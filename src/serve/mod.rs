@@ -13,12 +13,19 @@
 //! Routes: `/` (run a case), `/studies`, `/studies/{name}`, `/files/{path}` (files inside
 //! the results folder only), `/api/defaults`, `POST /api/run`, `/api/runs/{id}/series.csv`
 //! and `.parquet`, `/api/studies/{name}/cell`, `POST /api/sweep`, `/api/sweep/events` (SSE),
-//! `POST /api/sweep/cancel`. Runs execute on worker threads ([`runs::Runner`]), never on
-//! the request threads; a full queue answers 503.
+//! `POST /api/sweep/cancel`. Runs execute in worker processes ([`runner::Runner`]), never on
+//! the request threads, and end when their request goes away; a full queue answers 503.
+//! Every request is checked for its Host and, when it changes anything, its Origin
+//! ([`guard`]); study files are taken only from the studies folder or the `--study` given
+//! ([`sweep`]).
 
+pub mod decimate;
+pub mod guard;
 pub mod pages;
+pub mod runner;
 pub mod runs;
 pub mod studies;
+pub mod sweep;
 
 use std::collections::BTreeMap;
 use std::convert::Infallible;
@@ -28,8 +35,9 @@ use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use axum::Router;
-use axum::extract::{Json, Path, Query, State};
+use axum::extract::{DefaultBodyLimit, Json, Path, Query, Request, State};
 use axum::http::{StatusCode, header};
+use axum::middleware::Next;
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{Html, IntoResponse, Response};
 use axum::routing::{get, post};
@@ -37,8 +45,14 @@ use serde::Deserialize;
 use serde_json::json;
 
 use crate::{Error, Result};
-use runs::{RunError, Runner};
-use studies::{Sweep, SweepState};
+use runner::{Job, Runner};
+use runs::RunError;
+use sweep::Sweep;
+
+/// Largest request body (a run's fields, a study's name).
+const MAX_BODY: usize = 256 << 10;
+/// Largest file of the results folder served.
+const MAX_FILE: u64 = 64 << 20;
 
 /// How to serve.
 #[derive(Debug, Clone)]
@@ -51,6 +65,9 @@ pub struct ServeOptions {
     pub results: PathBuf,
     /// A study file whose device, numerics, control and sea prefill the run form.
     pub study: Option<PathBuf>,
+    /// The folder whose `.toml` study files the page may sweep (default: the folder of
+    /// `study`, else `studies`).
+    pub studies: Option<PathBuf>,
     /// The `wecstudy` program that runs sweeps started from the page.
     pub program: PathBuf,
 }
@@ -62,6 +79,7 @@ impl Default for ServeOptions {
             port: 8080,
             results: "results".into(),
             study: None,
+            studies: None,
             program: "wecstudy".into(),
         }
     }
@@ -69,6 +87,9 @@ impl Default for ServeOptions {
 
 struct App {
     results: PathBuf,
+    studies: PathBuf,
+    study: Option<PathBuf>,
+    hosts: guard::Hosts,
     prefill_text: String,
     prefill_file: String,
     program: PathBuf,
@@ -95,15 +116,20 @@ pub fn serve(opts: ServeOptions, announce: impl FnOnce(SocketAddr)) -> Result<()
         std::fs::create_dir_all(&opts.results)
             .map_err(|e| Error::file(opts.results.display(), format!("cannot create: {e}")))?;
     }
-    let app = Arc::new(App {
-        results: opts.results.clone(),
-        prefill_text,
-        prefill_file,
-        program: opts.program.clone(),
-        runner: Runner::start(),
-        sweep: Mutex::new(None),
+    let studies = opts.studies.clone().unwrap_or_else(|| {
+        opts.study
+            .as_ref()
+            .and_then(|s| s.parent())
+            .map(|p| {
+                if p.as_os_str().is_empty() {
+                    ".".into()
+                } else {
+                    p.to_path_buf()
+                }
+            })
+            .unwrap_or_else(|| "studies".into())
     });
-    let router = router(app);
+    let runner = Runner::start(opts.program.clone())?;
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -117,11 +143,30 @@ pub fn serve(opts: ServeOptions, announce: impl FnOnce(SocketAddr)) -> Result<()
         let bound = listener
             .local_addr()
             .map_err(|e| Error::invalid("--host/--port", e.to_string()))?;
+        let app = Arc::new(App {
+            results: opts.results.clone(),
+            studies,
+            study: opts.study.clone(),
+            hosts: guard::Hosts::new(&opts.host, bound.port()),
+            prefill_text,
+            prefill_file,
+            program: opts.program.clone(),
+            runner,
+            sweep: Mutex::new(None),
+        });
         announce(bound);
-        axum::serve(listener, router)
+        axum::serve(listener, router(app))
             .await
             .map_err(|e| Error::numerical(format!("the server stopped: {e}")))
     })
+}
+
+/// Refuses a request for another host, or one that changes state from another origin.
+async fn checked(State(app): State<Shared>, req: Request, next: Next) -> Response {
+    match guard::refuse(&app.hosts, req.method(), req.headers()) {
+        Some(why) => json_error(StatusCode::FORBIDDEN, None, why),
+        None => next.run(req).await,
+    }
 }
 
 fn router(app: Shared) -> Router {
@@ -138,6 +183,8 @@ fn router(app: Shared) -> Router {
         .route("/api/sweep", post(sweep_start))
         .route("/api/sweep/events", get(sweep_events))
         .route("/api/sweep/cancel", post(sweep_cancel))
+        .layer(DefaultBodyLimit::max(MAX_BODY))
+        .layer(axum::middleware::from_fn_with_state(app.clone(), checked))
         .with_state(app)
 }
 
@@ -159,7 +206,13 @@ async fn run_page(State(app): State<Shared>) -> Html<String> {
 
 async fn studies_page(State(app): State<Shared>) -> Html<String> {
     let list = studies::list(&app.results);
-    Html(pages::studies_page(&app.results, &list, &app.prefill_file))
+    let files = sweep::study_files(&app.studies, app.study.as_deref());
+    Html(pages::studies_page(
+        &app.results,
+        &list,
+        &app.studies,
+        &files,
+    ))
 }
 
 async fn study_page(State(app): State<Shared>, Path(name): Path<String>) -> Response {
@@ -193,6 +246,9 @@ async fn file(State(app): State<Shared>, Path(path): Path<String>) -> Response {
     let Some(p) = studies::inside(&app.results, &path).filter(|p| p.is_file()) else {
         return not_found(&path);
     };
+    if std::fs::metadata(&p).map_or(true, |m| m.len() > MAX_FILE) {
+        return (StatusCode::PAYLOAD_TOO_LARGE, "file too large to serve\n").into_response();
+    }
     match tokio::fs::read(&p).await {
         Ok(bytes) => ([(header::CONTENT_TYPE, content_type(&path))], bytes).into_response(),
         Err(_) => not_found(&path),
@@ -221,19 +277,27 @@ struct RunBody {
 }
 
 async fn run(State(app): State<Shared>, Json(body): Json<RunBody>) -> Response {
-    let rx = match app.runner.submit(
-        app.prefill_text.clone(),
-        app.prefill_file.clone(),
-        body.fields,
-        body.label,
-    ) {
-        Ok(rx) => rx,
-        Err(e) => return run_error(e),
+    let job = Job {
+        text: app.prefill_text.clone(),
+        file: app.prefill_file.clone(),
+        fields: body.fields,
+        label: body.label,
+        served: vec![app.studies.clone(), app.results.clone()],
     };
-    match rx.await {
-        Ok(Ok(out)) => Json(out.to_json()).into_response(),
-        Ok(Err(e)) => run_error(e),
-        Err(_) => run_error(RunError::Failed("the run's worker stopped".into())),
+    // The form's errors are answered at once, without starting a worker.
+    let j = job.clone();
+    let checked = tokio::task::spawn_blocking(move || {
+        runs::checked_case(&j.text, &j.file, &j.fields, &j.served).map(|_| ())
+    })
+    .await;
+    match checked {
+        Ok(Ok(())) => {}
+        Ok(Err(e)) => return run_error(e),
+        Err(e) => return run_error(RunError::Failed(e.to_string())),
+    }
+    match app.runner.run(job).await {
+        Ok(json) => ([(header::CONTENT_TYPE, "application/json")], json).into_response(),
+        Err(e) => run_error(e),
     }
 }
 
@@ -248,62 +312,46 @@ fn run_error(e: RunError) -> Response {
             None,
             format!(
                 "busy: {} runs are already waiting; try again when one has finished",
-                runs::QUEUE
+                runner::QUEUE
             ),
         ),
     }
 }
 
 async fn series_file(State(app): State<Shared>, Path((id, file)): Path<(u64, String)>) -> Response {
-    let Some(out) = app.runner.get(id) else {
+    let Some(kept) = app.runner.get(id) else {
         return not_found("run (only the last runs are kept)");
     };
     let name = format!("wecstudy-run-{id}");
-    match file.as_str() {
-        "series.csv" => (
+    let (ext, mime) = match file.as_str() {
+        "series.csv" => ("csv", "text/csv"),
+        "series.parquet" => ("parquet", "application/vnd.apache.parquet"),
+        other => return not_found(other),
+    };
+    let path = kept.parquet();
+    let res = tokio::task::spawn_blocking(move || -> Result<Vec<u8>> {
+        if ext == "csv" {
+            runner::series_csv(&path)
+        } else {
+            std::fs::read(&path)
+                .map_err(|e| Error::file(path.display(), format!("cannot read: {e}")))
+        }
+    })
+    .await;
+    match res {
+        Ok(Ok(bytes)) => (
             [
-                (header::CONTENT_TYPE, "text/csv".to_string()),
+                (header::CONTENT_TYPE, mime.to_string()),
                 (
                     header::CONTENT_DISPOSITION,
-                    format!("attachment; filename=\"{name}.csv\""),
+                    format!("attachment; filename=\"{name}.{ext}\""),
                 ),
             ],
-            runs::series_csv(&out.series()),
+            bytes,
         )
             .into_response(),
-        "series.parquet" => {
-            let res = tokio::task::spawn_blocking(move || -> Result<Vec<u8>> {
-                let tmp = std::env::temp_dir().join(format!(
-                    "wecstudy-serve-{}-{id}.parquet",
-                    std::process::id()
-                ));
-                crate::output::write_series(&out.series(), &tmp)?;
-                let bytes = std::fs::read(&tmp)
-                    .map_err(|e| Error::file(tmp.display(), format!("cannot read: {e}")));
-                let _ = std::fs::remove_file(&tmp);
-                bytes
-            })
-            .await;
-            match res {
-                Ok(Ok(bytes)) => (
-                    [
-                        (
-                            header::CONTENT_TYPE,
-                            "application/vnd.apache.parquet".to_string(),
-                        ),
-                        (
-                            header::CONTENT_DISPOSITION,
-                            format!("attachment; filename=\"{name}.parquet\""),
-                        ),
-                    ],
-                    bytes,
-                )
-                    .into_response(),
-                Ok(Err(e)) => (StatusCode::INTERNAL_SERVER_ERROR, e.to_string()).into_response(),
-                Err(e) => (StatusCode::INTERNAL_SERVER_ERROR, e.to_string()).into_response(),
-            }
-        }
-        other => not_found(other),
+        Ok(Err(e)) => (StatusCode::INTERNAL_SERVER_ERROR, e.to_string()).into_response(),
+        Err(e) => (StatusCode::INTERNAL_SERVER_ERROR, e.to_string()).into_response(),
     }
 }
 
@@ -337,44 +385,84 @@ struct SweepBody {
     study: String,
 }
 
+/// `f` on the sweep's slot, off the request threads (polling may wait for its output).
+async fn with_sweep<R: Send + 'static>(
+    app: &Shared,
+    f: impl FnOnce(&mut Option<Sweep>) -> R + Send + 'static,
+) -> Option<R> {
+    let app = app.clone();
+    tokio::task::spawn_blocking(move || app.sweep.lock().ok().map(|mut s| f(&mut s)))
+        .await
+        .ok()
+        .flatten()
+}
+
+fn running(slot: &mut Option<Sweep>) -> Option<String> {
+    slot.as_mut()
+        .and_then(|s| (!s.poll().ended()).then(|| s.study.clone()))
+}
+
+fn still_running(study: String) -> Response {
+    json_error(
+        StatusCode::CONFLICT,
+        None,
+        format!("the sweep of `{study}` is still running: cancel it first"),
+    )
+}
+
 async fn sweep_start(State(app): State<Shared>, Json(body): Json<SweepBody>) -> Response {
-    let Ok(mut slot) = app.sweep.lock() else {
-        return json_error(
-            StatusCode::INTERNAL_SERVER_ERROR,
-            None,
-            "lock poisoned".into(),
-        );
-    };
-    if let Some(s) = slot.as_mut()
-        && !s.poll().ended()
-    {
-        return json_error(
-            StatusCode::CONFLICT,
-            None,
-            format!(
-                "the sweep of `{}` is still running: cancel it first",
-                s.study
-            ),
-        );
+    if let Some(Some(study)) = with_sweep(&app, running).await {
+        return still_running(study);
     }
-    match studies::start_sweep(&app.program, std::path::Path::new(body.study.trim())) {
-        Ok(s) => {
-            let v = json!({"ok": true, "study": s.study});
-            *slot = Some(s);
-            Json(v).into_response()
+    let (folder, given) = (app.studies.clone(), app.study.clone());
+    let read = tokio::task::spawn_blocking(move || {
+        sweep::read_study(&body.study, &folder, given.as_deref())
+    })
+    .await;
+    let (path, study) = match read {
+        Ok(Ok(x)) => x,
+        Ok(Err(e)) => {
+            return json_error(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                Some("study".into()),
+                e.to_string(),
+            );
         }
-        Err(e) => json_error(
+        Err(e) => return json_error(StatusCode::INTERNAL_SERVER_ERROR, None, e.to_string()),
+    };
+    let program = app.program.clone();
+    let started = with_sweep(&app, move |slot| {
+        if let Some(s) = running(slot) {
+            return Err(Ok(s));
+        }
+        let s = sweep::start_sweep(&program, &path, &study).map_err(Err)?;
+        let name = s.study.clone();
+        *slot = Some(s);
+        Ok(name)
+    })
+    .await;
+    match started {
+        Some(Ok(name)) => Json(json!({"ok": true, "study": name})).into_response(),
+        Some(Err(Ok(s))) => still_running(s),
+        Some(Err(Err(e))) => json_error(
             StatusCode::UNPROCESSABLE_ENTITY,
             Some("study".into()),
             e.to_string(),
         ),
+        None => json_error(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            None,
+            "lock poisoned".into(),
+        ),
     }
 }
 
-fn sweep_state(app: &App) -> Option<(String, SweepState)> {
-    let mut slot = app.sweep.lock().ok()?;
-    let s = slot.as_mut()?;
-    Some((s.study.clone(), s.poll()))
+async fn sweep_state(app: &Shared) -> Option<(String, sweep::SweepState)> {
+    with_sweep(app, |slot| {
+        slot.as_mut().map(|s| (s.study.clone(), s.poll()))
+    })
+    .await
+    .flatten()
 }
 
 async fn sweep_events(
@@ -382,7 +470,7 @@ async fn sweep_events(
 ) -> Sse<impl futures_util::Stream<Item = std::result::Result<Event, Infallible>>> {
     let stream = futures_util::stream::unfold(Some(app), |app| async move {
         let app = app?;
-        let (study, state) = match sweep_state(&app) {
+        let (study, state) = match sweep_state(&app).await {
             Some(s) => s,
             None => {
                 let ev = Event::default()
@@ -406,15 +494,17 @@ async fn sweep_events(
 }
 
 async fn sweep_cancel(State(app): State<Shared>) -> Response {
-    let Ok(mut slot) = app.sweep.lock() else {
-        return json_error(
+    let res = with_sweep(&app, |slot| {
+        slot.as_mut().map(|s| s.cancel().to_json(&s.study.clone()))
+    })
+    .await;
+    match res {
+        Some(Some(v)) => Json(v).into_response(),
+        Some(None) => json_error(StatusCode::NOT_FOUND, None, "no sweep is running".into()),
+        None => json_error(
             StatusCode::INTERNAL_SERVER_ERROR,
             None,
             "lock poisoned".into(),
-        );
-    };
-    match slot.as_mut() {
-        Some(s) => Json(s.cancel().to_json(&s.study.clone())).into_response(),
-        None => json_error(StatusCode::NOT_FOUND, None, "no sweep is running".into()),
+        ),
     }
 }

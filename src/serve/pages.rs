@@ -33,7 +33,8 @@ pub fn asset(name: &str) -> Option<&'static str> {
 
 fn shell(title: &str, body: &str, page: &str) -> String {
     format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{t} · wecstudy</title>\
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>{t} · wecstudy</title>\
 <link rel=\"stylesheet\" href=\"/assets/style.css\"><link rel=\"stylesheet\" href=\"/assets/uPlot.min.css\">\
 <link rel=\"icon\" href=\"data:,\"></head>\
 <body data-page=\"{page}\"><nav><a href=\"/\">Run a case</a><a href=\"/studies\">Studies</a>\
@@ -53,8 +54,9 @@ pub fn run_page(file: &str) -> String {
     )
 }
 
-/// The list of studies under `root`, and the form that runs a study.
-pub fn studies_page(root: &Path, names: &[String], study_file: &str) -> String {
+/// The list of studies under `root`, and the form that runs a study file of `folder`
+/// (`files`: those the page may sweep).
+pub fn studies_page(root: &Path, names: &[String], folder: &Path, files: &[String]) -> String {
     let mut body = format!(
         "<h1>Studies in <code>{}</code></h1>",
         esc_html(&root.display().to_string())
@@ -71,17 +73,20 @@ pub fn studies_page(root: &Path, names: &[String], study_file: &str) -> String {
         }
         body.push_str("</ul>");
     }
-    let prefill = if study_file == "defaults" {
-        String::new()
-    } else {
-        esc_html(study_file)
-    };
+    let options: String = files
+        .iter()
+        .map(|f| format!("<option value=\"{0}\">{0}</option>", esc_html(f)))
+        .collect();
+    let first = files.first().map(|f| esc_html(f)).unwrap_or_default();
     body.push_str(&format!(
-        "<h2>Run a study</h2><form id=\"sweep-form\"><label>Study file (path on this machine) \
-<input name=\"study\" size=\"50\" value=\"{prefill}\"></label><span class=\"err\" data-err-for=\"study\"></span> \
+        "<h2>Run a study</h2><form id=\"sweep-form\"><label>Study file (in <code>{folder}</code>) \
+<input name=\"study\" size=\"40\" list=\"study-files\" value=\"{first}\"></label><datalist id=\"study-files\">{options}</datalist>\
+<span class=\"err\" data-err-for=\"study\"></span> \
 <button type=\"submit\" id=\"sweep-run\">Run the sweep</button><button type=\"button\" id=\"sweep-cancel\" disabled>Cancel</button></form>\
-<p>Runs <code>wecstudy sweep FILE --resume</code>: cells finished before a cancel are kept and not recomputed next time.</p>\
-<div id=\"sweep-status\" class=\"status\"><progress id=\"sweep-progress\" max=\"1\" value=\"0\" hidden></progress> <span id=\"sweep-text\"></span></div>"
+<p>Runs <code>wecstudy sweep FILE --resume</code>: cells finished before a cancel are kept and not recomputed next time. \
+Only the study files of <code>{folder}</code> (and the <code>--study</code> given) can be run from here.</p>\
+<div id=\"sweep-status\" class=\"status\"><progress id=\"sweep-progress\" max=\"1\" value=\"0\" hidden></progress> <span id=\"sweep-text\"></span></div>",
+        folder = esc_html(&folder.display().to_string()),
     ));
     shell("Studies", &body, "studies")
 }

@@ -15,23 +15,14 @@
 //! # let _ = case;
 //! ```
 
-use std::collections::{BTreeMap, VecDeque};
-use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
-use std::sync::{Arc, Mutex};
+use std::collections::BTreeMap;
 
 use serde_json::{Value, json};
 
+use crate::simulation::Response;
 use crate::simulation::case::{Case, Setting};
-use crate::simulation::{Response, Series};
 use crate::waves::SeaState;
 use crate::{Error, Result};
-
-/// Runs waiting at most (beyond those running): a further one is refused as busy.
-pub const QUEUE: usize = 4;
-/// Worker threads running simulations (each run is single-threaded).
-pub const WORKERS: usize = 2;
-/// Finished runs kept for download and comparison.
-pub const KEEP: usize = 16;
 
 /// The series a page plots (when the run has them).
 pub const PLOTTED: [&str; 12] = [
@@ -135,78 +126,161 @@ pub fn field_error(e: &Error, fields: &BTreeMap<String, String>) -> (Option<Stri
     }
 }
 
-/// A finished run.
-#[derive(Debug, Clone)]
-pub struct RunOutput {
-    /// Its number.
-    pub id: u64,
-    /// The page's label for it.
-    pub label: String,
-    /// The result.
-    pub response: Response,
+/// The limits of one run from the page: its record, its samples, its wall time.
+pub mod limits {
+    /// Longest record a page may ask for, s (28 h of sea).
+    pub const MAX_DURATION_S: f64 = 100_000.0;
+    /// Most output samples per series a run may keep (duration / output step).
+    pub const MAX_POINTS: f64 = 200_000.0;
+    /// Longest a run may take before it is stopped, s.
+    pub const MAX_WALL_S: u64 = 600;
+    /// Samples per series sent to the page (the rest are in the downloads).
+    pub const SENT_POINTS: usize = 4_000;
+    /// Latched intervals sent to the page (closer ones are merged for shading).
+    pub const SENT_INTERVALS: usize = 2_000;
 }
 
-impl RunOutput {
-    /// The series (empty when the run kept none).
-    pub fn series(&self) -> Series {
-        self.response.series.clone().unwrap_or_default()
+/// Refuses a case whose record or samples are beyond what the page runs ([`limits`]),
+/// naming the field.
+pub fn check_limits(case: &Case) -> Result<()> {
+    use limits::*;
+    let s = &case.simulation;
+    if !(s.duration_s <= MAX_DURATION_S) {
+        return Err(Error::invalid(
+            "simulation.duration_s",
+            format!(
+                "{} s is longer than the page runs ({MAX_DURATION_S} s): use `wecstudy simulate` for longer records",
+                s.duration_s
+            ),
+        ));
     }
+    if !(s.output_dt_s > 0.0) {
+        return Err(Error::invalid(
+            "simulation.output_dt_s",
+            "the page needs a positive output step".to_string(),
+        ));
+    }
+    let points = s.duration_s / s.output_dt_s;
+    if points > MAX_POINTS {
+        return Err(Error::invalid(
+            "simulation.output_dt_s",
+            format!(
+                "{} s every {} s is {points:.3e} samples per series; the page keeps at most {MAX_POINTS:.0}: use an output step of at least {:.3} s",
+                s.duration_s,
+                s.output_dt_s,
+                s.duration_s / MAX_POINTS
+            ),
+        ));
+    }
+    Ok(())
+}
 
-    /// The page's JSON: summary, plotted series, latched intervals.
-    pub fn to_json(&self) -> Value {
-        let series: serde_json::Map<String, Value> = self
-            .response
-            .series
-            .iter()
-            .flat_map(|sr| sr.columns.iter())
-            .filter(|(n, _)| PLOTTED.contains(&n.as_str()))
-            .map(|(n, v)| (n.clone(), json!(v)))
-            .collect();
-        let s = &self.response.summary;
-        let latches: Vec<Value> = self
-            .response
-            .latches
-            .iter()
-            .map(|l| json!([l.start, l.end.unwrap_or(s.window_end_s)]))
-            .collect();
-        let e = &s.energy;
-        json!({
-            "ok": true,
-            "id": self.id,
-            "label": self.label,
-            "summary": {
-                "mean_power_mech_w": s.mean_power_mech_w,
-                "mean_power_elec_w": s.mean_power_elec_w,
-                "heave_amplitude_m": s.heave_amplitude_m,
-                "heave_std_m": s.heave_std_m,
-                "max_stroke_m": s.max_stroke_m,
-                "peak_velocity_m_per_s": s.peak_velocity_m_per_s,
-                "latched_fraction": s.latched_fraction,
-                "latches": s.latches,
-                "slack_fraction": s.slack_fraction,
-                "retightenings": s.retightenings,
-                "max_wire_tension_n": s.max_wire_tension_n,
-                "threshold_m": s.threshold_m,
-                "latch_duration_s": s.latch_duration_s,
-                "pto_damping_n_s_per_m": s.pto_damping_n_s_per_m,
-                "natural_period_s": s.natural_period_s,
-                "window_start_s": s.window_start_s,
-                "window_end_s": s.window_end_s,
-                "energy_excitation_j": e.excitation,
-                "energy_stored_change_j": e.stored_change,
-                "energy_radiation_j": e.radiation,
-                "energy_drag_j": e.drag,
-                "energy_pto_j": e.pto,
-                "energy_residual": s.energy_residual,
-                "status": s.status_detail,
-                "steps": s.steps,
-                "events": s.events,
-                "wall_time_s": s.wall_time_s,
-            },
-            "series": series,
-            "latched_intervals": latches,
-        })
+/// What the command line would warn about after this run (`wecstudy simulate` prints the
+/// same facts): the model's own warnings (a deep-water anchor), an energy balance that does
+/// not close, time fully submerged or out of the water, a slack wire.
+pub fn warnings(model_warnings: &[String], rtol: f64, r: &Response) -> Vec<String> {
+    use crate::simulation::response::{ENERGY_RESIDUAL_LIMIT, energy_balance_closes};
+    let s = &r.summary;
+    let mut out: Vec<String> = model_warnings.to_vec();
+    if !energy_balance_closes(s.energy_residual) {
+        out.push(format!(
+            "the energy balance closes only to {:.1e} (> {ENERGY_RESIDUAL_LIMIT:.0e}): this is the integration error; tighten simulation.rtol (now {rtol:e})",
+            s.energy_residual
+        ));
     }
+    if s.submerged_time_s > 0.0 {
+        out.push(format!(
+            "the buoy is fully submerged for {:.2} s of the window: the model (linear hydrostatics of the floating buoy) does not hold there; the power is not to be trusted",
+            s.submerged_time_s
+        ));
+    }
+    if s.emerged_time_s > 0.0 {
+        out.push(format!(
+            "the buoy is out of the water for {:.2} s of the window: the model does not hold there; the power is not to be trusted",
+            s.emerged_time_s
+        ));
+    }
+    if let Some(slack) = s.slack_fraction.filter(|&f| f > 0.0) {
+        out.push(format!(
+            "the wire goes slack {:.1} % of the window ({} retightening impacts; least taut tension {:.1} kN)",
+            100.0 * slack,
+            s.retightenings.unwrap_or(0),
+            s.min_taut_tension_n.unwrap_or(f64::NAN) / 1e3
+        ));
+    }
+    out
+}
+
+/// The page's JSON of a finished run: summary, warnings, the plotted series (decimated to
+/// [`limits::SENT_POINTS`] samples each, the envelope kept) and the latched intervals.
+pub fn run_json(id: u64, label: &str, response: &Response, warnings: &[String]) -> Value {
+    let sr = response.series.as_ref();
+    let cols: Vec<(&str, &[f64])> = sr
+        .into_iter()
+        .flat_map(|sr| sr.columns.iter())
+        .filter(|(n, _)| PLOTTED.contains(&n.as_str()))
+        .map(|(n, v)| (n.as_str(), v.as_slice()))
+        .collect();
+    let samples = cols.first().map_or(0, |(_, v)| v.len());
+    let sent = crate::serve::decimate::envelope(&cols, limits::SENT_POINTS);
+    let series: serde_json::Map<String, Value> = sent
+        .into_iter()
+        .map(|(n, v)| (n.to_string(), json!(v)))
+        .collect();
+    let s = &response.summary;
+    let intervals: Vec<(f64, f64)> = response
+        .latches
+        .iter()
+        .map(|l| (l.start, l.end.unwrap_or(s.window_end_s)))
+        .collect();
+    let latches: Vec<Value> =
+        crate::serve::decimate::merge_intervals(&intervals, limits::SENT_INTERVALS)
+            .into_iter()
+            .map(|(a, b)| json!([a, b]))
+            .collect();
+    let e = &s.energy;
+    json!({
+        "ok": true,
+        "id": id,
+        "label": label,
+        "warnings": warnings,
+        "samples": samples,
+        "summary": {
+            "mean_power_mech_w": s.mean_power_mech_w,
+            "mean_power_elec_w": s.mean_power_elec_w,
+            "heave_amplitude_m": s.heave_amplitude_m,
+            "heave_std_m": s.heave_std_m,
+            "max_stroke_m": s.max_stroke_m,
+            "peak_velocity_m_per_s": s.peak_velocity_m_per_s,
+            "latched_fraction": s.latched_fraction,
+            "latches": s.latches,
+            "slack_fraction": s.slack_fraction,
+            "retightenings": s.retightenings,
+            "max_wire_tension_n": s.max_wire_tension_n,
+            "min_taut_tension_n": s.min_taut_tension_n,
+            "freewheel_share": s.freewheel_share,
+            "submerged_time_s": s.submerged_time_s,
+            "emerged_time_s": s.emerged_time_s,
+            "threshold_m": s.threshold_m,
+            "latch_duration_s": s.latch_duration_s,
+            "pto_damping_n_s_per_m": s.pto_damping_n_s_per_m,
+            "natural_period_s": s.natural_period_s,
+            "window_start_s": s.window_start_s,
+            "window_end_s": s.window_end_s,
+            "energy_excitation_j": e.excitation,
+            "energy_stored_change_j": e.stored_change,
+            "energy_radiation_j": e.radiation,
+            "energy_drag_j": e.drag,
+            "energy_pto_j": e.pto,
+            "energy_residual": s.energy_residual,
+            "status": s.status_detail,
+            "steps": s.steps,
+            "events": s.events,
+            "wall_time_s": s.wall_time_s,
+        },
+        "series": series,
+        "latched_intervals": latches,
+    })
 }
 
 /// Why a run did not give a result.
@@ -225,129 +299,64 @@ pub enum RunError {
     Busy,
 }
 
-struct Job {
-    text: String,
-    file: String,
-    fields: BTreeMap<String, String>,
-    label: String,
-    reply: tokio::sync::oneshot::Sender<std::result::Result<RunOutput, RunError>>,
-}
-
-/// The worker threads and the finished runs.
-pub struct Runner {
-    queue: SyncSender<Job>,
-    done: Arc<Mutex<VecDeque<Arc<RunOutput>>>>,
-}
-
-impl Runner {
-    /// Starts [`WORKERS`] threads serving a queue of [`QUEUE`] runs.
-    pub fn start() -> Runner {
-        let (tx, rx) = sync_channel::<Job>(QUEUE);
-        let rx = Arc::new(Mutex::new(rx));
-        let done = Arc::new(Mutex::new(VecDeque::new()));
-        let next = Arc::new(std::sync::atomic::AtomicU64::new(1));
-        for _ in 0..WORKERS {
-            let (rx, done, next) = (rx.clone(), done.clone(), next.clone());
-            std::thread::spawn(move || worker(&rx, &done, &next));
-        }
-        Runner { queue: tx, done }
+/// The hydrodynamic data a page's run may read: `builtin`, or a file or NEMOH folder inside
+/// one of the `served` folders (a path is resolved against the study file's folder first).
+pub fn check_hydro(hydro: &str, file: &str, served: &[std::path::PathBuf]) -> Result<String> {
+    let resolved = crate::study::resolve_hydro_source(hydro, file)
+        .map_err(|e| Error::invalid("device.hydro", e))?;
+    if resolved == "builtin" || resolved.starts_with("builtin:") {
+        return Ok(resolved);
     }
-
-    /// Queues a run; the receiver gets its result.
-    pub fn submit(
-        &self,
-        text: String,
-        file: String,
-        fields: BTreeMap<String, String>,
-        label: String,
-    ) -> std::result::Result<
-        tokio::sync::oneshot::Receiver<std::result::Result<RunOutput, RunError>>,
-        RunError,
-    > {
-        let (reply, rx) = tokio::sync::oneshot::channel();
-        let job = Job {
-            text,
-            file,
-            fields,
-            label,
-            reply,
-        };
-        match self.queue.try_send(job) {
-            Ok(()) => Ok(rx),
-            Err(TrySendError::Full(_)) => Err(RunError::Busy),
-            Err(TrySendError::Disconnected(_)) => {
-                Err(RunError::Failed("the run workers have stopped".into()))
-            }
-        }
-    }
-
-    /// A finished run still kept.
-    pub fn get(&self, id: u64) -> Option<Arc<RunOutput>> {
-        self.done.lock().ok()?.iter().find(|r| r.id == id).cloned()
+    let p = std::path::Path::new(&resolved).canonicalize().ok();
+    let ok = p.as_ref().is_some_and(|p| {
+        served
+            .iter()
+            .filter_map(|d| d.canonicalize().ok())
+            .any(|d| p.starts_with(d))
+    });
+    if ok {
+        Ok(resolved)
+    } else {
+        Err(Error::invalid(
+            "device.hydro",
+            format!(
+                "`{hydro}` is not a file inside the served folders (the studies and results folders)"
+            ),
+        ))
     }
 }
 
-fn worker(
-    rx: &Mutex<Receiver<Job>>,
-    done: &Mutex<VecDeque<Arc<RunOutput>>>,
-    next: &std::sync::atomic::AtomicU64,
-) {
-    loop {
-        let job = match rx.lock() {
-            Ok(r) => match r.recv() {
-                Ok(j) => j,
-                Err(_) => return,
-            },
-            Err(_) => return,
-        };
-        let Job {
-            text,
-            file,
-            fields,
-            label,
-            reply,
-        } = job;
-        // A panic in a run is that run's failure, not the worker's end.
-        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            run_fields(&text, &file, &fields)
-        }))
-        .unwrap_or_else(|_| {
-            Err(RunError::Failed(
-                "the run panicked (a bug: please report)".into(),
-            ))
-        });
-        let result = result.map(|response| {
-            let out = RunOutput {
-                id: next.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
-                label,
-                response,
-            };
-            if let Ok(mut d) = done.lock() {
-                d.push_back(Arc::new(out.clone()));
-                while d.len() > KEEP {
-                    d.pop_front();
-                }
-            }
-            out
-        });
-        let _ = reply.send(result);
-    }
-}
-
-/// One run of the form's case, as `wecstudy simulate` runs it.
-fn run_fields(
+/// The case of a form, checked as the page runs it: read ([`case_from_fields`]), its sea
+/// valid, within [`limits`], its hydrodynamic data inside the `served` folders.
+pub fn checked_case(
     text: &str,
     file: &str,
     fields: &BTreeMap<String, String>,
-) -> std::result::Result<Response, RunError> {
+    served: &[std::path::PathBuf],
+) -> std::result::Result<(Case, SeaState), RunError> {
     let invalid = |e: Error| {
         let (field, message) = field_error(&e, fields);
         RunError::Invalid { field, message }
     };
-    let (case, sea) = case_from_fields(text, file, fields).map_err(invalid)?;
+    let (mut case, sea) = case_from_fields(text, file, fields).map_err(invalid)?;
     sea.validate().map_err(invalid)?;
-    let (_, resp) = case.run(&sea).map_err(|e| match e {
-        e @ Error::Invalid { .. } => invalid(e),
+    case.simulation.validate().map_err(invalid)?;
+    check_limits(&case).map_err(invalid)?;
+    case.device.hydro = check_hydro(&case.device.hydro, file, served).map_err(invalid)?;
+    Ok((case, sea))
+}
+
+/// One run of the form's case, as `wecstudy simulate` runs it: the result and its warnings.
+pub fn run_case(
+    case: &Case,
+    sea: &SeaState,
+    fields: &BTreeMap<String, String>,
+) -> std::result::Result<(Response, Vec<String>), RunError> {
+    let (model, resp) = case.run(sea).map_err(|e| match e {
+        e @ Error::Invalid { .. } => {
+            let (field, message) = field_error(&e, fields);
+            RunError::Invalid { field, message }
+        }
         e => RunError::Failed(e.to_string()),
     })?;
     if !resp.outcome.status.is_success() {
@@ -356,7 +365,8 @@ fn run_fields(
             resp.outcome.status
         )));
     }
-    Ok(resp)
+    let w = warnings(&model.warnings(), case.simulation.rtol, &resp);
+    Ok((resp, w))
 }
 
 /// The form's initial values: the case of the study file (or the defaults) as dotted paths.
@@ -400,27 +410,6 @@ fn flatten(prefix: &str, v: &toml::Value, out: &mut BTreeMap<String, Value>) {
         }
         _ => {}
     }
-}
-
-/// The series as CSV (header of column names, one row per sample, shortest round-trip numbers).
-pub fn series_csv(series: &Series) -> String {
-    let mut s = series
-        .columns
-        .iter()
-        .map(|(n, _)| n.as_str())
-        .collect::<Vec<_>>()
-        .join(",");
-    s.push('\n');
-    for i in 0..series.len() {
-        let row: Vec<String> = series
-            .columns
-            .iter()
-            .map(|(_, v)| v[i].to_string())
-            .collect();
-        s.push_str(&row.join(","));
-        s.push('\n');
-    }
-    s
 }
 
 #[cfg(test)]
