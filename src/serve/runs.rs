@@ -128,8 +128,9 @@ pub fn field_error(e: &Error, fields: &BTreeMap<String, String>) -> (Option<Stri
 
 /// The limits of one run from the page: its record, its samples, its wall time.
 pub mod limits {
-    /// Longest record a page may ask for, s (28 h of sea).
-    pub const MAX_DURATION_S: f64 = 100_000.0;
+    /// Longest record a page may ask for, s (5.6 h of sea; an irregular sea of this length takes
+    /// 150 MB in its worker).
+    pub const MAX_DURATION_S: f64 = 20_000.0;
     /// Most output samples per series a run may keep (duration / output step).
     pub const MAX_POINTS: f64 = 200_000.0;
     /// Longest a run may take before it is stopped, s.

@@ -16,10 +16,10 @@ use std::process::{Child, Command, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_wecstudy");
+pub(crate) const BIN: &str = env!("CARGO_BIN_EXE_wecstudy");
 
 /// The Chromium program, or `None` after a visible SKIPPED (a failure when required).
-fn chromium() -> Option<PathBuf> {
+pub(crate) fn chromium() -> Option<PathBuf> {
     let names = ["chromium", "chromium-browser", "google-chrome"];
     let found = std::env::var_os("WECSTUDY_CHROMIUM")
         .map(PathBuf::from)
@@ -42,16 +42,16 @@ fn chromium() -> Option<PathBuf> {
 }
 
 /// What one headless page load gave.
-struct Page {
-    dom: String,
+pub(crate) struct Page {
+    pub(crate) dom: String,
     /// URLs the page itself requested (the browser's own background requests excluded).
-    requests: Vec<String>,
+    pub(crate) requests: Vec<String>,
 }
 
 /// Loads `url` in headless Chromium, waits `budget_ms` of virtual time (which stands still
 /// while a request is pending, so a run's answer is waited for), and dumps the DOM; with
 /// `screenshot`, saves a PNG of the page instead of the DOM (a second load).
-fn load(browser: &Path, url: &str, budget_ms: u32, screenshot: Option<&Path>) -> Page {
+pub(crate) fn load(browser: &Path, url: &str, budget_ms: u32, screenshot: Option<&Path>) -> Page {
     let dir = common::temp_dir(&format!("chromium-{}", rand_tag()));
     let netlog = dir.join("netlog.json");
     let mut cmd = Command::new(browser);
@@ -119,13 +119,13 @@ fn page_requests(netlog: &Path) -> Vec<String> {
 }
 
 /// A `wecstudy serve` on a free port, stopped when dropped.
-struct Server {
-    child: Child,
-    port: u16,
+pub(crate) struct Server {
+    pub(crate) child: Child,
+    pub(crate) port: u16,
 }
 
 impl Server {
-    fn start(results: &Path, study: &Path) -> Server {
+    pub(crate) fn start(results: &Path, study: &Path) -> Server {
         let mut child = Command::new(BIN)
             .args(["serve", "--port", "0", "--results"])
             .arg(results)
@@ -150,20 +150,36 @@ impl Server {
         Server { child, port }
     }
 
-    fn url(&self, path: &str) -> String {
+    pub(crate) fn url(&self, path: &str) -> String {
         format!("http://127.0.0.1:{}{path}", self.port)
     }
 
     /// A raw HTTP/1.1 request (the path is sent exactly as given); returns (status, body).
-    fn http(&self, method: &str, path: &str, body: Option<&str>) -> (u16, String) {
+    pub(crate) fn http(&self, method: &str, path: &str, body: Option<&str>) -> (u16, String) {
+        let headers = format!(
+            "Host: 127.0.0.1:{}\r\nContent-Type: application/json\r\n",
+            self.port
+        );
+        self.raw(method, path, &headers, body, Duration::from_secs(120))
+    }
+
+    /// A raw request with the given header lines (each ending in CRLF), waiting at most
+    /// `timeout` for the answer (status 0: none came).
+    pub(crate) fn raw(
+        &self,
+        method: &str,
+        path: &str,
+        headers: &str,
+        body: Option<&str>,
+        timeout: Duration,
+    ) -> (u16, String) {
         let mut s = TcpStream::connect(("127.0.0.1", self.port)).expect("connect");
-        s.set_read_timeout(Some(Duration::from_secs(120))).ok();
+        s.set_read_timeout(Some(timeout)).ok();
         let body = body.unwrap_or("");
         write!(
             s,
-            "{method} {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nConnection: close\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+            "{method} {path} HTTP/1.1\r\n{headers}Connection: close\r\nContent-Length: {}\r\n\r\n{body}",
             body.len(),
-            port = self.port
         )
         .expect("send");
         let mut bytes = Vec::new();
@@ -191,7 +207,7 @@ impl Drop for Server {
 }
 
 /// A short study: the built-in buoy, 200 s records, so a run takes a fraction of a second.
-const RUN_STUDY: &str = r#"
+pub(crate) const RUN_STUDY: &str = r#"
 [device]
 hydro = "builtin"
 mass_kg = 25000.0
@@ -206,7 +222,7 @@ transient_s = 80.0
 
 /// A small study (2 × 2 irregular sea states, latching tuned against no control, one seed,
 /// with a site for the AEP) swept once for every test that needs results.
-fn sweep_study(name: &str, dir: &Path) -> String {
+pub(crate) fn sweep_study(name: &str, dir: &Path) -> String {
     format!(
         r#"
 [study]
@@ -252,15 +268,15 @@ hours_per_year = 8766.0
     )
 }
 
-struct Fixture {
-    dir: PathBuf,
-    results: PathBuf,
-    run_study: PathBuf,
-    sweep_file: PathBuf,
+pub(crate) struct Fixture {
+    pub(crate) dir: PathBuf,
+    pub(crate) results: PathBuf,
+    pub(crate) run_study: PathBuf,
+    pub(crate) sweep_file: PathBuf,
 }
 
 /// The swept results, made once per test run.
-fn fixture() -> &'static Fixture {
+pub(crate) fn fixture() -> &'static Fixture {
     static F: OnceLock<Fixture> = OnceLock::new();
     F.get_or_init(|| {
         let dir = common::temp_dir("browser");
@@ -289,7 +305,7 @@ fn fixture() -> &'static Fixture {
     })
 }
 
-fn screenshot(browser: &Path, url: &str, budget_ms: u32, name: &str) {
+pub(crate) fn screenshot(browser: &Path, url: &str, budget_ms: u32, name: &str) {
     let keep = std::env::var_os("WECSTUDY_SCREENSHOTS").map(PathBuf::from);
     let path = keep
         .clone()
@@ -314,7 +330,7 @@ fn printed<'a>(text: &'a str, label: &str, after: &str) -> &'a str {
 }
 
 /// The full-precision value the page's summary table holds for `key`.
-fn summary_value(dom: &str, key: &str) -> f64 {
+pub(crate) fn summary_value(dom: &str, key: &str) -> f64 {
     let tag = format!("id=\"sum-{key}\" data-value=\"");
     let at = dom
         .find(&tag)
@@ -327,7 +343,7 @@ fn summary_value(dom: &str, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("summary `{key}` is not a number"))
 }
 
-fn run_link(cases: &[&str]) -> String {
+pub(crate) fn run_link(cases: &[&str]) -> String {
     let enc = |s: &str| -> String {
         s.bytes()
             .map(|b| match b {

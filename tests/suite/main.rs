@@ -18,6 +18,7 @@ mod nemoh_aqwa;
 mod pto;
 mod radiation;
 mod reliability;
+mod serve_security;
 mod simulation;
 mod study;
 mod waves;
