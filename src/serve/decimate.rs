@@ -65,7 +65,7 @@ pub fn merge_intervals(intervals: &[(f64, f64)], max: usize) -> Vec<(f64, f64)> 
                 _ => out.push((a, b)),
             }
         }
-        if out.len() <= max || !(gap < span) {
+        if out.len() <= max || gap.is_nan() || gap >= span {
             return out;
         }
         gap *= 2.0;

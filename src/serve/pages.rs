@@ -17,6 +17,7 @@ const UPLOT_JS: &str = include_str!("assets/uPlot.iife.min.js");
 const UPLOT_CSS: &str = include_str!("assets/uPlot.min.css");
 const UPLOT_LICENSE: &str = include_str!("assets/LICENSE-uPlot.txt");
 const APP_JS: &str = include_str!("assets/app.js");
+const APP_CSS: &str = include_str!("assets/app.css");
 const RUN_FORM: &str = include_str!("assets/run.html");
 
 /// A vendored asset by file name.
@@ -26,6 +27,7 @@ pub fn asset(name: &str) -> Option<&'static str> {
         "uPlot.min.css" => Some(UPLOT_CSS),
         "LICENSE-uPlot.txt" => Some(UPLOT_LICENSE),
         "app.js" => Some(APP_JS),
+        "app.css" => Some(APP_CSS),
         "style.css" => Some(CSS),
         _ => None,
     }
@@ -36,6 +38,7 @@ fn shell(title: &str, body: &str, page: &str) -> String {
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
 <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>{t} · wecstudy</title>\
 <link rel=\"stylesheet\" href=\"/assets/style.css\"><link rel=\"stylesheet\" href=\"/assets/uPlot.min.css\">\
+<link rel=\"stylesheet\" href=\"/assets/app.css\">\
 <link rel=\"icon\" href=\"data:,\"></head>\
 <body data-page=\"{page}\"><nav><a href=\"/\">Run a case</a><a href=\"/studies\">Studies</a>\
 <span class=\"addr\">wecstudy {v}</span></nav><main>{body}</main>\

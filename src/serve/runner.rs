@@ -6,13 +6,13 @@
 //! [`KEEP`] last runs' files are kept for download, no more than [`KEEP_BYTES`] of them.
 //!
 //! ```no_run
-//! # async fn demo() {
+//! # async fn demo() -> wecstudy::Result<()> {
 //! use wecstudy::serve::runner::{Job, Runner};
-//! let runner = Runner::start("wecstudy".into()).unwrap();
+//! let runner = Runner::start("wecstudy".into())?;
 //! let job = Job { text: String::new(), file: "defaults".into(), fields: Default::default(),
 //!                 label: "a run".into(), served: vec![] };
 //! let json = runner.run(job).await; // the page's JSON, or why not
-//! # let _ = json; }
+//! # let _ = json; Ok(()) }
 //! ```
 
 use std::collections::{BTreeMap, VecDeque};

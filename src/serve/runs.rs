@@ -146,7 +146,7 @@ pub mod limits {
 pub fn check_limits(case: &Case) -> Result<()> {
     use limits::*;
     let s = &case.simulation;
-    if !(s.duration_s <= MAX_DURATION_S) {
+    if s.duration_s.is_nan() || s.duration_s > MAX_DURATION_S {
         return Err(Error::invalid(
             "simulation.duration_s",
             format!(
@@ -155,7 +155,7 @@ pub fn check_limits(case: &Case) -> Result<()> {
             ),
         ));
     }
-    if !(s.output_dt_s > 0.0) {
+    if s.output_dt_s.is_nan() || s.output_dt_s <= 0.0 {
         return Err(Error::invalid(
             "simulation.output_dt_s",
             "the page needs a positive output step".to_string(),
@@ -387,6 +387,42 @@ pub fn form_defaults(text: &str, file: &str) -> Result<BTreeMap<String, Value>> 
     add("simulation", toml::Value::try_from(&case.simulation));
     add("control", toml::Value::try_from(case.strategy));
     add("sea", toml::Value::try_from(sea));
+    // The fields of the kinds the case does not have show their defaults too (a switch to
+    // the thesis PTO or to an irregular sea starts from them, not from blanks).
+    let mut other = BTreeMap::new();
+    let mut add_other = |name: &str, v: std::result::Result<toml::Value, toml::ser::Error>| {
+        if let Ok(v) = v {
+            flatten(name, &v, &mut other);
+        }
+    };
+    add_other(
+        "device.pto",
+        toml::Value::try_from(crate::pto::thesis::ThesisPtoConfig::default()),
+    );
+    add_other(
+        "device.pto",
+        toml::Value::try_from(crate::simulation::config::IdealPtoConfig::default()),
+    );
+    add_other(
+        "sea",
+        toml::Value::try_from(SeaState::irregular(
+            crate::waves::SpectrumShape::jonswap(3.3),
+            2.0,
+            8.0,
+        )),
+    );
+    add_other(
+        "sea",
+        toml::Value::try_from(SeaState::Regular {
+            height: 2.0,
+            period: 8.0,
+        }),
+    );
+    for (k, v) in other {
+        if k != "sea.kind" {
+            out.entry(k).or_insert(v);
+        }
+    }
     Ok(out)
 }
 

@@ -81,8 +81,18 @@ pub fn page_body(r: &StudyResults) -> String {
     }
     s.push_str("<div id=\"cell-detail\" class=\"cell-detail\" hidden></div>");
     s.push_str(&heatmap_sections(&r.matrices, false));
+    // Collapsed: a study can flag hundreds of cells.
+    let flagged = r.flagged().len();
     s.push_str("<h2>Failed or flagged cells</h2>");
-    s.push_str(&flagged_table(r));
+    if flagged == 0 {
+        s.push_str(&flagged_table(r));
+    } else {
+        let _ = write!(
+            s,
+            "<details class=\"flagged\"><summary>{flagged} failed or flagged cells (show)</summary><div class=\"table-wrap\">{}</div></details>",
+            flagged_table(r)
+        );
+    }
     s.push_str("<h2>Metadata</h2>");
     s.push_str(&provenance_table(r));
     s

@@ -6,6 +6,7 @@ mod common;
 
 mod browser;
 mod capytaine;
+mod cdp;
 mod consistency;
 mod control;
 mod data_quality;
@@ -22,3 +23,4 @@ mod serve_security;
 mod simulation;
 mod study;
 mod waves;
+mod web_app;

@@ -295,7 +295,7 @@ fn kept_runs_do_not_hold_their_series_in_the_servers_memory() {
 }
 
 /// Worker processes (`serve --worker`) of the server `pid`.
-fn workers(pid: u32) -> usize {
+pub(crate) fn workers(pid: u32) -> usize {
     std::fs::read_dir("/proc")
         .into_iter()
         .flatten()

@@ -21,9 +21,9 @@ function fmt(v, digits = 4) {
 
 function switchVisibility(form) {
   for (const div of $$("[data-when]", form)) {
-    const [name, value] = div.dataset.when.split("=");
+    const [name, values] = div.dataset.when.split("=");
     const sel = form.elements[name];
-    div.hidden = !(sel && sel.value === value);
+    div.hidden = !(sel && values.split("|").includes(sel.value));
   }
 }
 
@@ -36,15 +36,36 @@ function fillForm(form, fields) {
   switchVisibility(form);
 }
 
-function formFields(form) {
+// A number as a study file writes it: digits, one point, an exponent. "2,26" is refused
+// (not read as 226 or 2), and so is "abc", at the field.
+const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
+
+function numberError(v) {
+  if (NUMBER.test(v)) return null;
+  if (/^[+-]?\d*,\d+$/.test(v)) return `${v} is not a number: use a point for decimals (${v.replace(",", ".")})`;
+  return `${v} is not a number`;
+}
+
+// The form's fields (visible, non-empty) and the errors of those that are not numbers.
+function readForm(form) {
   const fields = {};
+  const errors = [];
   for (const el of $$("input, select", form)) {
     if (!el.name || el.name === "label") continue;
     if (el.closest("[data-when]") && el.closest("[data-when]").hidden) continue;
-    if (el.value.trim() === "") continue;
-    fields[el.name] = el.value.trim();
+    const v = el.value.trim();
+    if (v === "") continue;
+    if (el.dataset.number !== undefined) {
+      const e = numberError(v);
+      if (e) { errors.push([el.name, e]); continue; }
+    }
+    fields[el.name] = v;
   }
-  return fields;
+  return { fields, errors };
+}
+
+function formFields(form) {
+  return readForm(form).fields;
 }
 
 function clearErrors(form) {
@@ -73,6 +94,10 @@ const SUMMARY = [
   ["slack_fraction", "slack-wire fraction", "%", 100],
   ["retightenings", "wire retightenings", "", 1],
   ["max_wire_tension_n", "max wire tension", "kN", 1e-3],
+  ["min_taut_tension_n", "least taut wire tension", "kN", 1e-3],
+  ["freewheel_share", "generator energy drawn while the clutch is free", "%", 100],
+  ["submerged_time_s", "time fully submerged", "s", 1],
+  ["emerged_time_s", "time out of the water", "s", 1],
   ["threshold_m", "latching threshold", "m", 1],
   ["pto_damping_n_s_per_m", "PTO damping", "N·s/m", 1],
   ["natural_period_s", "heave natural period", "s", 1],
@@ -87,7 +112,7 @@ const SUMMARY = [
   ["events", "events", "", 1],
 ];
 
-const state = { current: null, pinned: [] };
+const state = { current: null, pinned: [], abort: null };
 
 function renderSummary() {
   const table = $("#summary");
@@ -138,30 +163,38 @@ function latchPlugin(runs) {
   };
 }
 
-const COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"];
+// With one run each series has its colour; with several, each run has its colour (the
+// series of one plot told apart by their dashes), so that three runs are three colours.
+const COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"];
+const DASHES = [undefined, [7, 4], [2, 3], [10, 3, 2, 3]];
 
-// One plot: `cols` are [series name, label, unit, scale] of each run.
+// One plot: `cols` are [series name, label, unit, scale] (the series' values × scale are
+// in unit); each run a table of its own times, joined.
 function plot(el, title, cols, runs, sync) {
   const avail = cols.filter(([c]) => runs.some((r) => r.series[c]));
   if (!avail.length) return null;
-  const tables = runs.map((r) => [r.series.t, ...avail.map(([c]) => r.series[c] || r.series.t.map(() => null))]);
+  const tables = runs.map((r) => [
+    r.series.t,
+    ...avail.map(([c, , , f]) => (r.series[c] ? r.series[c].map((v) => (v === null ? null : v * (f ?? 1))) : r.series.t.map(() => null))),
+  ]);
   const data = tables.length === 1 ? tables[0] : uPlot.join(tables);
   const series = [{ label: "t (s)" }];
   const scales = { x: { time: false } };
-  const axes = [{ label: "t (s)" }];
+  const axes = [{ label: "t (s)", labelSize: 18, size: 40 }];
   const units = [...new Set(avail.map(([, , u]) => u))];
   units.forEach((u, k) => {
     scales[u] = {};
-    axes.push({ scale: u, label: u, side: k === 0 ? 3 : 1, grid: { show: k === 0 } });
+    axes.push({ scale: u, label: u, side: k === 0 ? 3 : 1, grid: { show: k === 0 }, labelSize: 18, labelGap: 4, size: 64 });
   });
   runs.forEach((r, k) => {
     avail.forEach(([, label, unit], n) => {
+      const many = runs.length > 1;
       series.push({
-        label: runs.length > 1 ? `${label} · ${r.label}` : label,
+        label: many ? `${label} · ${r.label}` : label,
         scale: unit,
-        stroke: COLOURS[n % COLOURS.length],
-        dash: k === 0 ? undefined : [6, 4],
-        width: k === 0 ? 1.5 : 1.2,
+        stroke: COLOURS[(many ? k : n) % COLOURS.length],
+        dash: many ? DASHES[n % DASHES.length] : undefined,
+        width: k === 0 ? 1.6 : 1.3,
         value: (u, v) => (v === null ? "–" : fmt(v, 4)),
       });
     });
@@ -181,32 +214,52 @@ function plot(el, title, cols, runs, sync) {
 function renderPlots() {
   const el = $("#plots");
   el.innerHTML = "";
+  window.wecstudyPlots = [];
   const runs = [state.current, ...state.pinned].filter(Boolean);
   if (!runs.length) return;
   const sync = "wecstudy";
-  plot(el, "Elevation η and heave (latched intervals shaded)", [["eta", "η", "m"], ["q_heave", "heave", "m"]], runs, sync);
-  plot(el, "Heave velocity", [["v_heave", "heave velocity", "m/s"]], runs, sync);
-  plot(el, "PTO force and power", [["f_pto_heave", "PTO force", "N"], ["p_pto", "PTO power", "W"]], runs, sync);
-  plot(el, "Thesis PTO: oscillator and flywheel velocities", [["v_osc", "oscillator velocity", "m/s"], ["flywheel_up_rad_s", "flywheel up", "rad/s"], ["flywheel_down_rad_s", "flywheel down", "rad/s"]], runs, sync);
-  plot(el, "Thesis PTO: wire tension", [["wire_tension", "wire tension", "N"]], runs, sync);
+  const add = (...a) => { const u = plot(el, ...a, runs, sync); if (u) window.wecstudyPlots.push(u); };
+  add("Elevation η and heave (latched intervals shaded)", [["eta", "η", "m"], ["q_heave", "heave", "m"]]);
+  add("Heave velocity", [["v_heave", "heave velocity", "m/s"]]);
+  add("PTO force and power", [["f_pto_heave", "PTO force", "kN", 1e-3], ["p_pto", "PTO power (mechanical)", "kW", 1e-3], ["p_elec", "electrical power", "kW", 1e-3]]);
+  add("Thesis PTO: oscillator and flywheel velocities", [["v_osc", "oscillator velocity", "m/s"], ["flywheel_up_rad_s", "flywheel up", "rad/s"], ["flywheel_down_rad_s", "flywheel down", "rad/s"]]);
+  add("Thesis PTO: wire tension", [["wire_tension", "wire tension", "kN", 1e-3]]);
+}
+
+function renderWarnings(body) {
+  const ul = $("#warnings");
+  const w = body ? body.warnings || [] : [];
+  ul.innerHTML = w.map((m) => `<li>${escapeHtml(m)}</li>`).join("");
+  ul.hidden = !w.length;
 }
 
 async function runCase(form, label) {
   clearErrors(form);
   const status = $("#status");
   status.className = "status";
+  const { fields, errors } = readForm(form);
+  if (errors.length) {
+    for (const [f, m] of errors) showFieldError(form, f, m);
+    status.className = "status error";
+    status.textContent = "Fix the marked field: " + errors[0][1];
+    document.body.dataset.state = "error";
+    return false;
+  }
   const t0 = performance.now();
   status.innerHTML = '<span class="spinner"></span> running…';
   const timer = setInterval(() => {
     status.innerHTML = `<span class="spinner"></span> running… ${((performance.now() - t0) / 1000).toFixed(0)} s`;
   }, 1000);
   $("#run").disabled = true;
+  $("#cancel").disabled = false;
   document.body.dataset.state = "running";
+  state.abort = new AbortController();
   try {
     const res = await fetch("/api/run", {
       method: "POST",
       headers: { "Content-Type": "application/json" },
-      body: JSON.stringify({ fields: formFields(form), label }),
+      body: JSON.stringify({ fields, label }),
+      signal: state.abort.signal,
     });
     const body = await res.json();
     if (!body.ok) {
@@ -217,21 +270,32 @@ async function runCase(form, label) {
       return false;
     }
     state.current = body;
-    status.textContent = `Run ${body.id} finished in ${body.summary.wall_time_s.toFixed(2)} s (${body.summary.status}).`;
+    const sent = body.series.t ? body.series.t.length : 0;
+    const cut = body.samples > sent ? ` Plotted: the envelope of ${body.samples} samples in ${sent} points; the downloads have them all.` : "";
+    status.textContent = `Run ${body.id} finished in ${body.summary.wall_time_s.toFixed(2)} s (${body.summary.status}).${cut}`;
+    if (body.warnings && body.warnings.length) status.className = "status warn";
     $("#downloads").innerHTML = `Series: <a href="/api/runs/${body.id}/series.csv">CSV</a> · <a href="/api/runs/${body.id}/series.parquet">Parquet</a>`;
     $("#pin").disabled = false;
+    renderWarnings(body);
     renderSummary();
     renderPlots();
     document.body.dataset.state = "done";
     return true;
   } catch (e) {
     status.className = "status error";
-    status.textContent = "The server did not answer: " + e;
-    document.body.dataset.state = "error";
+    if (e.name === "AbortError") {
+      status.textContent = `Cancelled after ${((performance.now() - t0) / 1000).toFixed(1)} s: the run was stopped on the server.`;
+      document.body.dataset.state = "cancelled";
+    } else {
+      status.textContent = "The server did not answer: " + e;
+      document.body.dataset.state = "error";
+    }
     return false;
   } finally {
     clearInterval(timer);
+    state.abort = null;
     $("#run").disabled = false;
+    $("#cancel").disabled = true;
   }
 }
 
@@ -251,6 +315,7 @@ async function initRunPage() {
     const label = form.elements.label.value.trim() || describe(formFields(form));
     runCase(form, label);
   });
+  $("#cancel").addEventListener("click", () => { if (state.abort) state.abort.abort(); });
   $("#pin").addEventListener("click", () => {
     if (!state.current) return;
     state.pinned.unshift(state.current);
@@ -329,6 +394,7 @@ function showSweep(s) {
   const cancel = $("#sweep-cancel");
   if (s.state === "none") return;
   bar.hidden = false;
+  document.body.dataset.sweep = s.state;
   if (s.state === "running") {
     bar.max = s.total; bar.value = s.done;
     text.textContent = `${s.study}: ${s.done} / ${s.total} cells`;
@@ -336,10 +402,12 @@ function showSweep(s) {
   } else {
     cancel.disabled = true;
     if (s.state === "finished") {
-      bar.value = bar.max;
-      text.innerHTML = `${escapeHtml(s.study)}: finished. <a href="/studies/${encodeURIComponent(s.study)}">Open the study</a><pre>${escapeHtml(s.message)}</pre>`;
+      bar.max = s.total; bar.value = s.done;
+      const note = s.note ? `<p class="warn">${escapeHtml(s.note)}</p>` : "";
+      text.innerHTML = `${escapeHtml(s.study)}: finished, ${s.done} / ${s.total} cells. <a href="/studies/${encodeURIComponent(s.study)}">Open the study</a>${note}<pre>${escapeHtml(s.message)}</pre>`;
     } else if (s.state === "cancelled") {
-      text.textContent = `${s.study}: cancelled after ${s.done} cells (kept for --resume).`;
+      bar.max = s.total; bar.value = s.done;
+      text.textContent = `${s.study}: cancelled after ${s.done} of ${s.total} cells (kept for --resume).`;
     } else {
       text.innerHTML = `${escapeHtml(s.study)}: failed<pre>${escapeHtml(s.message)}</pre>`;
     }
@@ -374,7 +442,7 @@ function initStudiesPage() {
     followSweep();
   });
   $("#sweep-cancel").addEventListener("click", async () => {
-    const res = await fetch("/api/sweep/cancel", { method: "POST" });
+    const res = await fetch("/api/sweep/cancel", { method: "POST", headers: { "Content-Type": "application/json" }, body: "{}" });
     showSweep(await res.json());
   });
   followSweep();

@@ -1,0 +1,380 @@
+//! The web app as a new user tries it (issue 27), in headless Chromium driven through the
+//! DevTools protocol: what the page shows — the progress bar's count, the plotted series and
+//! their units and colours, where a cell's records appear, the warnings, the errors at the
+//! fields, the Cancel of a run.
+
+use crate::browser::{Server, chromium, fixture, run_link, sweep_study};
+use crate::cdp::Tab;
+
+use serde_json::Value;
+
+fn status_js() -> &'static str {
+    "document.querySelector('#status') ? document.querySelector('#status').textContent : document.body.innerText.slice(0, 500)"
+}
+
+fn journal_records(path: &std::path::Path) -> usize {
+    std::fs::read_to_string(path)
+        .unwrap_or_default()
+        .lines()
+        .filter(|l| l.contains("\tEND\t"))
+        .count()
+}
+
+#[test]
+fn a_sweep_from_the_studies_page_counts_up_to_every_cell_and_cancel_reports_the_cells_done() {
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    // 2 × 2 sea states × 2 strategies × 3 seeds = 24 cells, a few seconds.
+    let file = f.dir.join("progress.toml");
+    std::fs::write(
+        &file,
+        sweep_study("progress", &f.results).replace("seeds = [1]", "seeds = [1, 2, 3]"),
+    )
+    .expect("write");
+    let mut tab = Tab::open(&browser, &server.url("/studies"), 1280, 900);
+    tab.wait(
+        "document.body.dataset.page === 'studies' && !!document.querySelector('#sweep-run')",
+        20,
+        "the studies page",
+        status_js(),
+    );
+    tab.eval("document.querySelector('#sweep-form [name=study]').value = 'progress.toml'; document.querySelector('#sweep-run').click(); true");
+    // The count the user reads, sampled while it runs.
+    let mut seen = Vec::new();
+    let t0 = std::time::Instant::now();
+    loop {
+        let v = tab.eval("[document.body.dataset.sweep || '', document.querySelector('#sweep-progress').value, document.querySelector('#sweep-progress').max, document.querySelector('#sweep-text').textContent]");
+        let state = v[0].as_str().unwrap_or("").to_string();
+        if state == "running" {
+            seen.push(v[1].as_f64().unwrap_or(0.0));
+        }
+        if state == "finished" || state == "failed" {
+            let text = v[3].as_str().unwrap_or("");
+            assert_eq!(state, "finished", "{text}");
+            assert!(text.contains("progress: finished, 24 / 24 cells"), "{text}");
+            assert_eq!(
+                (v[1].as_f64(), v[2].as_f64()),
+                (Some(24.0), Some(24.0)),
+                "the bar at the end"
+            );
+            break;
+        }
+        assert!(
+            t0.elapsed().as_secs() < 120,
+            "the sweep did not finish: {v}"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    let moved = seen.iter().cloned().fold(0.0, f64::max);
+    assert!(
+        moved > 0.0,
+        "the bar stayed at 0 while the sweep ran ({} samples)",
+        seen.len()
+    );
+    eprintln!("progress seen while running: {seen:?}");
+
+    // A longer sweep, cancelled once the page shows some cells done.
+    let file = f.dir.join("cancelme.toml");
+    std::fs::write(
+        &file,
+        sweep_study("cancelme", &f.results)
+            .replace("seeds = [1]", "seeds = [1, 2, 3, 4, 5, 6, 7, 8]")
+            .replace("max_evaluations = 4", "max_evaluations = 8"),
+    )
+    .expect("write");
+    tab.eval("document.querySelector('#sweep-form [name=study]').value = 'cancelme.toml'; document.querySelector('#sweep-run').click(); true");
+    tab.wait(
+        "document.body.dataset.sweep === 'running' && document.querySelector('#sweep-progress').value >= 3",
+        120,
+        "the page never showed 3 cells done",
+        "document.querySelector('#sweep-text').textContent",
+    );
+    tab.eval("document.querySelector('#sweep-cancel').click(); true");
+    let text = tab.wait(
+        "document.body.dataset.sweep === 'cancelled' && document.querySelector('#sweep-text').textContent",
+        30,
+        "no cancel",
+        "document.querySelector('#sweep-text').textContent",
+    );
+    let text = text.as_str().unwrap_or("").to_string();
+    let done: usize = text
+        .split("cancelled after ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no count in `{text}`"));
+    let journal = journal_records(&f.results.join(".cancelme.staging/journal.tsv"));
+    assert!(done >= 3, "{text}");
+    assert_eq!(
+        done, journal,
+        "the page says {done} cells, the journal keeps {journal}"
+    );
+    assert!(text.contains("of 64 cells"), "{text}");
+}
+
+/// Runs the `?run=` link on the page and waits for its end.
+fn run_page(browser: &std::path::Path, server: &Server, cases: &[&str], height: u32) -> Tab {
+    let mut tab = Tab::open(browser, &server.url(&run_link(cases)), 1280, height);
+    tab.wait(
+        "document.body.dataset.state === 'done' || document.body.dataset.state === 'error'",
+        120,
+        "the runs did not end",
+        status_js(),
+    );
+    let state = tab.eval("document.body.dataset.state");
+    assert_eq!(state, "done", "{}", tab.eval(status_js()));
+    tab
+}
+
+#[test]
+fn the_thesis_ptos_electrical_power_is_plotted_with_forces_in_kn_and_powers_in_kw() {
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    let mut tab = run_page(
+        &browser,
+        &server,
+        &[
+            "device.pto.kind=thesis&sea.kind=regular&sea.height=1.5&sea.period=8&control.kind=latch_threshold&label=thesis",
+        ],
+        1700,
+    );
+    // What each plot shows: its title, its series' labels, its axes' titles, and whether
+    // each series has values drawn.
+    let plots = tab.eval(
+        "window.wecstudyPlots.map(u => ({title: u.root.querySelector('.u-title').textContent, \
+         series: u.series.slice(1).map((s, i) => [s.label, u.data[i + 1].some(v => v !== null && isFinite(v) && v !== 0)]), \
+         axes: u.axes.slice(1).map(a => a.label)}))",
+    );
+    let power = plots
+        .as_array()
+        .into_iter()
+        .flatten()
+        .find(|p| p["title"] == "PTO force and power")
+        .unwrap_or_else(|| panic!("no power plot: {plots}"));
+    let series: Vec<(String, bool)> = power["series"]
+        .as_array()
+        .expect("series")
+        .iter()
+        .map(|s| {
+            (
+                s[0].as_str().unwrap_or("").to_string(),
+                s[1].as_bool() == Some(true),
+            )
+        })
+        .collect();
+    assert!(
+        series
+            .iter()
+            .any(|(l, drawn)| l.contains("electrical power") && *drawn),
+        "the thesis PTO's electrical power is not drawn: {series:?}"
+    );
+    let axes: Vec<&str> = power["axes"]
+        .as_array()
+        .expect("axes")
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    // The thesis PTO has no heave force series (its force is the wire's tension, below).
+    assert!(axes.contains(&"kW"), "{axes:?}");
+    let all_axes: Vec<String> = plots
+        .as_array()
+        .into_iter()
+        .flatten()
+        .flat_map(|p| p["axes"].as_array().cloned().unwrap_or_default())
+        .filter_map(|a| a.as_str().map(str::to_string))
+        .collect();
+    assert!(
+        !all_axes.iter().any(|a| a == "W" || a == "N"),
+        "axes in W or N while the summary is in kW and kN: {all_axes:?}"
+    );
+    // The electrical power drawn equals the summary's mean (kW) over the window, roughly:
+    // the plotted series is the one the page received (decimation keeps envelopes only).
+    let mean_w = tab.eval("document.querySelector('#sum-mean_power_elec_w').dataset.value");
+    assert!(
+        mean_w
+            .as_str()
+            .and_then(|v| v.parse::<f64>().ok())
+            .is_some_and(|p| p > 0.0),
+        "{mean_w}"
+    );
+    let tension = plots
+        .as_array()
+        .into_iter()
+        .flatten()
+        .find(|p| p["title"] == "Thesis PTO: wire tension")
+        .expect("tension plot");
+    assert_eq!(tension["axes"][0], "kN");
+}
+
+#[test]
+fn a_clicked_cell_of_the_last_map_shows_its_records_inside_the_window() {
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    let mut tab = Tab::open(&browser, &server.url("/studies/small"), 1280, 800);
+    tab.wait(
+        "document.querySelectorAll('svg.heatmap').length > 0",
+        20,
+        "no maps",
+        "document.body.innerText.slice(0, 300)",
+    );
+    assert_eq!(
+        tab.eval("!!document.querySelector('meta[name=viewport]')"),
+        Value::Bool(true),
+        "no viewport meta tag"
+    );
+    let at = tab.eval(
+        "(() => { const maps = [...document.querySelectorAll('svg.heatmap[data-strategy]')]; \
+         const cell = maps[maps.length - 1].querySelector('.cell'); cell.scrollIntoView({block: 'center'}); \
+         const r = cell.getBoundingClientRect(); return [r.left + r.width / 2, r.top + r.height / 2]; })()",
+    );
+    let (x, y) = (at[0].as_f64().expect("x"), at[1].as_f64().expect("y"));
+    for kind in ["mousePressed", "mouseReleased"] {
+        tab.call(
+            "Input.dispatchMouseEvent",
+            serde_json::json!({"type": kind, "x": x, "y": y, "button": "left", "clickCount": 1}),
+        );
+    }
+    tab.wait(
+        "!document.querySelector('#cell-detail').hidden && document.querySelector('#cell-detail table')",
+        20,
+        "the click showed no records",
+        "document.querySelector('#cell-detail').outerHTML.slice(0, 300)",
+    );
+    let r = tab.eval(
+        "(() => { const r = document.querySelector('#cell-detail').getBoundingClientRect(); return [r.top, r.bottom, r.height, innerHeight]; })()",
+    );
+    let (top, bottom, h, win) = (
+        r[0].as_f64().unwrap_or(-1.0),
+        r[1].as_f64().unwrap_or(-1.0),
+        r[2].as_f64().unwrap_or(0.0),
+        r[3].as_f64().unwrap_or(0.0),
+    );
+    assert!(
+        top >= 0.0 && bottom <= win && h > 30.0,
+        "the records box is at {top}..{bottom} px of a {win} px window"
+    );
+}
+
+#[test]
+fn the_page_warns_where_simulate_warns_and_refuses_bad_numbers_at_their_field() {
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    // H = 40 m: `simulate` reports hundreds of seconds submerged.
+    let mut tab = run_page(
+        &browser,
+        &server,
+        &["sea.kind=regular&sea.height=40&sea.period=8&control.kind=none"],
+        1200,
+    );
+    let w = tab.eval("document.querySelector('#warnings').hidden ? '' : document.querySelector('#warnings').textContent");
+    let w = w.as_str().unwrap_or("");
+    assert!(
+        w.contains("fully submerged for"),
+        "no warning for H = 40 m: `{w}`"
+    );
+    // The form shows the defaults of what it hides: γ, the thesis PTO's fields.
+    let d = tab.eval("['sea.spectrum.gamma', 'device.pto.m_osc_kg', 'device.pto.gear_ratio'].map(n => document.querySelector(`[name=\"${n}\"]`).value)");
+    assert_eq!(
+        d,
+        serde_json::json!(["3.3", "2000", "10"]),
+        "defaults shown"
+    );
+    // "2,26" and "abc" in H: refused at the field, nothing run.
+    for (typed, says) in [
+        ("2,26", "use a point for decimals (2.26)"),
+        ("abc", "abc is not a number"),
+    ] {
+        tab.eval(&format!(
+            "document.querySelector('[name=\"sea.height\"]').value = {typed:?}; document.querySelector('#run').click(); true"
+        ));
+        let msg = tab.wait(
+            "document.body.dataset.state === 'error' && document.querySelector('[data-err-for=\"sea.height\"]').textContent",
+            20,
+            "no error at the field",
+            status_js(),
+        );
+        assert!(
+            msg.as_str().unwrap_or("").contains(says),
+            "{typed}: `{msg}`"
+        );
+        // The last run shown is still the H = 40 m one: the bad value ran nothing.
+        let label = tab.eval("document.querySelector('#summary th:nth-child(2)').textContent");
+        assert!(label.as_str().unwrap_or("").contains("H 40"), "{label}");
+    }
+}
+
+#[test]
+fn three_kept_runs_are_drawn_in_three_colours() {
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    let base = "sea.kind=regular&sea.height=1.5&sea.period=8";
+    let a = format!("{base}&control.kind=none&label=free");
+    let b = format!("{base}&control.kind=latch_threshold&label=latching");
+    let c = format!("{base}&control.kind=declutch_duration&control.duration_s=1&label=declutching");
+    let mut tab = run_page(&browser, &server, &[&a, &b, &c], 1700);
+    // The legend's colour of each run's heave, as drawn.
+    let colours = tab.eval(
+        "[...document.querySelectorAll('.uplot')][0].querySelectorAll('.u-legend .u-series').length && \
+         [...[...document.querySelectorAll('.uplot')][0].querySelectorAll('.u-legend .u-series')] \
+           .filter(tr => tr.textContent.startsWith('heave ·')) \
+           .map(tr => getComputedStyle(tr.querySelector('.u-marker')).borderColor)",
+    );
+    let list: Vec<&str> = colours
+        .as_array()
+        .expect("colours")
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    assert_eq!(list.len(), 3, "{colours}");
+    let mut distinct = list.clone();
+    distinct.sort();
+    distinct.dedup();
+    assert_eq!(
+        distinct.len(),
+        3,
+        "three runs in {} colour(s): {list:?}",
+        distinct.len()
+    );
+}
+
+#[test]
+fn a_long_run_is_cancelled_from_the_page_and_stops_on_the_server() {
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    let long = "device.pto.kind=thesis&sea.kind=irregular&sea.hs=2&sea.te=8&control.kind=latch_threshold&simulation.duration_s=20000&simulation.output_dt_s=0.5&simulation.rtol=1e-12&simulation.atol=1e-14";
+    let mut tab = Tab::open(&browser, &server.url(&run_link(&[long])), 1280, 900);
+    tab.wait(
+        "document.body.dataset.state === 'running'",
+        20,
+        "the run did not start",
+        status_js(),
+    );
+    let pid = server.child.id();
+    let t0 = std::time::Instant::now();
+    while crate::serve_security::workers(pid) == 0 && t0.elapsed().as_secs() < 10 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert_eq!(
+        crate::serve_security::workers(pid),
+        1,
+        "no run on the server"
+    );
+    tab.eval("document.querySelector('#cancel').click(); true");
+    let s = tab.wait("document.body.dataset.state === 'cancelled' && document.querySelector('#status').textContent", 10, "not cancelled", status_js());
+    assert!(s.as_str().unwrap_or("").contains("Cancelled"), "{s}");
+    let t0 = std::time::Instant::now();
+    while crate::serve_security::workers(pid) > 0 && t0.elapsed().as_secs() < 5 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert_eq!(
+        crate::serve_security::workers(pid),
+        0,
+        "the run went on after Cancel"
+    );
+}
