@@ -128,7 +128,9 @@ pub fn heatmap(m: &Matrix) -> String {
         (lo.min(0.0), hi)
     };
     let span = if hi > lo { hi - lo } else { 1.0 };
-    let w = LEFT + nc as f64 * CELL_W + BAR;
+    // Wide enough for its title too (12 px bold: about 7.5 px a character), not clipped.
+    let title_w = LEFT + 7.5 * caption(m).chars().count() as f64;
+    let w = (LEFT + nc as f64 * CELL_W + BAR).max(title_w);
     let h = TOP + nr as f64 * CELL_H + BOTTOM;
     let (hn, tn) = match m.kind {
         GridKind::Irregular => ("Hs", "Te"),

@@ -134,6 +134,7 @@ fn read_bounded(r: &mut dyn Read, max: u64) -> Vec<u8> {
 impl Runner {
     /// A runner whose workers are `program serve --worker`, its files under the temporary folder.
     pub fn start(program: PathBuf) -> Result<Runner> {
+        remove_stale(&std::env::temp_dir());
         let tmp = std::env::temp_dir().join(format!("wecstudy-serve-{}", std::process::id()));
         std::fs::create_dir_all(&tmp)
             .map_err(|e| Error::file(tmp.display(), format!("cannot create: {e}")))?;
@@ -272,6 +273,25 @@ impl Runner {
             .lock()
             .map(|k| k.iter().map(|r| r.bytes).sum())
             .unwrap_or(0)
+    }
+}
+
+/// Removes the run folders of servers that were killed (their process is gone), so that
+/// their kept runs do not stay on the disk.
+fn remove_stale(tmp: &Path) {
+    for e in std::fs::read_dir(tmp).into_iter().flatten().flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(pid) = name
+            .strip_prefix("wecstudy-serve-")
+            .and_then(|p| p.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        // Only where /proc tells which processes live (Linux).
+        let gone = Path::new("/proc/self").exists() && !Path::new(&format!("/proc/{pid}")).exists();
+        if pid != std::process::id() && gone {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
     }
 }
 

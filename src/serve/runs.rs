@@ -397,7 +397,10 @@ pub fn form_defaults(text: &str, file: &str) -> Result<BTreeMap<String, Value>> 
     };
     add_other(
         "device.pto",
-        toml::Value::try_from(crate::pto::thesis::ThesisPtoConfig::default()),
+        // (`kind` too, which the case's own `device.pto.kind` keeps out.)
+        toml::Value::try_from(crate::simulation::config::PtoConfig::Thesis(
+            Default::default(),
+        )),
     );
     add_other(
         "device.pto",
@@ -518,6 +521,15 @@ mod tests {
     }
 
     #[test]
+    fn the_form_shows_the_defaults_of_the_kinds_it_hides() {
+        let d = form_defaults("", "defaults").unwrap();
+        assert_eq!(d["device.pto.kind"], json!("ideal"));
+        assert_eq!(d["device.pto.m_osc_kg"], json!(2000.0));
+        assert_eq!(d["sea.kind"], json!("regular"));
+        assert_eq!(d["sea.spectrum.gamma"], json!(3.3));
+    }
+
+    #[test]
     fn the_form_defaults_read_back_as_the_same_case() {
         let d = form_defaults("", "defaults").unwrap();
         let f: BTreeMap<String, String> = d
@@ -532,9 +544,12 @@ mod tests {
                     "simulation.atol",
                     "simulation.seed",
                     "control.kind",
+                    // The page sends the visible fields: those of the regular sea.
+                    "sea.kind",
+                    "sea.height",
+                    "sea.period",
                 ]
                 .contains(&k.as_str())
-                    || k.starts_with("sea.")
             })
             .map(|(k, v)| {
                 let s = match v {
