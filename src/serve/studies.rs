@@ -11,8 +11,6 @@
 //! ```
 
 use std::path::{Component, Path, PathBuf};
-use std::process::{Child, Command, Stdio};
-use std::sync::{Arc, Mutex};
 
 use serde_json::{Value, json};
 
@@ -83,8 +81,18 @@ pub fn page_body(r: &StudyResults) -> String {
     }
     s.push_str("<div id=\"cell-detail\" class=\"cell-detail\" hidden></div>");
     s.push_str(&heatmap_sections(&r.matrices, false));
+    // Collapsed: a study can flag hundreds of cells.
+    let flagged = r.flagged().len();
     s.push_str("<h2>Failed or flagged cells</h2>");
-    s.push_str(&flagged_table(r));
+    if flagged == 0 {
+        s.push_str(&flagged_table(r));
+    } else {
+        let _ = write!(
+            s,
+            "<details class=\"flagged\"><summary>{flagged} failed or flagged cells (show)</summary><div class=\"table-wrap\">{}</div></details>",
+            flagged_table(r)
+        );
+    }
     s.push_str("<h2>Metadata</h2>");
     s.push_str(&provenance_table(r));
     s
@@ -113,157 +121,4 @@ pub fn cell_json(r: &StudyResults, grid: &str, strategy: &str, i: usize, j: usiz
         })
         .collect();
     json!({ "grid": grid, "strategy": strategy, "i": i, "j": j, "records": recs })
-}
-
-/// A sweep started from the page.
-#[derive(Debug, Clone, PartialEq)]
-pub enum SweepState {
-    /// Running: cells finished of the total.
-    Running {
-        /// Finished (journalled) cells.
-        done: usize,
-        /// All cells.
-        total: usize,
-    },
-    /// Finished; the message is the sweep's report.
-    Finished(String),
-    /// Failed; the message is its error.
-    Failed(String),
-    /// Cancelled from the page.
-    Cancelled {
-        /// Cells finished (kept in the journal for `--resume`).
-        done: usize,
-    },
-}
-
-impl SweepState {
-    /// As JSON for the page.
-    pub fn to_json(&self, study: &str) -> Value {
-        match self {
-            SweepState::Running { done, total } => {
-                json!({"study": study, "state": "running", "done": done, "total": total})
-            }
-            SweepState::Finished(m) => json!({"study": study, "state": "finished", "message": m}),
-            SweepState::Failed(m) => json!({"study": study, "state": "failed", "message": m}),
-            SweepState::Cancelled { done } => {
-                json!({"study": study, "state": "cancelled", "done": done})
-            }
-        }
-    }
-
-    /// Whether the sweep has ended.
-    pub fn ended(&self) -> bool {
-        !matches!(self, SweepState::Running { .. })
-    }
-}
-
-/// The one sweep the page may run at a time.
-pub struct Sweep {
-    /// The study's name.
-    pub study: String,
-    journal: PathBuf,
-    child: Child,
-    state: SweepState,
-    output: Arc<Mutex<String>>,
-}
-
-/// Starts `program sweep <file> --resume --quiet` (the file is validated first).
-pub fn start_sweep(program: &Path, file: &Path) -> Result<Sweep> {
-    let study = crate::study::Study::load(file)?;
-    let total = study.cells().len();
-    let mut child = Command::new(program)
-        .arg("sweep")
-        .arg(file)
-        .args(["--resume", "--quiet"])
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .map_err(|e| Error::file(program.display(), format!("cannot start the sweep: {e}")))?;
-    let output = Arc::new(Mutex::new(String::new()));
-    for pipe in [
-        child
-            .stdout
-            .take()
-            .map(|p| Box::new(p) as Box<dyn std::io::Read + Send>),
-        child
-            .stderr
-            .take()
-            .map(|p| Box::new(p) as Box<dyn std::io::Read + Send>),
-    ]
-    .into_iter()
-    .flatten()
-    {
-        let out = output.clone();
-        std::thread::spawn(move || {
-            let mut text = String::new();
-            let mut pipe = pipe;
-            let _ = std::io::Read::read_to_string(&mut pipe, &mut text);
-            if let Ok(mut o) = out.lock() {
-                o.push_str(&text);
-            }
-        });
-    }
-    Ok(Sweep {
-        study: study.name.clone(),
-        journal: study.output_dir.join("journal.tsv"),
-        child,
-        state: SweepState::Running { done: 0, total },
-        output,
-    })
-}
-
-impl Sweep {
-    /// Cells in the journal (finished lines after the header).
-    fn journalled(&self) -> usize {
-        std::fs::read_to_string(&self.journal)
-            .map(|t| t.matches('\n').count().saturating_sub(1))
-            .unwrap_or(0)
-    }
-
-    /// The state now (polls the child and its journal).
-    pub fn poll(&mut self) -> SweepState {
-        if let SweepState::Running { total, .. } = self.state {
-            match self.child.try_wait() {
-                Ok(None) => {
-                    self.state = SweepState::Running {
-                        done: self.journalled().min(total),
-                        total,
-                    }
-                }
-                Ok(Some(status)) => {
-                    // Give the pipe readers a moment to finish collecting the output.
-                    std::thread::sleep(std::time::Duration::from_millis(50));
-                    let text = self.output.lock().map(|o| o.clone()).unwrap_or_default();
-                    self.state = if status.success() {
-                        SweepState::Finished(text)
-                    } else {
-                        SweepState::Failed(text)
-                    };
-                }
-                Err(e) => {
-                    self.state = SweepState::Failed(format!("cannot wait for the sweep: {e}"))
-                }
-            }
-        }
-        self.state.clone()
-    }
-
-    /// Kills the sweep; the journal keeps its finished cells.
-    pub fn cancel(&mut self) -> SweepState {
-        if !self.state.ended() {
-            let _ = self.child.kill();
-            let _ = self.child.wait();
-            self.state = SweepState::Cancelled {
-                done: self.journalled(),
-            };
-        }
-        self.state.clone()
-    }
-}
-
-impl Drop for Sweep {
-    fn drop(&mut self) {
-        self.cancel();
-    }
 }
