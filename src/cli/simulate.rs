@@ -27,6 +27,7 @@ use crate::control::Strategy;
 use crate::simulation::case::{Case, Setting};
 use crate::simulation::config::SimulationConfig;
 use crate::simulation::response::{ENERGY_RESIDUAL_LIMIT, energy_balance_closes};
+use crate::simulation::run::SETTLE_TOLERANCE;
 use crate::simulation::{Model, Response};
 use crate::waves::{SeaState, SpectrumShape};
 
@@ -225,6 +226,20 @@ fn report(
             100.0 * share
         );
     }
+    if let (Some(curtailed), Some(held)) = (s.curtailed_energy_j, s.time_at_speed_limit_s) {
+        let window = (s.window_end_s - s.window_start_s).max(f64::MIN_POSITIVE);
+        let limit = match &model.device.pto {
+            crate::simulation::PtoConfig::Thesis(p) => p.generator.max_speed(),
+            crate::simulation::PtoConfig::Ideal(_) => f64::NAN,
+        };
+        let _ = writeln!(
+            o,
+            "drivetrain  speed limit {limit:.1} rad/s: a flywheel held there {held:.2} s of the \
+             window, {:.3} MJ curtailed by its brake ({:.2} kW, not converted)",
+            curtailed / 1e6,
+            curtailed / window / 1e3
+        );
+    }
     let _ = writeln!(
         o,
         "latching    {} latches, latched {:.1} % of the window",
@@ -239,9 +254,48 @@ fn report(
     let e = &s.energy;
     let _ = writeln!(
         o,
-        "energy      W_exc {:.4e} J = ΔE {:.3e} + W_rad {:.4e} + W_drag {:.4e} + W_pto {:.4e}; residual {:.2e} of W_pto",
-        e.excitation, e.stored_change, e.radiation, e.drag, e.pto, s.energy_residual
+        "energy      W_exc {:.4e} J = ΔE {:.3e} + W_rad {:.4e} + W_drag {:.4e} + W_pto {:.4e} + W_impact {:.3e} + residual {:.3e} ({:.2e} of W_pto)",
+        e.excitation,
+        e.stored_change,
+        e.radiation,
+        e.drag,
+        e.pto,
+        e.impulse,
+        e.residual,
+        s.energy_residual
     );
+    if let Some(t) = &r.thesis {
+        let a = &t.account;
+        let _ = writeln!(
+            o,
+            "            W_pto = shafts {:.4e} + friction {:.4e} + damping {:.4e} + brake (curtailed) {:.4e}; W_impact = wire retightening {:.4e} + clutch catches and latching {:.4e}",
+            a.generator,
+            a.friction,
+            a.damping,
+            a.curtailed,
+            a.wire_impacts,
+            a.impacts - a.wire_impacts
+        );
+    }
+    if let (Some(settled), Some(m), Some(a)) = (s.settled, s.power_halves_w, s.absorbed_halves_w) {
+        let _ = writeln!(
+            o,
+            "settling    the window's halves: {:.2} / {:.2} kW mechanical, {:.2} / {:.2} kW absorbed; stored energy {:+.2} % of the absorbed: {}",
+            m[0] / 1e3,
+            m[1] / 1e3,
+            a[0] / 1e3,
+            a[1] / 1e3,
+            100.0 * s.stored_drift.unwrap_or(0.0),
+            if settled {
+                format!("settled (within {:.0} %)", 100.0 * SETTLE_TOLERANCE)
+            } else {
+                format!(
+                    "NOT settled (apart by more than {:.0} %): the mean power is a transient's; run longer or check the drivetrain's limits",
+                    100.0 * SETTLE_TOLERANCE
+                )
+            }
+        );
+    }
     let finished = r.outcome.status.is_success();
     if finished && !energy_balance_closes(s.energy_residual) {
         let _ = writeln!(

@@ -200,6 +200,13 @@ impl run::PtoSystem for IdealSystem {
             energy,
             pto_damping_n_s_per_m: self.pto().damping,
             series,
+            power_halves_w: run::half_means(run, e0 + W_PTO),
+            absorbed_halves_w: run::half_means(run, e0 + W_EXC),
+            stored_drift: run::relative_drift(
+                self.stored_energy(ya),
+                self.stored_energy(yb),
+                yb[e0 + W_EXC] - ya[e0 + W_EXC],
+            ),
             ..Default::default()
         })
     }

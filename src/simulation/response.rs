@@ -81,6 +81,25 @@ pub struct Summary {
     /// Share of the window's generator energy drawn from free-spinning flywheels (thesis
     /// PTO with its converters, section 2.4).
     pub freewheel_share: Option<f64>,
+    /// Whether the run settled: the mean mechanical and absorbed powers of the window's two
+    /// halves agree within [`crate::simulation::run::SETTLE_TOLERANCE`], and the stored energy
+    /// changed by less than that share of the absorbed energy (`None`: not judged; see
+    /// [`crate::simulation::run::settled`]).
+    /// A run that did not is flagged: its mean power is a transient's.
+    pub settled: Option<bool>,
+    /// Mean mechanical power over the window's first and second halves, W (regular waves:
+    /// whole periods each).
+    pub power_halves_w: Option<[f64; 2]>,
+    /// Mean absorbed (excitation) power over the window's halves, W.
+    pub absorbed_halves_w: Option<[f64; 2]>,
+    /// The stored energy's change over the window relative to the energy absorbed in it
+    /// (a flywheel gaining speed without end shows here).
+    pub stored_drift: Option<f64>,
+    /// Energy curtailed over the window by the drivetrain's speed limit (the brake that holds
+    /// a flywheel at its maximum speed), J (thesis PTO only).
+    pub curtailed_energy_j: Option<f64>,
+    /// Time in the window with a flywheel held at its speed limit, s (thesis PTO only).
+    pub time_at_speed_limit_s: Option<f64>,
 }
 
 /// The energy terms of a run from t = 0 to its end, J. With zero initial stored
@@ -177,6 +196,11 @@ pub struct Recorder {
     pub at_start: Option<Vec<f64>>,
     /// State at the window's end.
     pub at_end: Option<Vec<f64>>,
+    /// The time dividing the window into the halves a run's settling is judged by
+    /// ([`Recorder::with_midpoint`]), and the state there.
+    mid: f64,
+    /// State at the window's midpoint.
+    pub at_mid: Option<Vec<f64>>,
     heave: (usize, usize),
     /// (min q₃, max q₃, max |q̇₃|) over the window.
     pub extremes: (f64, f64, f64),
@@ -205,6 +229,8 @@ impl Recorder {
             window,
             at_start: None,
             at_end: None,
+            mid: f64::NAN,
+            at_mid: None,
             heave: (q3, v3),
             extremes: (f64::INFINITY, f64::NEG_INFINITY, 0.0),
             buf: vec![0.0; dim],
@@ -213,6 +239,15 @@ impl Recorder {
             r.at_start = Some(y0.to_vec());
         }
         r
+    }
+
+    /// Also records the state at `t` (the window's midpoint: see [`super::run`]).
+    pub fn with_midpoint(mut self, t: f64) -> Recorder {
+        self.mid = t;
+        if t <= self.times[0] {
+            self.at_mid = Some(self.state(0).to_vec());
+        }
+        self
     }
 
     fn extreme(&mut self, t: f64) {
@@ -240,6 +275,10 @@ impl Recorder {
                     self.at_end = Some(self.buf.clone());
                 }
             }
+        }
+        if self.at_mid.is_none() && self.mid > step.t0 && self.mid <= step.t1 {
+            step.interpolate(self.mid, &mut self.buf);
+            self.at_mid = Some(self.buf.clone());
         }
         if self.dt > 0.0 {
             while self.next <= step.t1 {

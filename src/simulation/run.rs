@@ -69,6 +69,9 @@ pub struct RunRecord<'a> {
     pub window_states: (&'a [f64], &'a [f64]),
     /// The averaging window, cut to the run's end, s.
     pub window: (f64, f64),
+    /// The time dividing the window into the halves settling is judged by
+    /// ([`window_midpoint`]), and the state there (`None` when the run ended before it).
+    pub midpoint: Option<(f64, &'a [f64])>,
     /// The integration's outcome.
     pub outcome: &'a Outcome,
     /// Whether the time series are wanted.
@@ -98,6 +101,16 @@ pub struct PtoReport {
     pub min_taut_tension_n: Option<f64>,
     /// Share of the generator energy drawn from free-spinning flywheels.
     pub freewheel_share: Option<f64>,
+    /// Mean mechanical power over the window's first and second halves, W.
+    pub power_halves_w: Option<[f64; 2]>,
+    /// Mean absorbed (excitation) power over the window's first and second halves, W.
+    pub absorbed_halves_w: Option<[f64; 2]>,
+    /// The change of the stored energy over the window, relative to the energy absorbed in it.
+    pub stored_drift: Option<f64>,
+    /// Energy curtailed by the drivetrain's speed limit over the window, J.
+    pub curtailed_energy_j: Option<f64>,
+    /// Time over the window with a flywheel held at its speed limit, s.
+    pub time_at_speed_limit_s: Option<f64>,
     /// The time series, when kept.
     pub series: Option<Series>,
     /// The thesis PTO's own quantities.
@@ -117,7 +130,8 @@ pub fn run<S: PtoSystem>(
     let (h, vh) = (layout.heave(), layout.heave_velocity());
     let y0 = y.clone();
     let dim = y.len();
-    let mut rec = Recorder::new(dim, config.output_dt_s, 0.0, &y, (a, b), h, vh);
+    let mid = window_midpoint(a, b, info.regular_period);
+    let mut rec = Recorder::new(dim, config.output_dt_s, 0.0, &y, (a, b), h, vh).with_midpoint(mid);
     let mut max_step = config.max_step_s.unwrap_or(f64::INFINITY);
     if let Some(cap) = sys.latched_step_bound(&info) {
         max_step = max_step.min(cap);
@@ -142,6 +156,11 @@ pub fn run<S: PtoSystem>(
         y_end: &y,
         window_states: (&ya, &yb),
         window: (wa, wb),
+        midpoint: rec
+            .at_mid
+            .as_deref()
+            .filter(|_| mid < end_t)
+            .map(|s| (mid, s)),
         outcome: &outcome,
         keep_series: config.keep_series,
     })?;
@@ -218,6 +237,16 @@ pub fn run<S: PtoSystem>(
         retightenings: report.retightenings,
         min_taut_tension_n: report.min_taut_tension_n,
         freewheel_share: report.freewheel_share,
+        settled: settled(
+            report.power_halves_w,
+            report.absorbed_halves_w,
+            report.stored_drift,
+        ),
+        stored_drift: report.stored_drift,
+        power_halves_w: report.power_halves_w,
+        absorbed_halves_w: report.absorbed_halves_w,
+        curtailed_energy_j: report.curtailed_energy_j,
+        time_at_speed_limit_s: report.time_at_speed_limit_s,
     };
     Ok(Response {
         summary,
@@ -226,4 +255,61 @@ pub fn run<S: PtoSystem>(
         outcome,
         thesis: report.thesis,
     })
+}
+
+/// The time that divides the window [a, b] into the halves settling is judged by: its middle,
+/// or in regular waves of period T the whole number of periods nearest below it (halves of
+/// whole periods, so that a periodic steady state's halves have the same mean).
+pub fn window_midpoint(a: f64, b: f64, period: Option<f64>) -> f64 {
+    match period {
+        Some(t) if t > 0.0 => {
+            let n = ((b - a) / t + 1e-9).floor();
+            a + (n / 2.0).floor() * t
+        }
+        _ => 0.5 * (a + b),
+    }
+}
+
+/// The mean rate of accumulator `k` over the window's halves [a, mid] and [mid, b], from the
+/// states at a, mid and b (`None` without a midpoint strictly inside the window).
+pub fn half_means(run: &RunRecord, k: usize) -> Option<[f64; 2]> {
+    let (a, b) = run.window;
+    let (ya, yb) = run.window_states;
+    let (mid, ym) = run.midpoint?;
+    (mid > a && mid < b).then(|| [(ym[k] - ya[k]) / (mid - a), (yb[k] - ym[k]) / (b - mid)])
+}
+
+/// How far apart the mean powers of a window's two halves may be, relative to the larger, for
+/// the run to count as settled ([`settled`]).
+pub const SETTLE_TOLERANCE: f64 = 0.05;
+
+/// Whether a run settled: the mean mechanical and the mean absorbed power of the window's
+/// two halves each agree within [`SETTLE_TOLERANCE`] of the larger, and the stored energy
+/// changed over the window by no more than that share of the energy absorbed in it (`None`
+/// when none of the three is known). The last catches what the halves cannot: a flywheel
+/// whose speed grows steadily while its generator sits at rated power takes the same power
+/// in both halves, and the same excess goes into its store.
+pub fn settled(
+    mech: Option<[f64; 2]>,
+    absorbed: Option<[f64; 2]>,
+    stored_drift: Option<f64>,
+) -> Option<bool> {
+    let close = |h: [f64; 2]| {
+        let scale = h[0].abs().max(h[1].abs());
+        (h[1] - h[0]).abs() <= SETTLE_TOLERANCE * scale
+    };
+    match (mech, absorbed, stored_drift) {
+        (None, None, None) => None,
+        (m, a, d) => Some(
+            m.is_none_or(close)
+                && a.is_none_or(close)
+                && d.is_none_or(|d| d.abs() <= SETTLE_TOLERANCE),
+        ),
+    }
+}
+
+/// (E(b) − E(a)) / W, the stored energy's change over the window relative to the energy `w`
+/// absorbed in it (`None` when nothing was absorbed).
+pub fn relative_drift(e_a: f64, e_b: f64, w: f64) -> Option<f64> {
+    (w.abs() > 0.0).then(|| (e_b - e_a) / w.abs())
 }

@@ -89,7 +89,7 @@ pub const GAP_EPS_M: f64 = 1e-9;
 pub const GAP_TOL_M: f64 = 1e-6;
 
 /// Number of energy accumulators at the end of the state vector.
-const N_ACC: usize = 12;
+const N_ACC: usize = 14;
 // accumulator offsets
 const A_EXC: usize = 0;
 const A_RAD: usize = 1;
@@ -106,6 +106,18 @@ const A_SLACK: usize = 9;
 const A_GEN_FREE: usize = 10;
 /// The plastic loss of the retightening impulses (the wire's; not the PTO's).
 const A_IMPACT_WIRE: usize = 11;
+/// The energy the speed limit's brake takes (curtailed), continuous and impulsive.
+const A_CURT: usize = 12;
+/// Time with a flywheel held at its speed limit.
+const A_LIMIT_TIME: usize = 13;
+
+/// Switches 4 and 5: converter j's speed limit (see the module docs).
+const S_LIMIT: usize = 4;
+/// Number of switching functions.
+const N_SWITCHES: usize = 6;
+
+#[path = "thesis_limit.rs"]
+mod limit;
 
 pub use super::thesis_device::ThesisDevice;
 pub use super::thesis_response::{EnergyAccount, ThesisDetail};
@@ -139,6 +151,8 @@ pub struct ThesisSystem<'a> {
     pub latches: Vec<LatchInterval>,
     /// The retightening impulse's loss in the event being handled, J.
     event_wire_loss: f64,
+    /// The speed limit's brake's impulsive loss in the event being handled, J.
+    event_brake_loss: f64,
     /// Events after which a wire or clutch switch was left on the far side of its crossing.
     pub stale_switches: usize,
     /// The last oscillator position whose gas force was evaluated, and that force, N.
@@ -159,6 +173,7 @@ struct SwitchInputs {
     x: f64,
     length: f64,
     clutch_torque: [f64; 2],
+    brake_torque: [f64; 2],
     x_dot: f64,
     xi_dot: [f64; 2],
     eta: f64,
@@ -171,6 +186,7 @@ impl SwitchInputs {
             x: e.s.x,
             length: e.wk.length,
             clutch_torque: e.acc.clutch_torque,
+            brake_torque: e.acc.brake_torque,
             x_dot: e.s.x_dot,
             xi_dot: e.s.xi_dot,
             eta: e.eta,
@@ -228,6 +244,7 @@ impl<'a> ThesisSystem<'a> {
             event_log: Vec::new(),
             latches: Vec::new(),
             event_wire_loss: 0.0,
+            event_brake_loss: 0.0,
             stale_switches: 0,
             gas_memo: (f64::NAN, f64::NAN),
             last_t: f64::NAN,
@@ -310,6 +327,7 @@ impl<'a> ThesisSystem<'a> {
         match k {
             0 => self.dev.pto.wire_model == WireModel::Slack && mode.taut,
             1 | 2 => self.dev.pto.flywheels && !mode.latched && mode.engaged[k - 1],
+            4 | 5 => self.dev.pto.flywheels && !mode.latched && mode.limited[k - S_LIMIT],
             _ => false,
         }
     }
@@ -338,6 +356,7 @@ impl<'a> ThesisSystem<'a> {
             x: s.x,
             length: wk.length,
             clutch_torque: [f64::NAN; 2],
+            brake_torque: [f64::NAN; 2],
             x_dot: s.x_dot,
             xi_dot: s.xi_dot,
             eta: self.buoy.elevation(t),
@@ -368,6 +387,7 @@ impl<'a> ThesisSystem<'a> {
                         + ENGAGE_EPS_RAD_S
                 }
             }
+            4 | 5 => self.limit_switch(k - S_LIMIT, mode, e.xi_dot, e.brake_torque),
             _ => {
                 if !self.ctl.latches() {
                     1.0
@@ -403,12 +423,25 @@ impl<'a> ThesisSystem<'a> {
 
     /// Stored mechanical energy at `y` in the current mode, J (relative to rest).
     pub fn stored_energy(&self, y: &[f64]) -> f64 {
+        self.stored_energy_in(y, self.mode)
+    }
+
+    /// The mode at time `t`, from the mode log.
+    fn mode_at(&self, t: f64) -> Mode {
+        let i = self.mode_log.partition_point(|(s, _)| *s <= t);
+        self.mode_log
+            .get(i.saturating_sub(1))
+            .map_or(self.mode, |m| m.1)
+    }
+
+    /// Stored mechanical energy at `y` in `mode`, J (relative to rest).
+    fn stored_energy_in(&self, y: &[f64], mode: Mode) -> f64 {
         let n = self.n;
         let q = &y[..n];
         let qd = &y[n..2 * n];
         let mut e = self.buoy.mechanical_energy(y);
         e -= self.dev.pto.pretension * q[self.dev.heave];
-        let (x, xd) = if self.mode.taut && !self.mode.latched {
+        let (x, xd) = if mode.taut && !mode.latched {
             let wk = self.dev.pto.wire.kinematics(q, qd);
             (wk.length - self.dev.pto.wire.rest_length(), wk.rate)
         } else {
@@ -439,7 +472,8 @@ impl<'a> ThesisSystem<'a> {
             return;
         }
         for j in 0..2 {
-            if self.mode.engaged[j] {
+            // a held flywheel's speed is exactly its limit (its rate is zero)
+            if self.mode.engaged[j] && !self.mode.limited[j] {
                 y[self.fw[j]] = self.dev.pto.converters[j].engaged_speed(y[self.xd]);
             }
         }
@@ -503,6 +537,7 @@ impl<'a> ThesisSystem<'a> {
         let beta = quad(self.buoy.inertia_inverse(), n, &wk.w, &wk.w);
         // The impulse pulls the oscillator up: a down converter's flywheel overruns and lets go.
         self.mode.engaged[1] = false;
+        self.mode.limited[1] = false;
         let inv_m = if self.mode.latched {
             0.0
         } else {
@@ -567,6 +602,11 @@ impl<'a> ThesisSystem<'a> {
                 }
             }
         }
+        // A flywheel at its speed limit is held there by the brake, and let go when the brake
+        // would have to drive it (see `limit::settle_limit`).
+        if self.settle_limit(t, y) {
+            return true;
+        }
         // An engaged converter whose clutch the new mode loads backwards (the flywheel would
         // drive the oscillator) is free now; a free one whose flywheel the oscillator has
         // already caught (e.g. a flywheel at rest when a latch lets go with the span moving)
@@ -576,6 +616,7 @@ impl<'a> ThesisSystem<'a> {
             for j in 0..2 {
                 if self.mode.engaged[j] && torque[j] < 0.0 {
                     self.mode.engaged[j] = false;
+                    self.mode.limited[j] = false;
                     return true;
                 }
             }
@@ -609,6 +650,7 @@ impl<'a> ThesisSystem<'a> {
         y[self.xd] = 0.0;
         self.mode.latched = true;
         self.mode.engaged = [false, false];
+        self.mode.limited = [false, false];
         self.latch = Some(l);
         self.latches.push(LatchInterval {
             side: l.side,
@@ -647,7 +689,7 @@ impl HybridSystem for ThesisSystem<'_> {
         dy[self.fw[1]] = e.acc.xi_ddot[1];
         let a = self.acc;
         let xd = e.s.x_dot;
-        let (mut pg, mut pel, mut pg_free) = (0.0, 0.0, 0.0);
+        let (mut pg, mut pel, mut pg_free, mut p_brake) = (0.0, 0.0, 0.0, 0.0);
         if self.dev.pto.flywheels {
             for j in 0..2 {
                 let c = &self.dev.pto.converters[j];
@@ -657,6 +699,7 @@ impl HybridSystem for ThesisSystem<'_> {
                 if mode.latched || !mode.engaged[j] {
                     pg_free += p;
                 }
+                p_brake += e.acc.brake_torque[j] * e.s.xi_dot[j];
             }
         }
         dy[a + A_EXC] = e.p_exc;
@@ -671,16 +714,18 @@ impl HybridSystem for ThesisSystem<'_> {
         dy[a + A_SLACK] = if mode.taut { 0.0 } else { 1.0 };
         dy[a + A_GEN_FREE] = pg_free;
         dy[a + A_IMPACT_WIRE] = 0.0;
+        dy[a + A_CURT] = p_brake;
+        dy[a + A_LIMIT_TIME] = if mode.any_limited() { 1.0 } else { 0.0 };
     }
 
     fn n_switches(&self) -> usize {
-        4
+        N_SWITCHES
     }
 
     fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
         let mode = self.mode;
         let e = self.switch_inputs(t, y, mode, true);
-        for (k, g) in g.iter_mut().enumerate().take(4) {
+        for (k, g) in g.iter_mut().enumerate().take(N_SWITCHES) {
             *g = self.switch_value(k, t, mode, &e);
         }
     }
@@ -697,6 +742,7 @@ impl HybridSystem for ThesisSystem<'_> {
         // Rates for the latch switch only (the release against the elevation, the
         // oscillator's velocity zero); the wire and clutch functions opt out.
         dg[..3].fill(f64::NAN);
+        dg[S_LIMIT..N_SWITCHES].fill(f64::NAN);
         dg[3] = if !self.ctl.latches() {
             0.0
         } else if let Some(l) = &self.latch {
@@ -730,6 +776,7 @@ impl HybridSystem for ThesisSystem<'_> {
         let ke0 = self.kinetic(y);
         let ke0_buoy = self.buoy_kinetic(y);
         self.event_wire_loss = 0.0;
+        self.event_brake_loss = 0.0;
         let before = self.mode;
         match k {
             0 => {
@@ -745,6 +792,7 @@ impl HybridSystem for ThesisSystem<'_> {
                 let j = k - 1;
                 if self.mode.engaged[j] {
                     self.mode.engaged[j] = false;
+                    self.mode.limited[j] = false;
                     self.event_log.push((
                         t,
                         if j == 0 {
@@ -765,6 +813,7 @@ impl HybridSystem for ThesisSystem<'_> {
                     ));
                 }
             }
+            4 | 5 => self.on_limit_event(k - S_LIMIT, t),
             _ => {
                 if let Some(l) = self.latch.take() {
                     if let Some(last) = self.latches.last_mut() {
@@ -802,9 +851,9 @@ impl HybridSystem for ThesisSystem<'_> {
                 break;
             }
         }
-        let mut g = [0.0; 4];
+        let mut g = [0.0; N_SWITCHES];
         self.switches(t, y, &mut g);
-        if g[..3].iter().any(|v| *v < 0.0) {
+        if g[..3].iter().chain(&g[S_LIMIT..]).any(|v| *v < 0.0) {
             self.stale_switches += 1;
         }
         for j in 0..2 {
@@ -819,8 +868,10 @@ impl HybridSystem for ThesisSystem<'_> {
                 self.event_log.push((t, what));
             }
         }
-        let loss = ke0 - self.kinetic(y);
+        // The brake's impulsive hold is curtailed energy, not an impact of the PTO's.
+        let loss = ke0 - self.kinetic(y) - self.event_brake_loss;
         y[self.acc + A_IMPACT] += loss.max(0.0);
+        y[self.acc + A_CURT] += self.event_brake_loss;
         y[self.acc + A_IMPACT_WIRE] += self.event_wire_loss;
         // What the buoy gave up through the wire's impulses, less the wire's own loss, went
         // into the PTO (positions do not jump, so no pretension work is done at an event).
@@ -906,6 +957,7 @@ impl PtoSystem for ThesisSystem<'_> {
             generator: y[a + A_GEN],
             impacts: y[a + A_IMPACT],
             wire_impacts: y[a + A_IMPACT_WIRE],
+            curtailed: y[a + A_CURT],
         };
         // A run whose switches were left past their crossings has a mode sequence no tolerance
         // makes right: refuse it rather than report a number. (A balance that does not close is
@@ -953,6 +1005,15 @@ impl PtoSystem for ThesisSystem<'_> {
                     0.0
                 }
             }),
+            power_halves_w: self.mech_halves(run),
+            absorbed_halves_w: crate::simulation::run::half_means(run, a + A_EXC),
+            stored_drift: crate::simulation::run::relative_drift(
+                self.stored_energy_in(y_tr, self.mode_at(t_tr)),
+                self.stored_energy_in(y_b, self.mode_at(t_b)),
+                y_b[a + A_EXC] - y_tr[a + A_EXC],
+            ),
+            curtailed_energy_j: Some(mean(A_CURT) * window),
+            time_at_speed_limit_s: Some(mean(A_LIMIT_TIME) * window),
             ..Default::default()
         };
         // Extremes of the PTO and the series, from the samples with the mode from the log.
@@ -967,6 +1028,15 @@ impl PtoSystem for ThesisSystem<'_> {
 }
 
 impl ThesisSystem<'_> {
+    /// The mean mechanical power (as `mean_power_mech_w`) over the window's two halves.
+    fn mech_halves(&self, run: &RunRecord) -> Option<[f64; 2]> {
+        let a = self.acc;
+        let h = |k| crate::simulation::run::half_means(run, a + k);
+        let [f, d, g, i, w] = [A_FRIC, A_DAMP, A_GEN, A_IMPACT, A_IMPACT_WIRE].map(h);
+        let (f, d, g, i, w) = (f?, d?, g?, i?, w?);
+        Some([0, 1].map(|k| f[k] + d[k] + g[k] + i[k] - w[k]))
+    }
+
     /// The oscillator's largest |x| and the wire's largest tension over the run, its least
     /// taut tension over the window, and (when kept) the time series, from the recorded
     /// samples with the mode of each from the mode log.
@@ -983,7 +1053,7 @@ impl ThesisSystem<'_> {
         let mut per_dof: Vec<Vec<Vec<f64>>> = (0..5)
             .map(|_| (0..n).map(|_| Vec::with_capacity(m)).collect())
             .collect();
-        const COLS: [&str; 16] = [
+        const COLS: [&str; 18] = [
             "t",
             "eta",
             "x_osc",
@@ -1000,6 +1070,8 @@ impl ThesisSystem<'_> {
             "p_elec",
             "clutch_torque_up",
             "clutch_torque_down",
+            "p_wire",
+            "p_brake",
         ];
         let mut cols: Vec<Vec<f64>> = (0..COLS.len()).map(|_| Vec::with_capacity(m)).collect();
         let mut work: Vec<Vec<f64>> = (0..4).map(|_| Vec::with_capacity(m)).collect();
@@ -1034,7 +1106,12 @@ impl ThesisSystem<'_> {
             } else {
                 (0.0, 0.0)
             };
+            // p_mech: what the converters take (shafts, friction, damping; while latched the
+            // shafts of the free flywheels, the oscillator still); p_wire: the wire's power on
+            // the oscillator, T ẋ_osc (they differ by the PTO's stored power, and by the slack
+            // wire's zero); p_brake: the speed limit's brake, curtailed.
             let p_sinks = (dev.pto.friction + self.mu_damp) * e.s.x_dot * e.s.x_dot + p_shaft;
+            let p_brake: f64 = (0..2).map(|j| e.acc.brake_torque[j] * ys[fw[j]]).sum();
             for (c, v) in cols.iter_mut().zip([
                 t,
                 e.eta,
@@ -1052,6 +1129,8 @@ impl ThesisSystem<'_> {
                 p_elec,
                 e.acc.clutch_torque[0],
                 e.acc.clutch_torque[1],
+                e.acc.tension * e.s.x_dot,
+                p_brake,
             ]) {
                 c.push(v);
             }

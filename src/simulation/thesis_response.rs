@@ -40,6 +40,8 @@ pub struct EnergyAccount {
     pub impacts: f64,
     /// Of `impacts`, lost by the retightening impulses themselves (the wire's share).
     pub wire_impacts: f64,
+    /// Taken by the speed limit's brake (curtailed: into the PTO, not converted).
+    pub curtailed: f64,
 }
 
 impl EnergyAccount {
@@ -52,6 +54,7 @@ impl EnergyAccount {
                 + self.friction
                 + self.damping
                 + self.generator
+                + self.curtailed
                 + self.impacts)
     }
 }
@@ -77,15 +80,15 @@ pub struct ThesisDetail {
 }
 
 impl EnergyAccount {
-    /// The account in the core's terms: the PTO energy is friction + damping + generators,
-    /// the impulse energy the impact losses.
+    /// The account in the core's terms: the PTO energy is friction + damping + generators +
+    /// the speed limit's brake, the impulse energy the impact losses.
     pub fn balance(&self) -> EnergyBalance {
         let mut e = EnergyBalance {
             excitation: self.excitation,
             stored_change: self.stored_change,
             radiation: self.radiated,
             drag: self.drag,
-            pto: self.friction + self.damping + self.generator,
+            pto: self.friction + self.damping + self.generator + self.curtailed,
             impulse: self.impacts,
             residual: 0.0,
         };

@@ -9,7 +9,7 @@
 //! # Ok(()) }
 //! ```
 //!
-//! Format: a header `wecstudy-journal 4`, one `input <sha256> <path>` line per input file
+//! Format: a header `wecstudy-journal 5`, one `input <sha256> <path>` line per input file
 //! (the study file and its BEM data, [`crate::study::provenance`]), then one record a line:
 //! tab-separated fields, `END`, and a checksum (the first 16 hex digits of the SHA-256 of the
 //! line before it). Numbers are written with Rust's shortest round-trip formatting, so a
@@ -28,9 +28,9 @@ use crate::study::sweep::{CellMetrics, CellRecord, Status};
 use crate::{Error, Result};
 
 const MAGIC: &str = "wecstudy-journal";
-const VERSION: &str = "4";
+const VERSION: &str = "5";
 /// Fields of a record, `END` included (the checksum follows).
-const FIELDS: usize = 37;
+const FIELDS: usize = 40;
 /// Hex digits of the per-line checksum.
 const CHECK: usize = 16;
 
@@ -120,6 +120,9 @@ fn fields(r: &CellRecord) -> String {
         opt(r.damping_on_bound),
         opt(r.control_on_bound),
         opt(m.and_then(|m| m.retightenings)),
+        opt(m.and_then(|m| m.curtailed_energy)),
+        opt(m.and_then(|m| m.time_at_speed_limit)),
+        opt(m.and_then(|m| m.settled)),
         "END".into(),
     ];
     debug_assert_eq!(f.len(), FIELDS);
@@ -171,6 +174,9 @@ pub fn decode(line: &str) -> Option<CellRecord> {
             latched_fraction: x(f[21])?,
             slack_fraction: ox(f[22])?,
             retightenings: ou(f[35])?,
+            curtailed_energy: ox(f[36])?,
+            time_at_speed_limit: ox(f[37])?,
+            settled: ob(f[38])?,
             outside_validity_fraction: x(f[23])?,
             threshold_used_m: ox(f[24])?,
             energy_residual: x(f[25])?,

@@ -55,6 +55,14 @@ pub struct CellMetrics {
     pub slack_fraction: Option<f64>,
     /// Retightening impacts of the slack wire in the averaged time (`None` without a wire).
     pub retightenings: Option<u64>,
+    /// Energy the drivetrain's speed limit curtailed in the averaged time, J (the brake that
+    /// holds a flywheel at its maximum speed; `None` without one).
+    pub curtailed_energy: Option<f64>,
+    /// Time in the averaged window with a flywheel held at its speed limit, s.
+    pub time_at_speed_limit: Option<f64>,
+    /// Whether the run settled ([`crate::simulation::run::settled`]): a run that did not has
+    /// a transient's mean power, and its record's message says so.
+    pub settled: Option<bool>,
     /// Fraction of the averaged time the buoy was outside the linear model's validity
     /// (fully submerged or out of the water).
     pub outside_validity_fraction: f64,
@@ -762,6 +770,20 @@ fn record<E: CellEvaluator>(
                     "failed: above the limit of {:.0} % outside the linear model (fully \
                      submerged or out of the water): its power is not a result of this model",
                     100.0 * OUTSIDE_VALIDITY_LIMIT
+                ));
+            }
+            if metrics.settled == Some(false) {
+                note(format!(
+                    "the run did not settle: its window's halves or its stored energy differ by \
+                     more than {:.0} % (a mean power of a transient; lengthen the run or check \
+                     the drivetrain's limits)",
+                    100.0 * crate::simulation::run::SETTLE_TOLERANCE
+                ));
+            }
+            if let Some(t) = metrics.time_at_speed_limit.filter(|t| *t > 0.0) {
+                note(format!(
+                    "speed limit binds {t:.1} s, {:.3} MJ curtailed",
+                    metrics.curtailed_energy.unwrap_or(0.0) / 1e6
                 ));
             }
             if !energy_balance_closes(metrics.energy_residual) {

@@ -9,6 +9,7 @@ mod capytaine;
 mod consistency;
 mod control;
 mod data_quality;
+mod drivetrain;
 mod figures;
 mod fuzz;
 mod hydro;

@@ -472,6 +472,7 @@ fn coupled_mechanics_conserve_power_in_every_mode() {
             taut,
             latched,
             engaged,
+            limited: [false, false],
         };
         // latched and taut: the buoy moves only across the wire (wᵀq̇ = 0)
         let mut qd = qd0;
@@ -555,6 +556,7 @@ fn heave_only_taut_mechanics_is_the_summed_mass_equation() {
         taut: true,
         latched: false,
         engaged: [true, false],
+        limited: [false, false],
     };
     let a = pto.accelerations(mode, &minv, 1, &fb, &wk, &s, pto.gas.force(s.x), 0.0);
     let (f_o, ..) = pto.oscillator_forces(mode.engaged, &s, 0.0);
@@ -1230,44 +1232,68 @@ fn builtin_device_with_pretension(t0_scale: f64) -> Model {
 }
 
 /// Over a periodic steady state (a regular wave, whole periods after the transient) the
-/// energy delivered into the PTO — generator shafts, friction and the PTO's impact losses —
-/// is the wire's dynamic work ∫(T − T0) ẋ_osc plus its impulsive work at the retightenings:
-/// the PTO's stored energy (gas, oscillator, flywheels) returns each period. H 6 m slackens
-/// the wire at the top latches, so the impulsive part is exercised.
+/// energy delivered into the PTO — generator shafts, friction, the PTO's impact losses and
+/// what the speed limit's brake curtails — is the wire's dynamic work ∫(T − T0) ẋ_osc plus
+/// its impulsive work at the retightenings: the PTO's stored energy (gas, oscillator,
+/// flywheels) returns each period. H 6 m without the speed limit slackens the wire at the top
+/// latches, so the impulsive part is exercised; with it (the default) the brake holds the
+/// flywheel at 160 rad/s and the wire stays taut, so the curtailed part is.
 #[test]
 fn test_consistency_of_mechanical_power_with_the_wires_dynamic_work_over_a_periodic_state() {
-    let dev = builtin_device_with_pretension(1.0);
+    let limited = builtin_device_with_pretension(1.0);
+    let mut unlimited_pto = ThesisPtoConfig::default();
+    unlimited_pto.generator.max_speed_rad_s = Some(f64::INFINITY);
+    let unlimited = Model::new(
+        &DeviceConfig {
+            dofs: vec!["heave".into()],
+            pto: PtoConfig::Thesis(unlimited_pto),
+            ..Default::default()
+        },
+        &wecstudy::hydro::HydroData::builtin().unwrap(),
+    )
+    .unwrap();
     let sim = SimulationConfig {
         duration_s: 600.0,
         transient_s: 300.0,
         keep_series: false,
         ..Default::default()
     };
-    for h in [2.26, 6.0] {
+    for (h, dev, name) in [
+        (2.26, &limited, "limited"),
+        (6.0, &unlimited, "unlimited"),
+        (6.0, &limited, "limited"),
+    ] {
         let sea = SeaState::Regular {
             height: h,
             period: 8.0,
         };
-        let r = run(&dev, &sea, &latching(), &sim);
+        let r = run(dev, &sea, &latching(), &sim);
         let (s, d) = (&r.summary, detail(&r));
+        let window = s.window_end_s - s.window_start_s;
+        let curtailed = s.curtailed_energy_j.unwrap() / window;
         let (mech, wire) = (s.mean_power_mech_w, d.mean_power_wire_dynamic_w);
         let retightenings = s.retightenings.unwrap();
         eprintln!(
-            "H {h} m: mech {mech:.1} W, wire dynamic {wire:.1} W, slack {:.4}, {retightenings} \
-             retightenings (wire's own loss {:.0} J), residual {:.2e}",
+            "H {h} m {name}: mech {mech:.1} W + curtailed {curtailed:.1} W, wire dynamic \
+             {wire:.1} W, slack {:.4}, {retightenings} retightenings (wire's own loss {:.0} J), \
+             residual {:.2e}",
             s.slack_fraction.unwrap(),
             d.account.wire_impacts,
             s.energy_residual
         );
         assert!(s.energy_residual < 1e-4, "{:e}", s.energy_residual);
-        if h > 5.0 {
-            assert!(retightenings > 10 && d.account.wire_impacts > 0.0);
+        match (h > 5.0, name) {
+            (true, "unlimited") => {
+                assert!(retightenings > 10 && d.account.wire_impacts > 0.0 && curtailed == 0.0)
+            }
+            (true, _) => assert!(curtailed > 0.1 * mech, "{curtailed} W curtailed"),
+            _ => assert_eq!(curtailed, 0.0),
         }
         // The two differ by the PTO's stored energy over the window, zero on a periodic orbit:
         // what is left is integration error, held to the balance's 1e-4 (measured 5e-6).
         assert!(
-            (mech - wire).abs() < 1e-4 * mech,
-            "H {h} m: mech {mech} W vs wire {wire} W"
+            (mech + curtailed - wire).abs() < 1e-4 * (mech + curtailed),
+            "H {h} m: mech {mech} W + curtailed {curtailed} W vs wire {wire} W"
         );
         // The generator shafts take most of it (friction the rest), the curve 92 % of that.
         assert!(d.mean_power_gen_w < mech && s.mean_power_elec_w.unwrap() < d.mean_power_gen_w);
@@ -1555,7 +1581,8 @@ fn test_consistency_of_each_switch_alone_with_all_switches_at_once() {
         let ctl = Controller::new(&latching(), &ctx).unwrap();
         let mut sys = ThesisSystem::new(thesis(&model), &exc, ctl, 0.0).unwrap();
         let d = sys.dim();
-        let (mut all, mut scratch) = ([f64::NAN; 4], [f64::NAN; 4]);
+        let n = sys.n_switches();
+        let (mut all, mut scratch) = (vec![f64::NAN; n], vec![f64::NAN; n]);
         let mut compared = 0;
         for (i, t) in [3.0, 47.1, 120.6].into_iter().enumerate() {
             let y: Vec<f64> = (0..d)
@@ -1563,11 +1590,19 @@ fn test_consistency_of_each_switch_alone_with_all_switches_at_once() {
                 .collect();
             for taut in [true, false] {
                 for latched in [true, false] {
-                    for engaged in [[false, false], [true, false], [false, true]] {
+                    // the last two: a flywheel held at its speed limit
+                    for (engaged, limited) in [
+                        ([false, false], [false, false]),
+                        ([true, false], [false, false]),
+                        ([false, true], [false, false]),
+                        ([true, false], [true, false]),
+                        ([false, true], [false, true]),
+                    ] {
                         sys.mode = Mode {
                             taut,
                             latched,
                             engaged,
+                            limited,
                         };
                         sys.switches(t, &y, &mut all);
                         for (k, g) in all.iter().enumerate() {
@@ -1584,6 +1619,6 @@ fn test_consistency_of_each_switch_alone_with_all_switches_at_once() {
                 }
             }
         }
-        assert_eq!(compared, 3 * 12 * 4);
+        assert_eq!(compared, 3 * 20 * n);
     }
 }

@@ -88,6 +88,10 @@ impl CellEvaluator for Analytic {
             slack_fraction: None,
             // a count, so that the journal and cells.parquet carry one through a resume
             retightenings: Some((3.0 * a) as u64),
+            // values, so that the journal and cells.parquet carry them through a resume
+            curtailed_energy: Some(1e5 * a),
+            time_at_speed_limit: Some(0.5 * a),
+            settled: Some(true),
             outside_validity_fraction: 0.0,
             threshold_used_m: thr,
             // A stand-in integration error: over the 1e-4 limit where a > 1 m (Hs = 3 m).

@@ -102,10 +102,11 @@ impl Converter {
     }
 
     /// Generator braking torque Pfrac(ξ̇) T_gen(ξ̇), N·m: the controller's torque demand
-    /// J ξ̇ / τ, limited to Pfrac,j of the curve's torque (so to its rated power); without a
-    /// controller time constant, Pfrac,j T_gen(ξ̇) ([2.50–2.51], section 2.4).
+    /// J ξ̇ / τ, limited to Pfrac,j of the curve's torque (so to its rated power) and to the
+    /// generator's maximum torque T_max; without a controller time constant,
+    /// min(Pfrac,j T_gen(ξ̇), T_max) ([2.50–2.51], section 2.4).
     pub fn generator_torque(&self, xi_dot: f64) -> f64 {
-        let cap = self.pfrac * self.generator.torque(xi_dot);
+        let cap = (self.pfrac * self.generator.torque(xi_dot)).min(self.generator.max_torque());
         match self.free_decay_s {
             Some(tau) if xi_dot > 0.0 => cap.min(self.drivetrain.j_fw * xi_dot / tau),
             _ => cap,
@@ -157,7 +158,7 @@ impl Converter {
         if xi_dot <= 0.0 {
             0.0
         } else if self.free_decay_s.is_none() {
-            self.pfrac * self.generator.power(xi_dot)
+            (self.pfrac * self.generator.power(xi_dot)).min(self.generator.max_torque() * xi_dot)
         } else {
             self.generator_torque(xi_dot) * xi_dot
         }

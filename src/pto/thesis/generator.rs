@@ -22,7 +22,7 @@ use crate::{Error, Result};
 /// flat after). The torque T = P/ω is continuous everywhere (T(0) = 0 for n > 1), so the
 /// free flywheel [2.51] slows down smoothly and never reverses.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct PowerCurve {
     /// Rated (maximum) mechanical power drawn from the shaft, W.
     pub rated_power_w: f64,
@@ -32,7 +32,20 @@ pub struct PowerCurve {
     pub exponent: f64,
     /// Electrical efficiency η_el ∈ (0, 1]: P_elec = η_el · P_shaft.
     pub efficiency: f64,
+    /// The drivetrain's maximum shaft speed ω_max, rad/s: a brake holds the flywheel there
+    /// ([`crate::pto::thesis::drivetrain_limit`]). Unset: [`DEFAULT_MAX_SPEED_FACTOR`] × the
+    /// rated speed; `inf`: no limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_speed_rad_s: Option<f64>,
+    /// The generator's maximum torque T_max, N·m: its braking torque never exceeds it. Unset:
+    /// the rated torque P_r/ω_r, the curve's own peak (so it binds only when set lower).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_torque_nm: Option<f64>,
 }
+
+/// The default maximum speed over the rated speed (docs/device.md: a 2:1 constant-power
+/// range; 160 rad/s for the default curve, above the design wave's 128 rad/s peak).
+pub const DEFAULT_MAX_SPEED_FACTOR: f64 = 2.0;
 
 impl Default for PowerCurve {
     fn default() -> Self {
@@ -41,6 +54,8 @@ impl Default for PowerCurve {
             rated_speed_rad_s: 80.0,
             exponent: 2.0,
             efficiency: 0.92,
+            max_speed_rad_s: None,
+            max_torque_nm: None,
         }
     }
 }
@@ -58,6 +73,8 @@ impl PowerCurve {
             rated_speed_rad_s,
             exponent,
             efficiency,
+            max_speed_rad_s: None,
+            max_torque_nm: None,
         };
         c.validate("generator")?;
         Ok(c)
@@ -89,6 +106,25 @@ impl PowerCurve {
                 "must be in (0, 1]",
             ));
         }
+        if let Some(w) = self.max_speed_rad_s
+            && (w.is_nan() || w <= self.rated_speed_rad_s)
+        {
+            return Err(Error::invalid(
+                format!("{prefix}.max_speed_rad_s"),
+                format!(
+                    "must be above the rated speed {} rad/s (or `inf` for no limit), got {w}",
+                    self.rated_speed_rad_s
+                ),
+            ));
+        }
+        if let Some(t) = self.max_torque_nm
+            && !(t.is_finite() && t > 0.0)
+        {
+            return Err(Error::invalid(
+                format!("{prefix}.max_torque_nm"),
+                format!("must be finite and > 0, got {t}"),
+            ));
+        }
         Ok(())
     }
 
@@ -113,6 +149,18 @@ impl PowerCurve {
             let r = omega / self.rated_speed_rad_s;
             self.rated_power_w / self.rated_speed_rad_s * ratio_pow(r, self.exponent - 1.0)
         }
+    }
+
+    /// The maximum shaft speed ω_max, rad/s (`inf`: none).
+    pub fn max_speed(&self) -> f64 {
+        self.max_speed_rad_s
+            .unwrap_or(DEFAULT_MAX_SPEED_FACTOR * self.rated_speed_rad_s)
+    }
+
+    /// The maximum torque T_max, N·m.
+    pub fn max_torque(&self) -> f64 {
+        self.max_torque_nm
+            .unwrap_or(self.rated_power_w / self.rated_speed_rad_s)
     }
 
     /// Electrical power at `omega`, W: η_el · P(ω).

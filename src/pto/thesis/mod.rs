@@ -16,7 +16,8 @@
 //! - [`gas_spring`]: force, energy and stiffness of the gas spring [2.52], charged for balance;
 //! - [`converter`]: the clutched flywheel converters [2.50–2.51, 3.9–3.10], friction [2.54],
 //!   the damping baseline [3.12–3.13];
-//! - [`generator`]: the generator's power curve and efficiency;
+//! - [`generator`]: the generator's power curve and efficiency, its maximum speed and torque;
+//! - [`drivetrain_limit`]: the brake that holds a flywheel at the maximum speed;
 //! - [`wire`]: the wire's exact geometry, taut tension and retightening impact [2.57–2.58, 3.7–3.8];
 //! - [`oscillator`]: the coupled accelerations in every mode, latching as an exact constraint.
 //!
@@ -26,6 +27,7 @@
 //! numbers that say whether the device is physically sensible.
 
 pub mod converter;
+pub mod drivetrain_limit;
 pub mod gas_spring;
 pub mod generator;
 pub mod oscillator;

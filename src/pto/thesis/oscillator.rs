@@ -39,6 +39,9 @@ pub struct Mode {
     pub latched: bool,
     /// Converter 1 (up) and 2 (down) engaged through their one-way clutches.
     pub engaged: [bool; 2],
+    /// An engaged converter's flywheel held at its maximum speed by the brake
+    /// ([`super::drivetrain_limit`]; never set without `engaged`).
+    pub limited: [bool; 2],
 }
 
 impl Mode {
@@ -47,7 +50,13 @@ impl Mode {
         taut: true,
         latched: false,
         engaged: [false, false],
+        limited: [false, false],
     };
+
+    /// Whether a flywheel is held at its speed limit.
+    pub fn any_limited(&self) -> bool {
+        self.limited[0] || self.limited[1]
+    }
 }
 
 /// The PTO's continuous state.
@@ -93,6 +102,9 @@ pub struct Accelerations {
     pub clutch_torque: [f64; 2],
     /// The force holding the latched oscillator, N (0 when unlatched).
     pub latch_force: f64,
+    /// The brake torque holding each flywheel at its maximum speed, N·m (0 unless held;
+    /// included in the clutch torque).
+    pub brake_torque: [f64; 2],
     /// The oscillator's inertia including engaged flywheels, kg.
     pub m_eff: f64,
 }
@@ -179,7 +191,11 @@ impl ThesisPto {
         let m_eff = self.effective_mass(engaged);
         let a_b = quad(minv, n, &wk.w, fb);
         let beta = quad(minv, n, &wk.w, &wk.w);
-        let tension = match (mode.taut, mode.latched) {
+        // A flywheel held at its speed limit holds the oscillator's velocity as a latch
+        // holds it at zero: the span's acceleration is zero while taut.
+        let held =
+            !mode.latched && (engaged[0] && mode.limited[0] || engaged[1] && mode.limited[1]);
+        let tension = match (mode.taut, mode.latched || held) {
             (false, _) => 0.0,
             (true, false) => taut_tension(a_b, beta, wk.kappa, m_eff, f_o),
             (true, true) => latched_tension(a_b, beta, wk.kappa),
@@ -194,6 +210,8 @@ impl ThesisPto {
         }
         let (x_ddot, latch_force) = if mode.latched {
             (0.0, -(f_o + tension))
+        } else if held {
+            (0.0, 0.0)
         } else if mode.taut {
             let mut a = wk.kappa;
             for (i, q) in qdd.iter().enumerate().take(n) {
@@ -205,6 +223,7 @@ impl ThesisPto {
         };
         let mut xi_ddot = [0.0; 2];
         let mut clutch = [0.0; 2];
+        let mut brake = [0.0; 2];
         let mut trans = 0.0;
         for (j, c) in self.converters.iter().enumerate() {
             if !self.flywheels {
@@ -214,6 +233,11 @@ impl ThesisPto {
                 xi_ddot[j] = c.direction.sign() * x_ddot * c.drivetrain.ratio();
                 clutch[j] = c.clutch_torque(s.xi_dot[j], x_ddot);
                 trans += c.transmission_force(s.xi_dot[j], x_ddot);
+                if mode.limited[j] {
+                    brake[j] = super::drivetrain_limit::brake_torque(c, f_o, tension);
+                    clutch[j] += brake[j];
+                    trans -= c.direction.sign() * brake[j] * c.drivetrain.ratio();
+                }
             } else {
                 xi_ddot[j] = c.free_acceleration(s.xi_dot[j]);
             }
@@ -229,6 +253,7 @@ impl ThesisPto {
             transmission_force: trans,
             clutch_torque: clutch,
             latch_force,
+            brake_torque: brake,
             m_eff,
         }
     }
