@@ -222,7 +222,7 @@ fn report(
     if let Some(share) = s.freewheel_share {
         let _ = writeln!(
             o,
-            "flywheels   {:.1} % of the generator energy drawn while the clutch is free",
+            "flywheels   {:.1} % of the generator energy drawn by each generator while its own clutch is free",
             100.0 * share
         );
     }
@@ -287,7 +287,15 @@ fn report(
             a[1] / 1e3,
             100.0 * s.stored_drift.unwrap_or(0.0),
             if settled {
-                format!("settled (within {:.0} %)", 100.0 * SETTLE_TOLERANCE)
+                format!(
+                    "settled (within {:.0} %{})",
+                    100.0 * SETTLE_TOLERANCE,
+                    if r.summary.natural_period_s > 0.0 && matches!(sea, SeaState::Regular { .. }) {
+                        ""
+                    } else {
+                        "; the halves of an irregular record are not judged"
+                    }
+                )
             } else {
                 format!(
                     "NOT settled (apart by more than {:.0} %): the mean power is a transient's; run longer or check the drivetrain's limits",

@@ -81,10 +81,10 @@ pub struct Summary {
     /// Share of the window's generator energy drawn from free-spinning flywheels (thesis
     /// PTO with its converters, section 2.4).
     pub freewheel_share: Option<f64>,
-    /// Whether the run settled: the mean mechanical and absorbed powers of the window's two
-    /// halves agree within [`crate::simulation::run::SETTLE_TOLERANCE`], and the stored energy
-    /// changed by less than that share of the absorbed energy (`None`: not judged; see
-    /// [`crate::simulation::run::settled`]).
+    /// Whether the run settled: the stored energy changed over the window by less than
+    /// [`crate::simulation::run::SETTLE_TOLERANCE`] of the absorbed energy and, in regular
+    /// waves, the mean mechanical and absorbed powers of the window's two halves agree within
+    /// that share (`None`: not judged; see [`crate::simulation::run::settled`]).
     /// A run that did not is flagged: its mean power is a transient's.
     pub settled: Option<bool>,
     /// Mean mechanical power over the window's first and second halves, W (regular waves:

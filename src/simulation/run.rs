@@ -238,6 +238,7 @@ pub fn run<S: PtoSystem>(
         min_taut_tension_n: report.min_taut_tension_n,
         freewheel_share: report.freewheel_share,
         settled: settled(
+            info.regular_period.is_some(),
             report.power_halves_w,
             report.absorbed_halves_w,
             report.stored_drift,
@@ -283,17 +284,27 @@ pub fn half_means(run: &RunRecord, k: usize) -> Option<[f64; 2]> {
 /// the run to count as settled ([`settled`]).
 pub const SETTLE_TOLERANCE: f64 = 0.05;
 
-/// Whether a run settled: the mean mechanical and the mean absorbed power of the window's
-/// two halves each agree within [`SETTLE_TOLERANCE`] of the larger, and the stored energy
-/// changed over the window by no more than that share of the energy absorbed in it (`None`
-/// when none of the three is known). The last catches what the halves cannot: a flywheel
-/// whose speed grows steadily while its generator sits at rated power takes the same power
-/// in both halves, and the same excess goes into its store.
+/// Whether a run settled: the stored energy changed over the window by no more than
+/// [`SETTLE_TOLERANCE`] of the energy absorbed in it, and in `regular` waves the mean
+/// mechanical and the mean absorbed power of the window's two halves (whole periods each)
+/// also agree within that share of the larger (`None` when none of the three is known).
+///
+/// The drift catches what the halves cannot: a flywheel whose speed grows steadily while its
+/// generator sits at rated power takes the same power in both halves, and the same excess
+/// goes into its store. The halves are not judged in irregular seas: two halves of a random
+/// record differ by the sea's own variability (56.2 / 60.4 kW at Hs 2 m, Te 8 s, 800 s
+/// window), not by a transient; they are reported.
 pub fn settled(
+    regular: bool,
     mech: Option<[f64; 2]>,
     absorbed: Option<[f64; 2]>,
     stored_drift: Option<f64>,
 ) -> Option<bool> {
+    let (mech, absorbed) = if regular {
+        (mech, absorbed)
+    } else {
+        (None, None)
+    };
     let close = |h: [f64; 2]| {
         let scale = h[0].abs().max(h[1].abs());
         (h[1] - h[0]).abs() <= SETTLE_TOLERANCE * scale

@@ -102,7 +102,8 @@ const A_ELEC: usize = 6;
 const A_WIRE: usize = 7;
 const A_IMPACT: usize = 8;
 const A_SLACK: usize = 9;
-/// Generator shaft energy drawn from flywheels whose clutch is free.
+/// Generator shaft energy drawn from flywheels whose clutch is free (each generator while its
+/// own clutch is free, the other's clutch whatever it does).
 const A_GEN_FREE: usize = 10;
 /// The plastic loss of the retightening impulses (the wire's; not the PTO's).
 const A_IMPACT_WIRE: usize = 11;
