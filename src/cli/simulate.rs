@@ -254,15 +254,15 @@ fn report(
     let e = &s.energy;
     let _ = writeln!(
         o,
-        "energy      W_exc {:.4e} J = ΔE {:.3e} + W_rad {:.4e} + W_drag {:.4e} + W_pto {:.4e} + W_impact {:.3e} + residual {:.3e} ({:.2e} of W_pto)",
+        "energy      W_exc {:.4e} J = ΔE {:.3e} + W_rad {:.4e} + W_drag {:.4e} + W_pto {:.4e} + W_impact {:.3e}; residual {:.2e} of W_pto ({:+.3e} J)",
         e.excitation,
         e.stored_change,
         e.radiation,
         e.drag,
         e.pto,
         e.impulse,
-        e.residual,
-        s.energy_residual
+        s.energy_residual,
+        e.residual
     );
     if let Some(t) = &r.thesis {
         let a = &t.account;

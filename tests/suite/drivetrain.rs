@@ -172,7 +172,7 @@ fn the_printed_energy_terms_sum_to_the_work_of_the_waves_within_the_residual() {
             .unwrap_or_else(|| panic!("no W_pto line in {text}"));
         eprintln!("{line}\n{split}");
         let n = |l: &str| number_after(line, l);
-        let terms = ["ΔE", "W_rad", "W_drag", "W_pto", "W_impact", "residual"].map(n);
+        let terms = ["ΔE", "W_rad", "W_drag", "W_pto", "W_impact", "of W_pto ("].map(n);
         let w_exc = n("W_exc");
         let sum: f64 = terms.iter().sum();
         // printed to 4–5 significant digits: each term rounds by at most 5e-5 of itself
