@@ -106,7 +106,11 @@ impl Converter {
     /// generator's maximum torque T_max; without a controller time constant,
     /// min(Pfrac,j T_gen(ξ̇), T_max) ([2.50–2.51], section 2.4).
     pub fn generator_torque(&self, xi_dot: f64) -> f64 {
-        let cap = (self.pfrac * self.generator.torque(xi_dot)).min(self.generator.max_torque());
+        let mut cap = self.pfrac * self.generator.torque(xi_dot);
+        // unset, T_max is the curve's own peak, which Pfrac T_gen never exceeds
+        if let Some(t_max) = self.generator.max_torque_nm {
+            cap = cap.min(t_max);
+        }
         match self.free_decay_s {
             Some(tau) if xi_dot > 0.0 => cap.min(self.drivetrain.j_fw * xi_dot / tau),
             _ => cap,
@@ -158,7 +162,10 @@ impl Converter {
         if xi_dot <= 0.0 {
             0.0
         } else if self.free_decay_s.is_none() {
-            (self.pfrac * self.generator.power(xi_dot)).min(self.generator.max_torque() * xi_dot)
+            let p = self.pfrac * self.generator.power(xi_dot);
+            self.generator
+                .max_torque_nm
+                .map_or(p, |t_max| p.min(t_max * xi_dot))
         } else {
             self.generator_torque(xi_dot) * xi_dot
         }
