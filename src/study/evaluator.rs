@@ -217,6 +217,9 @@ impl CellEvaluator for SimulationEvaluator {
             latched_fraction: s.latched_fraction,
             slack_fraction: s.slack_fraction,
             retightenings: s.retightenings.map(|n| n as u64),
+            curtailed_energy: s.curtailed_energy_j,
+            time_at_speed_limit: s.time_at_speed_limit_s,
+            settled: s.settled,
             // Nonlinear hydrostatics answer for a hull under or out of the water.
             outside_validity_fraction: if s.hydrostatics == "nonlinear" {
                 0.0

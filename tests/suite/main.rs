@@ -11,6 +11,7 @@ mod cdp;
 mod consistency;
 mod control;
 mod data_quality;
+mod drivetrain;
 mod figures;
 mod fuzz;
 mod geometry;
