@@ -146,9 +146,9 @@ mod tests {
         assert!(nl.surface_correction(0.3, 0.8).abs() < 1e-6);
         // On the hemisphere it is O(η²): halving η quarters it.
         let (a, b) = (
-            nl.surface_correction(4.5, 0.4),
-            nl.surface_correction(4.5, 0.2),
+            nl.surface_correction(4.5, 0.1),
+            nl.surface_correction(4.5, 0.05),
         );
-        assert!(a.abs() > 0.0 && (a / b - 4.0).abs() < 0.2, "{a} {b}");
+        assert!(a.abs() > 0.0 && (a / b - 4.0).abs() < 0.15, "{a} {b}");
     }
 }
