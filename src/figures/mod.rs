@@ -159,6 +159,10 @@ pub(crate) fn render_both(fig: &impl Drawable, dir: &Path, stem: &str) -> Result
     let size = fig.size();
     let png = dir.join(format!("{stem}.png"));
     let png_tmp = dir.join(format!("{stem}.tmp.png"));
+    // A leftover (or a link planted under the name: removed itself, never written through).
+    if std::fs::symlink_metadata(&png_tmp).is_ok_and(|m| !m.is_dir()) {
+        let _ = std::fs::remove_file(&png_tmp);
+    }
     let drawn = (|| {
         let root = BitMapBackend::new(&png_tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;

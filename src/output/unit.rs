@@ -73,13 +73,15 @@ fn lock(dest: &Path, shared: bool) -> Result<File> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| io(dir, "create", e))?;
     }
-    let mut f = OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
-        .open(&path)
-        .map_err(|e| io(&path, "open the lock", e))?;
+    let mut f = crate::atomic::open_no_follow(
+        OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false),
+        &path,
+        "lock",
+    )?;
     let got = if shared {
         f.try_lock_shared()
     } else {
@@ -119,6 +121,7 @@ fn lock(dest: &Path, shared: bool) -> Result<File> {
 /// new one never arrived, else its shard folders move into the new one; `.old` is removed.
 fn repair(dest: &Path) -> Result<()> {
     let old = sibling(dest, "old");
+    crate::atomic::refuse_link(&old, "previous results being swapped out")?;
     if !old.exists() {
         return Ok(());
     }
@@ -158,16 +161,29 @@ impl Unit {
     pub fn begin(dest: &Path, parent: Option<&Path>, resume: bool) -> Result<Unit> {
         let parent_lock = parent.map(|p| lock(p, true)).transpose()?;
         let own = lock(dest, false)?;
+        // The results folder is replaced at the end, the staging folder emptied now: a link
+        // in either place would hand another folder's content to the removal.
+        crate::atomic::refuse_link(dest, "results folder (it is replaced as a whole)")?;
         repair(dest)?;
         let staging = sibling(dest, "staging");
+        crate::atomic::refuse_link(&staging, "staging folder (it is emptied and renamed)")?;
         if staging.exists() {
+            if !staging.is_dir() {
+                return Err(Error::file(
+                    staging.display(),
+                    "is not a folder: remove it (it is the staging folder of these results)",
+                ));
+            }
             let entries = std::fs::read_dir(&staging).map_err(|e| io(&staging, "list", e))?;
             for e in entries.flatten() {
+                let p = e.path();
+                // The entry's own type: a link is removed itself, never followed.
+                let is_dir = e.file_type().is_ok_and(|t| t.is_dir());
                 if resume && e.file_name() == "journal.tsv" {
+                    crate::atomic::refuse_link(&p, "journal")?;
                     continue;
                 }
-                let p = e.path();
-                let res = if p.is_dir() {
+                let res = if is_dir {
                     std::fs::remove_dir_all(&p)
                 } else {
                     std::fs::remove_file(&p)

@@ -11,7 +11,7 @@
 //! let hydro = HydroData::builtin()?.select_dofs(&[wecstudy::hydro::Dof::Heave])?;
 //! let wave = WaveComponents { omega: vec![0.8], amplitude: vec![1.0], phase: vec![0.0] };
 //! let b = PowerBounds::of_record(&hydro, &wave, true)?.expect("heave only");
-//! assert!(b.radiation_limit_w > 0.0 && b.stroke_limit_w(0.5) > 0.0);
+//! assert!(b.radiation_limit_w.unwrap() > 0.0 && b.stroke_limit_w(0.5) > 0.0);
 //! # Ok(()) }
 //! ```
 //!
@@ -33,22 +33,36 @@
 
 use crate::hydro::{Dof, HydroData};
 use crate::waves::WaveComponents;
-use crate::{Error, Result};
+use crate::Result;
+
+/// The largest share of a record's wave energy (Σ aⱼ² over the components) that components
+/// with B₃₃ ≤ 0 may carry and still be left out of the radiation limit, which is then given
+/// with a note. B₃₃ < 0 is not physical (a body cannot radiate negative power): it is the
+/// BEM solver's error at high or irregular frequencies, where the spectrum carries almost
+/// nothing (the shared WAMIT sphere: B₃₃ = −2 % of its peak at 8.2 rad/s, 10⁻⁸ of a north-sea
+/// record's energy). For an axisymmetric heaving body a component's limit is Jⱼλⱼ/2π (Haskind:
+/// see the tests), so what such components could add is below their share of the energy times
+/// λⱼ/λ_p ≪ 1: under 10⁻⁴ of the limit. Above this share the limit is left empty, with the reason.
+pub const NEGATIVE_DAMPING_ENERGY_SHARE: f64 = 1e-4;
 
 /// The two bounds of a record, before the stroke of a run is known.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PowerBounds {
-    /// Falnes' radiation limit, W.
-    pub radiation_limit_w: f64,
+    /// Falnes' radiation limit, W; `None` when the BEM data's B₃₃ ≤ 0 at components carrying
+    /// more than [`NEGATIVE_DAMPING_ENERGY_SHARE`] of the record (`note` says why).
+    pub radiation_limit_w: Option<f64>,
     /// mean|Ḟ_e| (regular) or its RMS upper bound (irregular), N/s: the stroke bound per
     /// metre of stroke.
     pub excitation_rate_n_per_s: f64,
+    /// What the radiation limit left out, or why it is empty, for the cell's message.
+    pub note: Option<String>,
 }
 
 impl PowerBounds {
     /// The bounds of a heave-only device (`None` when `hydro` has other DOFs: a coupled
     /// DOF can feed heave, and these bounds do not hold) in the wave record `components`;
-    /// `regular` for a single regular wave (exact mean|Ḟ_e|).
+    /// `regular` for a single regular wave (exact mean|Ḟ_e|). Components where the data's
+    /// B₃₃ ≤ 0 never fail it: see [`NEGATIVE_DAMPING_ENERGY_SHARE`].
     pub fn of_record(
         hydro: &HydroData,
         components: &WaveComponents,
@@ -58,15 +72,21 @@ impl PowerBounds {
             return Ok(None);
         }
         let (mut limit, mut rate2, mut rate1) = (0.0, 0.0, 0.0);
+        let (mut energy, mut bad_energy) = (0.0, 0.0);
+        // The components with B₃₃ ≤ 0 (or NaN): how many, their ω range, the most negative B₃₃.
+        let (mut bad, mut w_lo, mut w_hi, mut b_min) = (0usize, f64::INFINITY, 0.0f64, 0.0f64);
         for (&w, &a) in components.omega.iter().zip(&components.amplitude) {
             let f = hydro.excitation_at(w)?[0].norm();
             let b = hydro.damping_at(w)?[(0, 0)];
+            energy += a * a;
             if b.is_nan() || b <= 0.0 {
-                return Err(Error::numerical(format!(
-                    "radiation damping B33 = {b} at ω = {w} rad/s: no radiation limit"
-                )));
+                bad += 1;
+                bad_energy += a * a;
+                (w_lo, w_hi) = (w_lo.min(w), w_hi.max(w));
+                b_min = b_min.min(b);
+            } else {
+                limit += (f * a).powi(2) / (8.0 * b);
             }
-            limit += (f * a).powi(2) / (8.0 * b);
             rate2 += 0.5 * (w * f * a).powi(2);
             rate1 += w * f * a;
         }
@@ -75,12 +95,31 @@ impl PowerBounds {
         } else {
             rate2.sqrt()
         };
+        let share = if energy > 0.0 { bad_energy / energy } else { 0.0 };
+        let (radiation_limit_w, note) = if bad == 0 {
+            (Some(limit), None)
+        } else {
+            let span = if bad == 1 {
+                format!("ω = {w_lo:.4} rad/s")
+            } else {
+                format!("{bad} wave components, ω = {w_lo:.4} … {w_hi:.4} rad/s")
+            };
+            let what = format!(
+                "the BEM data's B33 ≤ 0 (down to {b_min:.4e} kg/s) at {span}, {share:.2e} of \
+                 the record's wave energy"
+            );
+            if share <= NEGATIVE_DAMPING_ENERGY_SHARE {
+                (Some(limit), Some(format!("radiation limit leaves out {what}")))
+            } else {
+                (None, Some(format!("no radiation limit: {what}")))
+            }
+        };
         Ok(Some(PowerBounds {
-            radiation_limit_w: limit,
+            radiation_limit_w,
             excitation_rate_n_per_s: rate,
+            note,
         }))
     }
-
     /// The stroke bound for a run whose largest |heave| was `max_stroke_m`, W.
     pub fn stroke_limit_w(&self, max_stroke_m: f64) -> f64 {
         self.excitation_rate_n_per_s * max_stroke_m
@@ -117,7 +156,7 @@ mod tests {
                 .unwrap();
             let k = w * w / g;
             let j = 0.5 * rho * g * a * a * (0.5 * g / w);
-            let r = b.radiation_limit_w / (j / k);
+            let r = b.radiation_limit_w.unwrap() / (j / k);
             eprintln!("T = {t} s: Falnes limit / (J λ/2π) = {r:.4}");
             assert!((r - 1.0).abs() < 0.05, "T = {t}: ratio {r}");
         }

@@ -156,9 +156,15 @@ impl CellEvaluator for SimulationEvaluator {
             outside_validity_fraction: ((s.submerged_time_s + s.emerged_time_s) / window).min(1.0),
             threshold_used_m: s.threshold_m,
             energy_residual: s.energy_residual,
-            radiation_limit_w: p.bounds.map(|b| b.radiation_limit_w),
-            stroke_limit_w: p.bounds.map(|b| b.stroke_limit_w(s.max_stroke_m)),
+            radiation_limit_w: p.bounds.as_ref().and_then(|b| b.radiation_limit_w),
+            stroke_limit_w: p.bounds.as_ref().map(|b| b.stroke_limit_w(s.max_stroke_m)),
         })
+    }
+
+    /// What the record's radiation limit left out, or why it has none (B₃₃ ≤ 0 in the BEM
+    /// data at some of its components: [`crate::study::bounds`]).
+    fn note(&self, p: &PreparedCell) -> Option<String> {
+        p.bounds.as_ref().and_then(|b| b.note.clone())
     }
 
     /// At the peak period Tp: latching's threshold by the thesis's [2.60] and its duration

@@ -238,6 +238,8 @@ impl Journal {
         }
         let mut done = BTreeMap::new();
         let mut keep = header.clone();
+        // The journal is rewritten and appended to: never through a link.
+        crate::atomic::refuse_link(path, "journal")?;
         if resume && path.exists() {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| Error::file(&name, format!("cannot read: {e}")))?;
@@ -298,10 +300,8 @@ impl Journal {
         }
         // Rewrite the clean part (drops a torn tail), then append.
         crate::atomic::write_atomic(path, keep.as_bytes())?;
-        let file = std::fs::OpenOptions::new()
-            .append(true)
-            .open(path)
-            .map_err(|e| Error::file(&name, format!("cannot open for appending: {e}")))?;
+        let file =
+            crate::atomic::open_no_follow(std::fs::OpenOptions::new().append(true), path, "journal")?;
         Ok((
             done,
             Journal {

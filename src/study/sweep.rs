@@ -137,6 +137,12 @@ pub trait CellEvaluator: Sync {
         params: &Params,
     ) -> Result<CellMetrics>;
 
+    /// A note on a cell's preparation for its record's message (e.g. what its physical
+    /// bounds left out), `None` when there is nothing to say.
+    fn note(&self, _prepared: &Self::Prepared) -> Option<String> {
+        None
+    }
+
     /// A cheap estimate of the optimum of a strategy of kind `kind` in `sea`: its control
     /// parameter and its damping, each in its own unit (`None` where the evaluator has no
     /// model of it; the search then starts mid-span).
@@ -326,25 +332,27 @@ pub fn run_sweep<E: CellEvaluator>(
     // takes steps in proportion to the waves it meets, so the shortest periods go first.
     let mut groups: Vec<Vec<&Cell>> = groups.into_values().collect();
     groups.sort_by(|a, b| a[0].sea.period().total_cmp(&b[0].sea.period()));
-    let fresh: Vec<CellRecord> = groups
-        .par_iter()
-        .flat_map(|group| evaluate_sea_state(study, evaluator, group))
-        .map(|rec| {
-            if let Some(j) = &journal {
-                let res = j
-                    .lock()
-                    .map_err(|_| Error::numerical("journal lock poisoned"))
-                    .and_then(|mut j| j.append(&rec));
-                if let Err(e) = res
-                    && let Ok(mut slot) = journal_error.lock()
-                {
-                    slot.get_or_insert(e);
-                }
+    let fresh: Mutex<Vec<CellRecord>> = Mutex::new(Vec::with_capacity(todo.len()));
+    let finished = |rec: CellRecord| {
+        if let Some(j) = &journal {
+            let res = j
+                .lock()
+                .map_err(|_| Error::numerical("journal lock poisoned"))
+                .and_then(|mut j| j.append(&rec));
+            if let Err(e) = res
+                && let Ok(mut slot) = journal_error.lock()
+            {
+                slot.get_or_insert(e);
             }
-            bar.inc(1);
-            rec
-        })
-        .collect();
+        }
+        bar.inc(1);
+        if let Ok(mut v) = fresh.lock() {
+            v.push(rec);
+        }
+    };
+    groups
+        .par_iter()
+        .for_each(|group| evaluate_sea_state(study, evaluator, group, &finished));
     bar.finish_and_clear();
     if let Some(e) = journal_error.into_inner().ok().flatten() {
         return Err(e);
@@ -354,7 +362,7 @@ pub fn run_sweep<E: CellEvaluator>(
         .into_iter()
         .filter(|(k, _)| wanted.contains(k))
         .collect();
-    for r in fresh {
+    for r in fresh.into_inner().unwrap_or_else(|e| e.into_inner()) {
         all.insert(r.key, r);
     }
     Ok(all.into_values().collect())
@@ -468,66 +476,79 @@ fn tuning_cell(study: &Study, cell: &Cell) -> Option<Cell> {
 /// Evaluates (and tunes) one cell, as the sweep does (a later seed's tuned strategy is tuned
 /// on the first seed's record); never fails: a failure is a record with its reason.
 pub fn evaluate_cell<E: CellEvaluator>(study: &Study, evaluator: &E, cell: &Cell) -> CellRecord {
-    let mut records = evaluate_sea_state(study, evaluator, &[cell]);
+    let records = Mutex::new(Vec::new());
+    evaluate_sea_state(study, evaluator, &[cell], &|r| {
+        if let Ok(mut v) = records.lock() {
+            v.push(r);
+        }
+    });
+    let mut records = records.into_inner().unwrap_or_else(|e| e.into_inner());
     debug_assert_eq!(records.len(), 1);
     records.swap_remove(0)
 }
 
-/// Evaluates the cells of one sea state (any strategies and seeds): each seed's record is
-/// prepared once, and each tuned strategy is tuned once, on the first seed (see
-/// [`tuning_cell`]), also where only its later seeds are asked for (a shard, a resumed run).
+/// Evaluates the cells of one sea state (any strategies and seeds), handing each record to
+/// `done` as soon as it is made. Each tuned strategy is tuned once, on the first seed (see
+/// [`tuning_cell`]), also where only its later seeds are asked for (a shard, a resumed run);
+/// each seed's record is prepared when its cells run and dropped when they are done, so that
+/// a sea state of many seeds holds a few records at a time, never all of them.
 fn evaluate_sea_state<E: CellEvaluator>(
     study: &Study,
     evaluator: &E,
     group: &[&Cell],
-) -> Vec<CellRecord> {
-    let mut seeds: BTreeMap<usize, Cell> = BTreeMap::new();
-    let mut strategies: BTreeMap<usize, Vec<&Cell>> = BTreeMap::new();
+    done: &(dyn Fn(CellRecord) + Sync),
+) {
+    let mut seeds: BTreeMap<usize, Vec<&Cell>> = BTreeMap::new();
+    // Per tuned strategy with a later seed asked for: the first seed's cell it is tuned on.
+    let mut firsts: BTreeMap<usize, Cell> = BTreeMap::new();
     for c in group {
-        seeds.entry(c.key.i_seed).or_insert_with(|| (*c).clone());
+        seeds.entry(c.key.i_seed).or_default().push(c);
         if let Some(first) = tuning_cell(study, c) {
-            seeds.entry(0).or_insert(first);
+            firsts.entry(c.key.strategy).or_insert(first);
         }
-        strategies.entry(c.key.strategy).or_default().push(c);
     }
-    let prepared: BTreeMap<usize, Result<E::Prepared>> = seeds
-        .into_par_iter()
-        .map(|(i, c)| (i, evaluator.prepare(study, &c)))
-        .collect();
-    strategies
-        .into_par_iter()
-        .flat_map(|(_, cells)| {
-            let tuning = cells
-                .iter()
-                .find_map(|c| tuning_cell(study, c))
-                .map(|first| {
-                    let outcome = outcome_of(study, evaluator, &first, &prepared[&0]);
-                    (first, outcome)
-                });
-            let (first, tuning) = match tuning {
-                Some((first, outcome)) => (Some(first), Some(outcome)),
-                None => (None, None),
-            };
-            let mut records: Vec<CellRecord> = cells
-                .par_iter()
-                .filter(|c| first.as_ref().is_none_or(|f| f.key != c.key))
-                .map(|c| {
-                    let p = &prepared[&c.key.i_seed];
-                    let outcome = match &tuning {
-                        Some(t) => at_tuned(study, evaluator, c, p, t),
-                        None => outcome_of(study, evaluator, c, p),
-                    };
-                    record(study, evaluator, c, outcome)
-                })
-                .collect();
-            if let (Some(first), Some(tuning)) = (first, tuning)
-                && cells.iter().any(|c| c.key == first.key)
-            {
-                records.push(record(study, evaluator, &first, tuning));
+    let finish = |c: &Cell, prepared: &Result<E::Prepared>, outcome: Outcome| {
+        let mut rec = record(study, evaluator, c, outcome);
+        if let Some(n) = prepared.as_ref().ok().and_then(|p| evaluator.note(p)) {
+            if !rec.message.is_empty() {
+                rec.message.push_str("; ");
             }
-            records
-        })
-        .collect()
+            rec.message.push_str(&n);
+        }
+        done(rec);
+    };
+    // The first seed: the tunings the later seeds use, and its own cells (a tuned strategy's
+    // cell there is its tuning).
+    let first_cells = seeds.remove(&0).unwrap_or_default();
+    let tunings: BTreeMap<usize, Outcome> =
+        match first_cells.first().copied().or(firsts.values().next()) {
+            None => BTreeMap::new(),
+            Some(c0) => {
+                let prepared = evaluator.prepare(study, c0);
+                let tunings: BTreeMap<usize, Outcome> = firsts
+                    .par_iter()
+                    .map(|(&s, first)| (s, outcome_of(study, evaluator, first, &prepared)))
+                    .collect();
+                first_cells.par_iter().for_each(|c| {
+                    let outcome = match tunings.get(&c.key.strategy) {
+                        Some(t) => t.clone(),
+                        None => outcome_of(study, evaluator, c, &prepared),
+                    };
+                    finish(c, &prepared, outcome);
+                });
+                tunings
+            }
+        };
+    seeds.into_par_iter().for_each(|(_, cells)| {
+        let prepared = evaluator.prepare(study, cells[0]);
+        cells.par_iter().for_each(|c| {
+            let outcome = match tunings.get(&c.key.strategy) {
+                Some(t) => at_tuned(study, evaluator, c, &prepared, t),
+                None => outcome_of(study, evaluator, c, &prepared),
+            };
+            finish(c, &prepared, outcome);
+        });
+    });
 }
 
 /// A later seed's run at the parameters `tuning` found on the first seed (one evaluation).

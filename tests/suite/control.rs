@@ -308,8 +308,8 @@ impl CellEvaluator for ScaledExcitation {
     }
     fn evaluate(&self, p: &Self::Prepared, cell: &Cell, params: &Params) -> Result<CellMetrics> {
         let mut m = self.0.evaluate(&p.0, &scaled(cell), params)?;
-        let b = p.1.bounds.expect("heave only");
-        m.radiation_limit_w = Some(b.radiation_limit_w);
+        let b = p.1.bounds.as_ref().expect("heave only");
+        m.radiation_limit_w = b.radiation_limit_w;
         m.stroke_limit_w = Some(b.stroke_limit_w(m.max_stroke_m));
         Ok(m)
     }
