@@ -71,5 +71,12 @@ impl Error {
     }
 }
 
+/// A number for a message: as Rust writes it when that is short (`8.4`, `-0.0075`), else in
+/// scientific notation (`1e300`, not the 301 digits `{}` would write).
+pub fn num(x: f64) -> String {
+    let s = x.to_string();
+    if s.len() > 24 { format!("{x:e}") } else { s }
+}
+
 /// `Result` with the crate's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;

@@ -38,6 +38,7 @@
 //! Equation numbers in brackets, e.g. [2.48], are the thesis's.
 
 pub mod atomic;
+pub mod input_file;
 pub mod error;
 
 pub mod hydro;

@@ -56,7 +56,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         summary(
             &h,
             args.mass,
-            args.rho.is_none() && !Format::detect(&args.source)?.records_rho()
+            args.rho.is_none()
+                && (!Format::detect(&args.source)?.records_rho()
+                    || h.checks.iter().any(|c| {
+                        c.name == crate::hydro::capytaine::RHO_NOT_IN_SOURCE && !c.passed
+                    }))
         )?
     );
     Ok(())

@@ -28,12 +28,9 @@ pub fn exit_status(records: &[crate::study::CellRecord]) -> anyhow::Result<u8> {
         .collect();
     if !records.is_empty() && failed.len() == records.len() {
         anyhow::bail!(
-            "every cell failed ({}), e.g. {} H={} T={} {}: {}",
+            "every cell failed ({}), e.g. {}: {}",
             records.len(),
-            failed[0].grid,
-            failed[0].hs_m,
-            failed[0].te_s,
-            failed[0].strategy,
+            failed[0].describe(),
             failed[0].message
         );
     }
@@ -63,7 +60,7 @@ pub fn exit_status(records: &[crate::study::CellRecord]) -> anyhow::Result<u8> {
 }
 
 /// Prints what a person wants to see after a sweep; `whole`: the records are the whole study
-/// (print the AEP), not one shard.
+/// (print the AEP), not one shard; `threads` 0 for a merge (which runs nothing).
 pub fn report(
     study: &Study,
     records: &[crate::study::CellRecord],
@@ -77,14 +74,18 @@ pub fn report(
         .filter(|r| r.status == Status::Failed)
         .count();
     let sims: usize = records.iter().map(|r| r.evaluations).sum();
+    // A merge computes nothing: no time or threads to tell.
+    let how = if threads == 0 {
+        "merged".to_string()
+    } else {
+        format!("in {secs:.1} s on {threads} threads")
+    };
     println!(
-        "{}: {} cells ({} failed), {} simulations in {:.1} s on {} threads",
+        "{}: {} cells ({} failed), {} simulations {how}",
         study.name,
         records.len(),
         failed,
         sims,
-        secs,
-        threads
     );
     let m = crate::study::matrix::Matrices::build(study, records);
     for a in m.aep.iter().filter(|_| whole) {
@@ -130,9 +131,6 @@ pub fn report(
         .filter(|r| r.status == Status::Failed)
         .take(5)
     {
-        println!(
-            "  failed: {} H={} T={} {} seed {:?}: {}",
-            r.grid, r.hs_m, r.te_s, r.strategy, r.seed, r.message
-        );
+        println!("  failed: {}: {}", r.describe(), r.message);
     }
 }

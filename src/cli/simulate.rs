@@ -63,6 +63,14 @@ pub struct Args {
 
 /// Runs `wecstudy simulate`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    // Before the run: a folder cannot take the file (the temporary file would be left).
+    if let Some(out) = args.out.as_ref().filter(|o| o.is_dir()) {
+        anyhow::bail!(
+            "{}: `--out` is a folder: give the Parquet file's name (e.g. {})",
+            out.display(),
+            out.join("run.parquet").display()
+        );
+    }
     let file = args.study.display().to_string();
     let text =
         std::fs::read_to_string(&args.study).with_context(|| format!("{file}: cannot read"))?;

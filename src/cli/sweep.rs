@@ -28,14 +28,20 @@ pub struct Args {
     #[arg(long)]
     pub threads: Option<usize>,
     /// Run only part K of N of the cells (1-based), into `<output>/shard-K-of-N/`.
-    #[arg(long)]
-    pub shard: Option<String>,
+    #[arg(long, value_parser = parse_shard)]
+    pub shard: Option<Shard>,
     /// Take the cells already finished from the journal instead of recomputing them.
     #[arg(long)]
     pub resume: bool,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// `--shard K/N`, parsed by clap so that a bad one is a usage error (exit status 2, as
+/// documented), not a failed run.
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    Shard::parse(s).map_err(|e| e.to_string())
 }
 
 /// The worker count for `--threads`: at most the cores this process may use (more only
@@ -56,10 +62,7 @@ pub fn worker_threads(asked: Option<usize>) -> usize {
 
 /// Runs `wecstudy sweep`.
 pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
-    let shard = match &args.shard {
-        Some(s) => Shard::parse(s)?,
-        None => Shard::ALL,
-    };
+    let shard = args.shard.unwrap_or(Shard::ALL);
     // Everything that can be wrong in the file is found here, before any simulation.
     let study = Study::load(&args.study)?;
     let evaluator = crate::study::evaluator::SimulationEvaluator::new(&study)?;
@@ -72,6 +75,7 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
             format!("{} (in {}): use a shorter record", e, study.file),
         )
     })?;
+    warn_size(&study, shard);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(worker_threads(args.threads))
         .build()
@@ -83,6 +87,40 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let secs = t0.elapsed().as_secs_f64();
     report(&study, &records, &files, secs, threads, shard == Shard::ALL);
     exit_status(&records).map(std::process::ExitCode::from)
+}
+
+/// A study of more cells than this is announced with a warning before it starts.
+pub const LARGE_STUDY_CELLS: usize = 100_000;
+
+/// Warns of a study too large to be run by mistake, and of sea states steeper than waves can
+/// be (kept: the matrix's grid is the user's, but each such cell's message says so).
+fn warn_size(study: &Study, shard: Shard) {
+    let cells = shard.select(study.cells());
+    if cells.len() > LARGE_STUDY_CELLS {
+        eprintln!(
+            "wecstudy: warning: {} cells to run ({} strategies, {} seeds): a long run; split it \
+             with --shard K/N (and `merge`), or run fewer seeds or sea states",
+            cells.len(),
+            study.strategies.len(),
+            study.seeds.len()
+        );
+    }
+    let mut steep: Vec<_> = cells
+        .iter()
+        .filter(|c| c.sea.breaking_note().is_some())
+        .map(|c| (c.key.grid, c.key.i_height, c.key.i_period))
+        .collect();
+    steep.sort_unstable();
+    steep.dedup();
+    if let Some(c) = cells.iter().find(|c| c.sea.breaking_note().is_some()) {
+        eprintln!(
+            "wecstudy: warning: {} sea states are steeper than waves can be (e.g. H = {} m, \
+             T = {} s); their cells are noted BEYOND BREAKING",
+            steep.len(),
+            c.sea.height(),
+            c.sea.period()
+        );
+    }
 }
 
 /// Sweeps `shard` of `study` with `evaluator` on the current rayon pool and writes the outputs

@@ -23,11 +23,14 @@
 //! failed) are dropped and reported in the checks; a NaN among real values is an error.
 
 use nalgebra::{DMatrix, DVector};
-use netcdf_reader::{NcFile, NcFormat, NcType};
+use netcdf_reader::{NcFile, NcFormat, NcOpenOptions, NcType};
 use num_complex::Complex64;
 
 use super::{Check, Dof, HydroData, LoadOptions, checks};
 use crate::{Error, Result};
+
+/// The name of the check noting that ρ is not in the dataset (the default is assumed).
+pub const RHO_NOT_IN_SOURCE: &str = "ρ in the source";
 
 /// A variable read as f64 with its dimension names and sizes.
 struct Var {
@@ -164,7 +167,8 @@ impl Dataset<'_> {
 
 /// Opens a NetCDF-3 or NetCDF-4 file, with errors that say what the file is not.
 fn open(path: &str) -> Result<Dataset<'_>> {
-    let bytes = std::fs::read(path).map_err(|e| Error::file(path, format!("cannot read: {e}")))?;
+    let bytes = crate::input_file::read_bytes(path.as_ref())?;
+    let file_len = bytes.len() as u64;
     if !(bytes.starts_with(b"CDF") || bytes.starts_with(b"\x89HDF")) {
         return Err(Error::file(
             path,
@@ -176,7 +180,17 @@ fn open(path: &str) -> Result<Dataset<'_>> {
     } else {
         "NetCDF-4 (HDF5)"
     };
-    let nc = NcFile::from_vec(bytes).map_err(|e| {
+    // A variable is decoded into 8 bytes per value: no declared size may ask for more than the
+    // file could hold, deflate-compressed at its limit of 1032:1 (a sparse HDF5 dimension
+    // declares what it does not store), so that a small file cannot make a huge allocation.
+    // The HDF5 reader holds every read to it (its dataspace may declare more than the
+    // NetCDF dimensions say); the NetCDF dimensions are checked below.
+    let limit = file_len.saturating_mul(1032).saturating_add(1 << 20);
+    let options = NcOpenOptions {
+        max_read_bytes: usize::try_from(limit).unwrap_or(usize::MAX),
+        ..NcOpenOptions::default()
+    };
+    let nc = NcFile::from_owner(bytes, options).map_err(|e| {
         Error::file(
             path,
             format!("not a readable {kind} file: {e} (truncated or damaged?)"),
@@ -188,6 +202,23 @@ fn open(path: &str) -> Result<Dataset<'_>> {
             format!("not a readable {kind} file: {e} (truncated or damaged?)"),
         )
     };
+    for v in nc.variables().map_err(damaged)?.iter() {
+        let dims: Vec<u64> = v.shape();
+        let bytes = dims
+            .iter()
+            .try_fold(8u64, |a, &n| a.checked_mul(n))
+            .unwrap_or(u64::MAX);
+        if bytes > limit {
+            return Err(Error::file(
+                path,
+                format!(
+                    "variable `{}` declares dimensions {dims:?} ({bytes} bytes decoded), more \
+                     than this {file_len}-byte file can hold: damaged or not a Capytaine dataset",
+                    v.name()
+                ),
+            ));
+        }
+    }
     // Variables are read on demand: read every one of them here, so that a file cut short is
     // refused as such even where the part lost holds a variable this reader does not use.
     let vars: Vec<(String, bool)> = nc
@@ -521,6 +552,27 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     let mass_matrix = mass_var.as_ref().map(c_mat).transpose()?;
 
     let mut notes: Vec<Check> = Vec::new();
+    // What the file does not state is assumed, and said (as for WAMIT's ρ).
+    if !ds.has("rho") && opts.rho.is_none() {
+        notes.push(Check {
+            name: RHO_NOT_IN_SOURCE.into(),
+            passed: false,
+            fatal: false,
+            detail: format!(
+                "no `rho` in {file}: the default {rho} kg/m³ is assumed (give rho / --rho)"
+            ),
+        });
+    }
+    if !ds.has("water_depth") && opts.depth.is_none() {
+        notes.push(Check {
+            name: "water depth in the source".into(),
+            passed: false,
+            fatal: false,
+            detail: format!(
+                "no `water_depth` in {file}: deep water is assumed (give depth / --depth)"
+            ),
+        });
+    }
     if !dropped.is_empty() {
         notes.push(Check {
             name: "frequencies with data".into(),

@@ -137,7 +137,7 @@ impl LoadOptions {
             {
                 return Err(Error::invalid(
                     field,
-                    format!("{v} must be a finite number > 0"),
+                    format!("{} must be a finite number > 0", crate::error::num(v)),
                 ));
             }
         }
@@ -225,7 +225,10 @@ pub(crate) fn bracket(xs: &[f64], w: f64, what: &str, source: &str) -> Result<(u
     if n == 0 || !w.is_finite() {
         return Err(Error::invalid(
             "omega",
-            format!("{what}: ω = {w} rad/s cannot be looked up in {source}"),
+            format!(
+                "{what}: ω = {} rad/s cannot be looked up in {source}",
+                crate::error::num(w)
+            ),
         ));
     }
     let (lo, hi) = (xs[0], xs[n - 1]);
@@ -354,6 +357,13 @@ impl Format {
             )),
             _ => {
                 // Sniff: a NetCDF signature, an AQWA header or a Nemoh.cal.
+                // Not opened unless a regular file: a FIFO's open would block.
+                if !path.is_file() {
+                    return Err(Error::file(
+                        source,
+                        "is not a regular file (a device, a FIFO or a socket): give the data file itself",
+                    ));
+                }
                 let mut head = [0u8; 1024];
                 let n = std::fs::File::open(path)
                     .and_then(|mut f| std::io::Read::read(&mut f, &mut head))
@@ -381,11 +391,60 @@ impl Format {
     }
 }
 
+/// The highest wave frequency a dataset may hold, rad/s: deep-water waves of 200 rad/s are
+/// λ = 2πg/ω² = 1.5 mm long, far into capillary waves, where the gravity-wave theory of every
+/// BEM solver does not hold (the shared datasets end at 8.4 and 21 rad/s, the tank-scale COER
+/// float at 80). Beyond it a frequency is a typo (1e4 for 8.4), and the grids sized by the
+/// highest frequency (the radiation kernel's time step π/(4ω_max), the excitation's) would
+/// not fit in memory.
+pub const MAX_OMEGA: f64 = 200.0;
+
+/// The most frequencies a dataset may hold (the shared ones have at most 800).
+pub const MAX_FREQUENCIES: usize = 100_000;
+
+/// The checks every reader's frequencies must pass, whatever the format (run by
+/// [`HydroData::load`]): at least one, at most [`MAX_FREQUENCIES`], each finite, > 0 and at
+/// most [`MAX_OMEGA`], strictly increasing, with one matrix of each kind per frequency.
+pub fn validate_frequencies(h: &HydroData) -> Result<()> {
+    let bad = |m: String| Error::invalid("omega", format!("{}: {m}", h.source));
+    let n = h.omega.len();
+    if n == 0 {
+        return Err(bad("no frequency with data".into()));
+    }
+    if n > MAX_FREQUENCIES {
+        return Err(bad(format!("{n} frequencies, more than {MAX_FREQUENCIES}")));
+    }
+    for (i, &w) in h.omega.iter().enumerate() {
+        if !(w.is_finite() && w > 0.0 && w <= MAX_OMEGA) {
+            return Err(bad(format!(
+                "frequency {} of {n} is ω = {w:e} rad/s: not a wave frequency (must be finite, \
+                 > 0 and at most {MAX_OMEGA} rad/s, λ = 1.5 mm)",
+                i + 1
+            )));
+        }
+        if i > 0 && w <= h.omega[i - 1] {
+            return Err(bad(format!(
+                "frequencies {i} and {} are ω = {:.6} and {w:.6} rad/s: not increasing",
+                i + 1,
+                h.omega[i - 1]
+            )));
+        }
+    }
+    if h.added_mass.len() != n || h.damping.len() != n || h.excitation.len() != n {
+        return Err(bad(format!(
+            "{n} frequencies but {} added-mass, {} damping and {} excitation values",
+            h.added_mass.len(),
+            h.damping.len(),
+            h.excitation.len()
+        )));
+    }
+    Ok(())
+}
+
 /// A text data file's name (its stem, for the dataset's name) and content; an error naming
 /// the file when it cannot be read. Shared by the text readers.
 fn read_named(path: &str) -> Result<(String, String)> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::file(path, format!("cannot read: {e}")))?;
+    let text = crate::input_file::read_text(path.as_ref())?;
     let name = std::path::Path::new(path)
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -402,7 +461,7 @@ impl HydroData {
     /// their name. The checks of [`checks::run`] are run; a fatal failure is an error.
     pub fn load(source: &str, opts: &LoadOptions) -> Result<HydroData> {
         opts.validate()?;
-        match Format::detect(source)? {
+        let h = match Format::detect(source)? {
             Format::Builtin => {
                 builtin::load(source.strip_prefix("builtin:").unwrap_or(builtin::DEFAULT))
             }
@@ -411,7 +470,9 @@ impl HydroData {
             Format::Capytaine => capytaine::read(source, opts),
             Format::Nemoh => nemoh::read(source, opts),
             Format::Aqwa => aqwa::read(source, opts),
-        }
+        }?;
+        validate_frequencies(&h)?;
+        Ok(h)
     }
 
     /// The embedded default buoy (see [`builtin`]).

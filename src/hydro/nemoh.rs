@@ -338,6 +338,16 @@ struct Tec {
 }
 
 fn parse_tec(file: &str, text: &str) -> Result<Tec> {
+    // NEMOH ends every line of a .tec with a line end: a file that stops inside a line was cut
+    // short, and its last number may be cut too (`0.11` of `0.1194817E-04` still reads).
+    if !text.is_empty() && !text.ends_with('\n') {
+        return Err(Error::parse(
+            file,
+            text.lines().count(),
+            "the file ends inside this line (no line end): it was cut short, and the line's \
+             last number may be cut too; copy the file again",
+        ));
+    }
     let mut names: Vec<String> = Vec::new();
     let mut seen_variables = false;
     let mut var_line = 0;
@@ -573,7 +583,7 @@ fn subfolder(dir: &Path, names: &[&str], what: &str) -> Result<PathBuf> {
 }
 
 fn read_text(p: &Path) -> Result<String> {
-    std::fs::read_to_string(p).map_err(|e| Error::file(p.display(), format!("cannot read: {e}")))
+    crate::input_file::read_text(p)
 }
 
 /// True when `head` (the start of a text file) looks like a `Nemoh.cal`.

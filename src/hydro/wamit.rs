@@ -368,9 +368,7 @@ pub fn read_numeric(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         _ => p.to_path_buf(),
     };
     let file = |ext: &str| format!("{}.{ext}", stem.display());
-    let read = |f: &str| {
-        std::fs::read_to_string(f).map_err(|e| Error::file(f, format!("cannot read: {e}")))
-    };
+    let read = |f: &str| crate::input_file::read_text(f.as_ref());
     let f1 = file("1");
     let f3 = if std::path::Path::new(&file("3")).is_file()
         || !std::path::Path::new(&file("2")).is_file()

@@ -113,10 +113,7 @@ pub fn summary_markdown(study: &Study, records: &[CellRecord], m: &Matrices) -> 
             .filter(|r| r.status == Status::Failed)
             .take(50)
         {
-            s.push_str(&format!(
-                "- {} H={} T={} {} seed {:?}: {}\n",
-                r.grid, r.hs_m, r.te_s, r.strategy, r.seed, r.message
-            ));
+            s.push_str(&format!("- {}: {}\n", r.describe(), r.message));
         }
     }
     s

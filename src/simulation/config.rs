@@ -721,7 +721,10 @@ fn positive(field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(field, format!("{v} must be finite and > 0")))
+        Err(Error::invalid(
+            field,
+            format!("{} must be finite and > 0", crate::error::num(v)),
+        ))
     }
 }
 
@@ -729,7 +732,10 @@ fn non_negative(field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(field, format!("{v} must be finite and ≥ 0")))
+        Err(Error::invalid(
+            field,
+            format!("{} must be finite and ≥ 0", crate::error::num(v)),
+        ))
     }
 }
 

@@ -31,25 +31,26 @@
 //! Both hold for the record's long-time mean; over a finite window of length T_w they hold
 //! up to boundary terms of the order of the stored energy over T_w (below 1 % here).
 
+use crate::Result;
 use crate::hydro::{Dof, HydroData};
 use crate::waves::WaveComponents;
-use crate::Result;
 
-/// The largest share of a record's wave energy (Σ aⱼ² over the components) that components
-/// with B₃₃ ≤ 0 may carry and still be left out of the radiation limit, which is then given
-/// with a note. B₃₃ < 0 is not physical (a body cannot radiate negative power): it is the
-/// BEM solver's error at high or irregular frequencies, where the spectrum carries almost
-/// nothing (the shared WAMIT sphere: B₃₃ = −2 % of its peak at 8.2 rad/s, 10⁻⁸ of a north-sea
-/// record's energy). For an axisymmetric heaving body a component's limit is Jⱼλⱼ/2π (Haskind:
-/// see the tests), so what such components could add is below their share of the energy times
-/// λⱼ/λ_p ≪ 1: under 10⁻⁴ of the limit. Above this share the limit is left empty, with the reason.
-pub const NEGATIVE_DAMPING_ENERGY_SHARE: f64 = 1e-4;
+/// The largest part of the radiation limit that wave components where the data's B₃₃ ≤ 0
+/// could add, for them to be left out of it (the limit is then given with a note; above, it is
+/// left empty, with the reason). B₃₃ < 0 is not physical (a body cannot radiate negative
+/// power): it is the BEM solver's error at high or irregular frequencies, where a sea's
+/// spectrum carries little (the shared WAMIT sphere: B₃₃ = −2 % of its peak at 8.2–8.4 rad/s).
+/// What such a component could absorb is estimated with the absorption width λ/2π of an
+/// axisymmetric heaving body (Haskind: |F̂₃|²a²/(8B₃₃) = J/k, see the tests), in deep water
+/// J/k = ρg³a²/(4ω³): short waves carry little power per unit of energy and are absorbed over
+/// a short width, so a component's share of the limit is far below its share of the energy.
+pub const LEFT_OUT_SHARE: f64 = 1e-3;
 
 /// The two bounds of a record, before the stroke of a run is known.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PowerBounds {
-    /// Falnes' radiation limit, W; `None` when the BEM data's B₃₃ ≤ 0 at components carrying
-    /// more than [`NEGATIVE_DAMPING_ENERGY_SHARE`] of the record (`note` says why).
+    /// Falnes' radiation limit, W; `None` when the BEM data's B₃₃ ≤ 0 at components that
+    /// could add more than [`LEFT_OUT_SHARE`] of it (`note` says why).
     pub radiation_limit_w: Option<f64>,
     /// mean|Ḟ_e| (regular) or its RMS upper bound (irregular), N/s: the stroke bound per
     /// metre of stroke.
@@ -62,7 +63,7 @@ impl PowerBounds {
     /// The bounds of a heave-only device (`None` when `hydro` has other DOFs: a coupled
     /// DOF can feed heave, and these bounds do not hold) in the wave record `components`;
     /// `regular` for a single regular wave (exact mean|Ḟ_e|). Components where the data's
-    /// B₃₃ ≤ 0 never fail it: see [`NEGATIVE_DAMPING_ENERGY_SHARE`].
+    /// B₃₃ ≤ 0 never fail it: see [`LEFT_OUT_SHARE`].
     pub fn of_record(
         hydro: &HydroData,
         components: &WaveComponents,
@@ -72,7 +73,9 @@ impl PowerBounds {
             return Ok(None);
         }
         let (mut limit, mut rate2, mut rate1) = (0.0, 0.0, 0.0);
-        let (mut energy, mut bad_energy) = (0.0, 0.0);
+        // The record's wave energy (Σ a²), the left-out components' share of it, and what they
+        // could absorb (J/k, deep water; see LEFT_OUT_SHARE).
+        let (mut energy, mut bad_energy, mut bad_limit) = (0.0, 0.0, 0.0);
         // The components with B₃₃ ≤ 0 (or NaN): how many, their ω range, the most negative B₃₃.
         let (mut bad, mut w_lo, mut w_hi, mut b_min) = (0usize, f64::INFINITY, 0.0f64, 0.0f64);
         for (&w, &a) in components.omega.iter().zip(&components.amplitude) {
@@ -82,6 +85,7 @@ impl PowerBounds {
             if b.is_nan() || b <= 0.0 {
                 bad += 1;
                 bad_energy += a * a;
+                bad_limit += hydro.rho * hydro.g.powi(3) * a * a / (4.0 * w.powi(3));
                 (w_lo, w_hi) = (w_lo.min(w), w_hi.max(w));
                 b_min = b_min.min(b);
             } else {
@@ -95,7 +99,11 @@ impl PowerBounds {
         } else {
             rate2.sqrt()
         };
-        let share = if energy > 0.0 { bad_energy / energy } else { 0.0 };
+        let share = if energy > 0.0 {
+            bad_energy / energy
+        } else {
+            0.0
+        };
         let (radiation_limit_w, note) = if bad == 0 {
             (Some(limit), None)
         } else {
@@ -104,12 +112,16 @@ impl PowerBounds {
             } else {
                 format!("{bad} wave components, ω = {w_lo:.4} … {w_hi:.4} rad/s")
             };
+            let added = bad_limit / limit;
             let what = format!(
-                "the BEM data's B33 ≤ 0 (down to {b_min:.4e} kg/s) at {span}, {share:.2e} of \
-                 the record's wave energy"
+                "the BEM data's B33 ≤ 0 (down to {b_min:.4e} kg/s) at {span}: {share:.2e} of \
+                 the record's wave energy, {added:.2e} of the limit at an absorption width λ/2π"
             );
-            if share <= NEGATIVE_DAMPING_ENERGY_SHARE {
-                (Some(limit), Some(format!("radiation limit leaves out {what}")))
+            if added <= LEFT_OUT_SHARE {
+                (
+                    Some(limit),
+                    Some(format!("radiation limit leaves out {what}")),
+                )
             } else {
                 (None, Some(format!("no radiation limit: {what}")))
             }

@@ -74,7 +74,46 @@ pub enum SeaStateSpec {
     },
 }
 
+/// The steepest regular wave, H/λ: Michell's deep-water breaking limit, 0.142 ≈ 1/7.
+pub const BREAKING_STEEPNESS_REGULAR: f64 = 0.142;
+
 impl SeaStateSpec {
+    /// The sea state's steepness against the limit of waves that can exist, both as H/λ with
+    /// the deep-water wavelength λ = gT²/2π of T (regular) or Tp (irregular): Michell's
+    /// breaking limit [`BREAKING_STEEPNESS_REGULAR`] for a regular wave; for an irregular sea
+    /// the limiting significant steepness S_p = 2πHs/(gTp²) of DNV-RP-C205 (2010) sec. 3.5.5.4,
+    /// 1/15 for Tp ≤ 8 s, 1/25 for Tp ≥ 15 s, linear between (its largest waves break well
+    /// before Hs/λp reaches 1/7). `(steepness, limit)`.
+    pub fn steepness(&self) -> (f64, f64) {
+        let t = self.peak_period();
+        let lambda = 9.81 * t * t / std::f64::consts::TAU;
+        let limit = match self {
+            SeaStateSpec::Regular { .. } => BREAKING_STEEPNESS_REGULAR,
+            SeaStateSpec::Irregular { .. } => {
+                let f = ((t - 8.0) / 7.0).clamp(0.0, 1.0);
+                1.0 / 15.0 + f * (1.0 / 25.0 - 1.0 / 15.0)
+            }
+        };
+        (self.height() / lambda, limit)
+    }
+
+    /// A note for a sea state steeper than waves can be ([`SeaStateSpec::steepness`]): the
+    /// linear model answers there, but no such sea exists; `None` within the limit.
+    pub fn breaking_note(&self) -> Option<String> {
+        let (s, limit) = self.steepness();
+        let what = match self {
+            SeaStateSpec::Regular { .. } => "H/λ",
+            SeaStateSpec::Irregular { .. } => "Hs/λp",
+        };
+        (s > limit).then(|| {
+            format!(
+                "BEYOND BREAKING: steepness {what} = {s:.3} above the limit {limit:.3} of \
+                 waves that can exist (deep water): no such sea, the power is the linear \
+                 model's extrapolation"
+            )
+        })
+    }
+
     /// H or Hs, m.
     pub fn height(&self) -> f64 {
         match *self {
@@ -111,6 +150,22 @@ pub struct CellKey {
     pub strategy: usize,
     /// Index of the seed in `[waves] seeds` (0 for regular waves).
     pub i_seed: usize,
+}
+
+/// For messages: `grid 1, height 3, period 2, strategy 1, seed 1` (1-based positions in the
+/// study's lists), not the struct's Debug text.
+impl std::fmt::Display for CellKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "grid {}, height {}, period {}, strategy {}, seed {}",
+            self.grid + 1,
+            self.i_height + 1,
+            self.i_period + 1,
+            self.strategy + 1,
+            self.i_seed + 1
+        )
+    }
 }
 
 impl CellKey {

@@ -287,7 +287,7 @@ impl Journal {
                         &name,
                         k + 1,
                         format!(
-                            "cell {:?} is recorded a second time (first on line {first}): the \
+                            "cell ({}) is recorded a second time (first on line {first}): the \
                              journal was edited or two runs wrote it; run without --resume",
                             r.key
                         ),
@@ -300,8 +300,11 @@ impl Journal {
         }
         // Rewrite the clean part (drops a torn tail), then append.
         crate::atomic::write_atomic(path, keep.as_bytes())?;
-        let file =
-            crate::atomic::open_no_follow(std::fs::OpenOptions::new().append(true), path, "journal")?;
+        let file = crate::atomic::open_no_follow(
+            std::fs::OpenOptions::new().append(true),
+            path,
+            "journal",
+        )?;
         Ok((
             done,
             Journal {

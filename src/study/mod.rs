@@ -20,7 +20,9 @@ pub mod grid;
 pub mod journal;
 pub mod matrix;
 pub mod occurrence;
+pub mod progress;
 pub mod provenance;
+pub mod records;
 pub mod schema;
 pub mod shards;
 pub mod sweep;
@@ -164,7 +166,8 @@ impl Ctx<'_> {
                     span,
                     &key("name"),
                     format!(
-                        "`{}`: must be non-empty letters, digits, `_` or `-` (it names files)",
+                        "`{}`: must be 1 to {MAX_NAME_LEN} letters, digits, `_` or `-` (it names \
+                         files)",
                         g.name
                     ),
                 );
@@ -320,16 +323,11 @@ impl Ctx<'_> {
     ) -> Result<()> {
         let cx = self;
         let key = |k: &str| format!("strategy[{i}].{k}");
-        if s.name.is_empty()
-            || !s
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-        {
+        if !is_file_name(&s.name) {
             return cx.err(
                 span,
                 &key("name"),
-                "must be non-empty letters, digits, `_` or `-` (it names files)",
+                format!("must be 1 to {MAX_NAME_LEN} letters, digits, `_` or `-` (it names files)"),
             );
         }
         if earlier.iter().any(|o| o.name == s.name) {
@@ -380,7 +378,11 @@ impl Ctx<'_> {
                 value = Some(if kind == StrategyKind::LatchThreshold {
                     let x = *v.get_ref();
                     if !(x.is_finite() && x >= 0.0) {
-                        return cx.err(v.span(), &key(k), format!("must be ≥ 0, got {x}"));
+                        return cx.err(
+                            v.span(),
+                            &key(k),
+                            format!("must be ≥ 0, got {}", crate::error::num(x)),
+                        );
                     }
                     x
                 } else {
@@ -669,7 +671,7 @@ impl Ctx<'_> {
             return self.err(
                 v.span(),
                 key,
-                format!("must be a finite number > 0, got {x}"),
+                format!("must be a finite number > 0, got {}", crate::error::num(x)),
             );
         }
         Ok(x)
@@ -687,13 +689,21 @@ impl Ctx<'_> {
             Axis::List(v) => v.clone(),
             Axis::Range(r) => {
                 if !(r.step > 0.0 && r.step.is_finite()) {
-                    return self.err(a.span(), key, format!("step must be > 0, got {}", r.step));
+                    return self.err(
+                        a.span(),
+                        key,
+                        format!("step must be > 0, got {}", crate::error::num(r.step)),
+                    );
                 }
                 if r.start > r.stop || r.start.is_nan() || r.stop.is_nan() {
                     return self.err(
                         a.span(),
                         key,
-                        format!("start {} is above stop {}", r.start, r.stop),
+                        format!(
+                            "start {} is above stop {}",
+                            crate::error::num(r.start),
+                            crate::error::num(r.stop)
+                        ),
                     );
                 }
                 match grid::expand_range(r.start, r.stop, r.step) {
@@ -710,7 +720,11 @@ impl Ctx<'_> {
                 return self.err(
                     a.span(),
                     key,
-                    format!("values must increase strictly ({} then {})", w[0], w[1]),
+                    format!(
+                        "values must increase strictly ({} then {})",
+                        crate::error::num(w[0]),
+                        crate::error::num(w[1])
+                    ),
                 );
             }
         }
@@ -718,7 +732,10 @@ impl Ctx<'_> {
             return self.err(
                 a.span(),
                 key,
-                format!("values must be finite and > 0, got {x}"),
+                format!(
+                    "values must be finite and > 0, got {}",
+                    crate::error::num(*x)
+                ),
             );
         }
         Ok(values)
@@ -740,15 +757,13 @@ impl Study {
         let raw = StudyFile::parse(text, file)?;
         let cx = Ctx { text, file };
         let name = raw.study.name.get_ref().trim().to_string();
-        if name.is_empty()
-            || !name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-        {
+        if !is_file_name(&name) {
             return cx.err(
                 raw.study.name.span(),
                 "study.name",
-                "must be non-empty letters, digits, `_` or `-` (it names a folder)",
+                format!(
+                    "must be 1 to {MAX_NAME_LEN} letters, digits, `_` or `-` (it names a folder)"
+                ),
             );
         }
         let characteristic_width_m = cx.positive(
@@ -892,10 +907,16 @@ impl Study {
     }
 }
 
-/// Whether `name` can name a file of the results: letters, digits, `_` or `-`, non-empty
-/// (no separator, no `..`).
+/// The longest study, grid or strategy name: a results file is named by a grid and a
+/// strategy together (`capture_width_<grid>_<strategy>.parquet`, and its temporary name
+/// `.<that>.tmp-<pid>`), which must stay under the 255 bytes a file name may have.
+pub const MAX_NAME_LEN: usize = 64;
+
+/// Whether `name` can name a file of the results: 1 to [`MAX_NAME_LEN`] letters, digits, `_`
+/// or `-` (no separator, no `..`).
 fn is_file_name(name: &str) -> bool {
     !name.is_empty()
+        && name.len() <= MAX_NAME_LEN
         && name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
@@ -946,6 +967,13 @@ pub fn resolve_hydro_source(src: &str, study_file: &str) -> std::result::Result<
         }
         return Err(format!(
             "{} is a directory, not a hydrodynamic data file; {EXPECTED}",
+            p.display()
+        ));
+    }
+    // A FIFO would block the read, a device never end it (see crate::input_file).
+    if std::fs::metadata(&p).is_ok_and(|m| !m.is_file()) {
+        return Err(format!(
+            "{} is not a regular file (a device, a FIFO or a socket): give the data file itself",
             p.display()
         ));
     }

@@ -41,8 +41,7 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 impl Input {
     /// Hashes the file at `path`.
     pub fn of_file(path: &Path) -> Result<Input> {
-        let bytes = std::fs::read(path)
-            .map_err(|e| Error::file(path.display(), format!("cannot read: {e}")))?;
+        let bytes = crate::input_file::read_bytes(path)?;
         Ok(Input {
             path: path.display().to_string(),
             sha256: sha256_hex(&bytes),

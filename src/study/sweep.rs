@@ -19,17 +19,17 @@
 //! function of the study, recomputed wherever a later seed needs it).
 
 use std::collections::BTreeMap;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::control::Strategy;
-use crate::simulation::response::energy_balance_closes;
 use crate::study::grid::{Cell, CellKey, SeaStateSpec, Shard};
 use crate::study::journal::Journal;
+use crate::study::progress::Progress;
+pub use crate::study::records::merge_records;
+use crate::study::records::record;
 use crate::study::schema::{BoundScale, GridKind, Objective, StrategyKind};
 use crate::study::tuning::{JointSpec, TuneSpec, maximise, maximise_joint};
 use crate::study::{ParamSpec, StrategySpec, Study};
@@ -250,6 +250,15 @@ pub struct CellRecord {
 }
 
 impl CellRecord {
+    /// The cell for a person: `iec H=2 T=8 phase_control seed 1` (no seed for regular waves).
+    pub fn describe(&self) -> String {
+        let seed = self.seed.map(|s| format!(" seed {s}")).unwrap_or_default();
+        format!(
+            "{} H={} T={} {}{seed}",
+            self.grid, self.hs_m, self.te_s, self.strategy
+        )
+    }
+
     /// Capture width P/J, m, of the study's objective power.
     pub fn capture_width_m(&self, objective: Objective) -> Option<f64> {
         let p = self.metrics?.power(objective).ok()?;
@@ -266,7 +275,7 @@ pub struct SweepOptions {
     pub journal: Option<PathBuf>,
     /// Take finished cells from the journal instead of recomputing them.
     pub resume: bool,
-    /// Show a progress bar (only when stderr is a terminal).
+    /// Show the progress: a bar on a terminal, else plain lines ([`Progress`]).
     pub progress: bool,
     /// Stop after this many newly evaluated cells (for interrupting on purpose, e.g. tests).
     pub max_new_cells: Option<usize>,
@@ -306,16 +315,7 @@ pub fn run_sweep<E: CellEvaluator>(
     if let Some(n) = opts.max_new_cells {
         todo.truncate(n);
     }
-    let bar = if opts.progress && std::io::stderr().is_terminal() {
-        ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr())
-    } else {
-        ProgressBar::hidden()
-    };
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} cells  {per_sec}  ETA {eta}  {msg}")
-    {
-        bar.set_style(style);
-    }
+    let bar = Progress::new(todo.len(), opts.progress);
     let journal_error: Mutex<Option<Error>> = Mutex::new(None);
     // One task per sea state: its preparations (the wave record and excitation of each seed)
     // are shared by its strategies, and a tuned strategy's parameters, tuned on the first
@@ -345,7 +345,7 @@ pub fn run_sweep<E: CellEvaluator>(
                 slot.get_or_insert(e);
             }
         }
-        bar.inc(1);
+        bar.inc();
         if let Ok(mut v) = fresh.lock() {
             v.push(rec);
         }
@@ -353,7 +353,7 @@ pub fn run_sweep<E: CellEvaluator>(
     groups
         .par_iter()
         .for_each(|group| evaluate_sea_state(study, evaluator, group, &finished));
-    bar.finish_and_clear();
+    bar.finish();
     if let Some(e) = journal_error.into_inner().ok().flatten() {
         return Err(e);
     }
@@ -454,7 +454,8 @@ pub const ESTIMATE_STEP: f64 = 0.15;
 /// What a cell's tuning (or its one evaluation) gave: its parameters, what was measured
 /// there, the evaluations made, and whether the control parameter and the damping sit on a
 /// bound of their search (`None` where not tuned). The error is the record's message.
-type Outcome = std::result::Result<(Params, CellMetrics, usize, [Option<bool>; 2]), String>;
+pub(crate) type Outcome =
+    std::result::Result<(Params, CellMetrics, usize, [Option<bool>; 2]), String>;
 
 /// The cell of the study's first seed that `cell`'s tuned parameters come from: `None` when
 /// its strategy is not tuned or `cell` is on the first seed. A strategy is tuned once per sea
@@ -680,151 +681,4 @@ fn tune<E: CellEvaluator>(
         }
     }
     .map_err(|e| e.to_string())
-}
-
-/// The record of a cell from its outcome, with the notes its measurements call for.
-fn record<E: CellEvaluator>(
-    study: &Study,
-    evaluator: &E,
-    cell: &Cell,
-    outcome: Outcome,
-) -> CellRecord {
-    let strategy = &study.strategies[cell.key.strategy];
-    let grid = &study.grids[cell.key.grid];
-    let mut rec = CellRecord {
-        key: cell.key,
-        grid: grid.name.clone(),
-        wave_kind: grid.kind,
-        hs_m: cell.sea.height(),
-        te_s: cell.sea.period(),
-        tp_s: cell.sea.peak_period(),
-        strategy: strategy.name.clone(),
-        seed: cell.seed,
-        duration_s: study.simulation.duration_s,
-        damping_n_s_per_m: None,
-        latch_threshold_m: None,
-        latch_duration_s: None,
-        metrics: None,
-        wave_power_flux_w_per_m: evaluator.wave_power_flux(&cell.sea),
-        evaluations: 0,
-        on_bound: None,
-        damping_on_bound: None,
-        control_on_bound: None,
-        status: Status::Failed,
-        message: String::new(),
-    };
-    match outcome {
-        Ok((params, metrics, evaluations, [control_on_bound, damping_on_bound])) => {
-            // A switching strategy without its own damping uses the ideal PTO's.
-            let pto_damping = match &study.device.pto {
-                crate::simulation::PtoConfig::Ideal(p) => Some(p.damping_n_s_per_m),
-                _ => None,
-            };
-            match params {
-                Strategy::LinearDamping { damping_n_s_per_m } => {
-                    rec.damping_n_s_per_m = Some(damping_n_s_per_m)
-                }
-                Strategy::LatchThreshold { threshold_m, .. } => {
-                    rec.latch_threshold_m = threshold_m.or(metrics.threshold_used_m)
-                }
-                Strategy::LatchDuration { duration_s, .. }
-                | Strategy::DeclutchDuration { duration_s, .. } => {
-                    rec.latch_duration_s = Some(duration_s)
-                }
-                Strategy::None => {}
-            }
-            if params.latches() || matches!(params, Strategy::DeclutchDuration { .. }) {
-                rec.damping_n_s_per_m = params.engaged_damping().or(pto_damping);
-            }
-            let on_bound = match (control_on_bound, damping_on_bound) {
-                (None, None) => None,
-                (a, b) => Some(a.unwrap_or(false) || b.unwrap_or(false)),
-            };
-            rec.metrics = Some(metrics);
-            rec.evaluations = evaluations;
-            rec.on_bound = on_bound;
-            rec.damping_on_bound = damping_on_bound;
-            rec.control_on_bound = control_on_bound;
-            rec.status = Status::Ok;
-            if on_bound == Some(true) {
-                rec.message = "tuned optimum on a bound of the search".to_string();
-            }
-            let mut note = |text: String| {
-                if !rec.message.is_empty() {
-                    rec.message.push_str("; ");
-                }
-                rec.message.push_str(&text);
-            };
-            if metrics.outside_validity_fraction > 0.0 {
-                note(format!(
-                    "buoy outside the linear model's validity {:.1} % of the time",
-                    100.0 * metrics.outside_validity_fraction
-                ));
-            }
-            if let Some(v) = metrics.bound_violation() {
-                note(v);
-            }
-            let finite = [
-                Some(metrics.mean_power_mech_w),
-                metrics.mean_power_elec_w,
-                Some(metrics.max_stroke_m),
-                Some(metrics.energy_residual),
-            ]
-            .into_iter()
-            .flatten()
-            .all(f64::is_finite);
-            if !finite {
-                rec.status = Status::Failed;
-                note("a measured value is not finite (NaN or infinite)".to_string());
-            }
-            if metrics.outside_validity_fraction > OUTSIDE_VALIDITY_LIMIT {
-                rec.status = Status::Failed;
-                note(format!(
-                    "failed: above the limit of {:.0} % outside the linear model (fully \
-                     submerged or out of the water): its power is not a result of this model",
-                    100.0 * OUTSIDE_VALIDITY_LIMIT
-                ));
-            }
-            if !energy_balance_closes(metrics.energy_residual) {
-                note(format!(
-                    "energy balance closes only to {:.1e} of the absorbed energy (integration \
-                     error: tighten simulation.rtol)",
-                    metrics.energy_residual
-                ));
-            }
-        }
-        Err(e) => rec.message = e,
-    }
-    rec
-}
-
-/// Joins the records of several shards: refuses a cell that appears twice, or cells that are
-/// not the study's; returns them sorted by key. Completeness is checked by the caller
-/// (which knows which shards it read).
-pub fn merge_records(study: &Study, parts: Vec<Vec<CellRecord>>) -> Result<Vec<CellRecord>> {
-    let wanted: std::collections::BTreeSet<CellKey> = study.cells().iter().map(|c| c.key).collect();
-    let mut all: BTreeMap<CellKey, CellRecord> = BTreeMap::new();
-    for (i, part) in parts.into_iter().enumerate() {
-        for r in part {
-            if !wanted.contains(&r.key) {
-                return Err(Error::invalid(
-                    "merge",
-                    format!(
-                        "part {}: cell {:?} is not in the study `{}`",
-                        i + 1,
-                        r.key,
-                        study.name
-                    ),
-                ));
-            }
-            let key = r.key;
-            if all.insert(key, r).is_some() {
-                return Err(Error::invalid(
-                    "merge",
-                    format!("cell {key:?} appears twice (part {})", i + 1),
-                ));
-            }
-        }
-    }
-    Ok(all.into_values().collect())
 }

@@ -1,8 +1,10 @@
 //! Fuzzing the readers with mutations of real inputs: the shared WAMIT and Capytaine files
 //! through `HydroData::load` (the public entry point, whatever reader sits behind it), and the
 //! shipped study files through `Study::parse`. Each mutant is truncated, has bytes flipped,
-//! a number edited (NaN, ∞, a sign, a power of ten, cut digits), or lines deleted or
-//! duplicated. A reader must then return within a time limit, without panicking, either data
+//! a number edited (NaN, ∞, a sign, a power of ten, cut digits, 1e4 / 1e8 / 1e300), a
+//! frequency edited (the first column of a line: ω or a period made absurd), a declared size
+//! raised (a NetCDF dimension or an HDF5 extent declared 10⁷ or more, the data unchanged), or
+//! lines deleted or duplicated; and every reader is given a FIFO and `/dev/zero`. A reader must then return within a time limit, without panicking, either data
 //! or an error that says where the problem is (it names the file, or the field).
 //!
 //! The cases are seeded (a failure prints the seed and the mutation, and is reproduced by
@@ -45,7 +47,9 @@ fn base_seed() -> u64 {
 fn mutate(bytes: &[u8], rng: &mut ChaCha8Rng) -> (Vec<u8>, String) {
     let mut b = bytes.to_vec();
     let n = b.len().max(1);
-    match rng.random_range(0..6u32) {
+    match rng.random_range(0..8u32) {
+        6 => frequency_edit(&b, rng),
+        7 => declared_size(&b, rng),
         0 => {
             let at = rng.random_range(0..n);
             b.truncate(at);
@@ -133,7 +137,10 @@ fn number_edit(b: &[u8], rng: &mut ChaCha8Rng) -> (Vec<u8>, String) {
     }
     let s = spans[rng.random_range(0..spans.len())].clone();
     let old = &text[s.clone()];
-    let new = match rng.random_range(0..7u32) {
+    let new = match rng.random_range(0..10u32) {
+        7 => "1e4".to_string(),
+        8 => "1e8".to_string(),
+        9 => "1e300".to_string(),
         0 => "NaN".to_string(),
         1 => "inf".to_string(),
         2 => format!("-{old}"),
@@ -145,6 +152,72 @@ fn number_edit(b: &[u8], rng: &mut ChaCha8Rng) -> (Vec<u8>, String) {
     let out = format!("{}{new}{}", &text[..s.start], &text[s.end..]);
     let line = text[..s.start].matches('\n').count() + 1;
     (out.into_bytes(), format!("line {line}: `{old}` → `{new}`"))
+}
+
+/// Replaces the first number of a random line (the frequency, or WAMIT's period, in the
+/// readers' tables) by an absurd one; binary files get a declared size raised instead.
+fn frequency_edit(b: &[u8], rng: &mut ChaCha8Rng) -> (Vec<u8>, String) {
+    let Ok(text) = std::str::from_utf8(b) else {
+        return declared_size(b, rng);
+    };
+    let lines: Vec<&str> = text.split_inclusive('\n').collect();
+    let numbered: Vec<usize> = (0..lines.len())
+        .filter(|&i| {
+            lines[i]
+                .split_whitespace()
+                .next()
+                .is_some_and(|t| t.parse::<f64>().is_ok())
+        })
+        .collect();
+    if numbered.is_empty() {
+        return (b.to_vec(), "no line starting with a number".into());
+    }
+    let i = numbered[rng.random_range(0..numbered.len())];
+    let old = lines[i].split_whitespace().next().unwrap_or_default();
+    let new = ["1e4", "1e8", "1e300", "6.283185E-300", "1e-8", "0", "-8.4"][rng.random_range(0..7)];
+    let mut out: String = lines[..i].concat();
+    out.push_str(&lines[i].replacen(old, new, 1));
+    out.push_str(&lines[i + 1..].concat());
+    (
+        out.into_bytes(),
+        format!("line {}: first number `{old}` → `{new}`", i + 1),
+    )
+}
+
+/// Raises one declared size of a NetCDF file, its data left as they are: a NetCDF-3
+/// dimension's length in the header (4 bytes, big endian), or an HDF5 dataspace extent
+/// (`declare_extent`, with the headers' checksums made good). Text files are left alone.
+fn declared_size(b: &[u8], rng: &mut ChaCha8Rng) -> (Vec<u8>, String) {
+    let sizes: Vec<u64> = netcdf_reader::NcFile::from_bytes(b)
+        .ok()
+        .and_then(|nc| {
+            nc.dimensions()
+                .ok()
+                .map(|d| d.iter().map(|d| d.size).collect::<Vec<u64>>())
+        })
+        .unwrap_or_default()
+        .into_iter()
+        .filter(|&s| s >= 2)
+        .collect();
+    if sizes.is_empty() {
+        return (b.to_vec(), "no declared size to raise".into());
+    }
+    let from = sizes[rng.random_range(0..sizes.len())];
+    let to = [10_000_000u64, 1 << 31, u32::MAX as u64][rng.random_range(0..3)];
+    let what = format!("a declared size {from} → {to}");
+    if b.starts_with(b"\x89HDF") {
+        return (crate::reliability_data::declare_extent(b, from, to), what);
+    }
+    let mut out = b.to_vec();
+    let head = out.len().min(8192);
+    let pat = (from as u32).to_be_bytes();
+    match out[..head].windows(4).position(|w| w == pat) {
+        Some(i) => {
+            out[i..i + 4].copy_from_slice(&(to as u32).to_be_bytes());
+            (out, format!("{what} at byte {i}"))
+        }
+        None => (out, "no declared size found in the header".into()),
+    }
 }
 
 /// Runs `f` on another thread; `Err` for a panic or when it exceeds [`TIME_LIMIT`].
@@ -350,5 +423,93 @@ fn mutated_study_files_validate_or_fail_clearly_in_bounded_time() {
     assert!(
         rejected > 0,
         "no mutation was rejected: the harness is not biting"
+    );
+}
+
+#[test]
+fn every_reader_refuses_a_fifo_or_dev_zero_in_bounded_time() {
+    let Some(d) = common::shared_data() else {
+        return;
+    };
+    // Each reader's entry point, then the file in it replaced by a FIFO or a link to /dev/zero
+    // (the old readers blocked on the first and read the second until the memory ran out).
+    let cases: [(&str, &[&str], &str); 5] = [
+        (
+            "wamit/sphere_r5_h50",
+            &["sphere.1", "sphere.3", "sphere.hst"],
+            "sphere",
+        ),
+        ("wamit/cylinder", &["cyl.out"], "cyl.out"),
+        (
+            "capytaine/sphere_r5_h50",
+            &["sphere_hydrodynamics.nc"],
+            "sphere_hydrodynamics.nc",
+        ),
+        ("aqwa/sphere", &["sphere.AH1"], "sphere.AH1"),
+        ("nemoh/v2.3/sphere", &[], "."),
+    ];
+    let mut n = 0;
+    let t0 = Instant::now();
+    for (folder, files, entry) in cases {
+        let targets: Vec<String> = if files.is_empty() {
+            [
+                "Nemoh.cal",
+                "Results/RadiationCoefficients.tec",
+                "Mesh/KH.dat",
+            ]
+            .map(String::from)
+            .to_vec()
+        } else {
+            files.iter().map(|s| s.to_string()).collect()
+        };
+        for target in &targets {
+            for special in ["fifo", "zero"] {
+                let dir = common::temp_dir(&format!("fuzz-special-{n}"));
+                n += 1;
+                let src = d.join(folder);
+                let ok = std::process::Command::new("cp")
+                    .arg("-r")
+                    .arg(format!("{}/.", src.display()))
+                    .arg(&dir)
+                    .status()
+                    .unwrap()
+                    .success();
+                assert!(ok);
+                let _ = std::process::Command::new("chmod")
+                    .args(["-R", "u+w"])
+                    .arg(&dir)
+                    .status();
+                let f = dir.join(target);
+                std::fs::remove_file(&f).unwrap();
+                if special == "fifo" {
+                    assert!(
+                        std::process::Command::new("mkfifo")
+                            .arg(&f)
+                            .status()
+                            .unwrap()
+                            .success()
+                    );
+                } else {
+                    std::os::unix::fs::symlink("/dev/zero", &f).unwrap();
+                }
+                let path = dir.join(entry).display().to_string();
+                let r = bounded(move || {
+                    HydroData::load(&path, &LoadOptions::default()).map(|h| h.n_dofs())
+                });
+                let ctx = format!("{folder}/{target} as a {special}");
+                match r {
+                    Err(e) => panic!("{ctx}: {e}"),
+                    Ok(Ok(_)) => panic!("{ctx}: accepted"),
+                    Ok(Err(e)) => {
+                        let msg = e.to_string();
+                        assert!(msg.contains("not a regular file"), "{ctx}: {msg}");
+                    }
+                }
+            }
+        }
+    }
+    eprintln!(
+        "fuzz special files: {n} cases refused in {:.2?}",
+        t0.elapsed()
     );
 }

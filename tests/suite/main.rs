@@ -18,6 +18,8 @@ mod nemoh_aqwa;
 mod pto;
 mod radiation;
 mod reliability;
+mod reliability_data;
+mod reliability_files;
 mod simulation;
 mod study;
 mod waves;

@@ -143,16 +143,22 @@ for t in $(seq 1 "$SHARDS"); do
   [ -f "$WORK/slurm/results/$NAME/shard-$t-of-$SHARDS/cells.parquet" ] || fail "shard $t did not finish"
   grep -h "cells" "$WORK"/slurm/shard-$t-*.log | head -1
 done
-reason=$(scontrol show job "$MERGE" 2>/dev/null | grep -o 'Reason=[A-Za-z_]*' | cut -d= -f2 || true)
-echo "merge job $MERGE: Reason=$reason $(scontrol show job "$MERGE" | grep -o 'Dependency=[^ ]*' || true)"
-if [ "$reason" = DependencyNeverSatisfied ]; then
-  echo "every shard finished: clearing the merge's dependency"
-  scontrol update JobId="$MERGE" Dependency=
-fi
+# Polled, not read once: slurmctld re-evaluates dependencies on its own schedule, so the
+# reason can still be `Dependency` when the last task has just ended and turn into
+# DependencyNeverSatisfied seconds later (read once, the loop below then waited its full hour).
 st=
+cleared=
 for _ in $(seq 3600); do
-  st=$(scontrol show job "$MERGE" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | cut -d= -f2 || true)
+  job=$(scontrol show job "$MERGE" 2>/dev/null || true)
+  st=$(printf '%s\n' "$job" | grep -o 'JobState=[A-Z_]*' | cut -d= -f2 || true)
+  reason=$(printf '%s\n' "$job" | grep -o 'Reason=[A-Za-z_]*' | cut -d= -f2 || true)
   case "$st" in COMPLETED|FAILED|CANCELLED|TIMEOUT|"") break;; esac
+  if [ -z "$cleared" ] && [ "$reason" = DependencyNeverSatisfied ]; then
+    echo "merge job $MERGE: Reason=$reason $(printf '%s\n' "$job" | grep -o 'Dependency=[^ ]*' || true)"
+    echo "every shard finished: clearing the merge's dependency"
+    scontrol update JobId="$MERGE" Dependency=
+    cleared=1
+  fi
   sleep 1
 done
 scontrol show job "$MERGE" 2>/dev/null | grep -o 'JobId=[0-9]*\|JobState=[A-Z_]*\|ExitCode=[0-9:]*' | tr '\n' ' ' || true; echo
