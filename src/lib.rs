@@ -58,4 +58,4 @@ pub mod serve;
 pub mod bench;
 pub mod cli;
 
-pub use error::{Error, Result};
+pub use error::{Error, Result, num};

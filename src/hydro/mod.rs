@@ -137,7 +137,7 @@ impl LoadOptions {
             {
                 return Err(Error::invalid(
                     field,
-                    format!("{} must be a finite number > 0", crate::error::num(v)),
+                    format!("{} must be a finite number > 0", crate::num(v)),
                 ));
             }
         }
@@ -227,7 +227,7 @@ pub(crate) fn bracket(xs: &[f64], w: f64, what: &str, source: &str) -> Result<(u
             "omega",
             format!(
                 "{what}: ω = {} rad/s cannot be looked up in {source}",
-                crate::error::num(w)
+                crate::num(w)
             ),
         ));
     }
@@ -348,7 +348,8 @@ impl Format {
             Some("nc") => Ok(Format::Capytaine),
             Some("1" | "2" | "3" | "hst") => Ok(Format::WamitNumeric),
             _ if path.is_dir() => Ok(Format::Nemoh),
-            _ if !path.exists() && std::path::Path::new(&format!("{source}.1")).is_file() => {
+            // `.exists()`, not `.is_file()`: a FIFO there is the reader's to refuse, by name.
+            _ if !path.exists() && std::path::Path::new(&format!("{source}.1")).exists() => {
                 Ok(Format::WamitNumeric)
             }
             _ if !path.exists() => Err(Error::file(

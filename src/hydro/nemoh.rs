@@ -338,16 +338,6 @@ struct Tec {
 }
 
 fn parse_tec(file: &str, text: &str) -> Result<Tec> {
-    // NEMOH ends every line of a .tec with a line end: a file that stops inside a line was cut
-    // short, and its last number may be cut too (`0.11` of `0.1194817E-04` still reads).
-    if !text.is_empty() && !text.ends_with('\n') {
-        return Err(Error::parse(
-            file,
-            text.lines().count(),
-            "the file ends inside this line (no line end): it was cut short, and the line's \
-             last number may be cut too; copy the file again",
-        ));
-    }
     let mut names: Vec<String> = Vec::new();
     let mut seen_variables = false;
     let mut var_line = 0;
@@ -455,6 +445,16 @@ fn parse_tec(file: &str, text: &str) -> Result<Tec> {
         ));
     };
     close(last)?;
+    // Every zone complete, yet: NEMOH ends every line of a .tec with a line end: a file that stops inside a line was cut
+    // short, and its last number may be cut too (`0.11` of `0.1194817E-04` still reads).
+    if !text.is_empty() && !text.ends_with('\n') {
+        return Err(Error::parse(
+            file,
+            text.lines().count(),
+            "the file ends inside this line (no line end): it was cut short, and the line's \
+             last number may be cut too; copy the file again",
+        ));
+    }
     let first = names
         .first()
         .map(|s| s.to_ascii_lowercase())

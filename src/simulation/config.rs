@@ -723,7 +723,7 @@ fn positive(field: &str, v: f64) -> Result<()> {
     } else {
         Err(Error::invalid(
             field,
-            format!("{} must be finite and > 0", crate::error::num(v)),
+            format!("{} must be finite and > 0", crate::num(v)),
         ))
     }
 }
@@ -734,7 +734,7 @@ fn non_negative(field: &str, v: f64) -> Result<()> {
     } else {
         Err(Error::invalid(
             field,
-            format!("{} must be finite and ≥ 0", crate::error::num(v)),
+            format!("{} must be finite and ≥ 0", crate::num(v)),
         ))
     }
 }

@@ -381,7 +381,7 @@ impl Ctx<'_> {
                         return cx.err(
                             v.span(),
                             &key(k),
-                            format!("must be ≥ 0, got {}", crate::error::num(x)),
+                            format!("must be ≥ 0, got {}", crate::num(x)),
                         );
                     }
                     x
@@ -671,7 +671,7 @@ impl Ctx<'_> {
             return self.err(
                 v.span(),
                 key,
-                format!("must be a finite number > 0, got {}", crate::error::num(x)),
+                format!("must be a finite number > 0, got {}", crate::num(x)),
             );
         }
         Ok(x)
@@ -692,7 +692,7 @@ impl Ctx<'_> {
                     return self.err(
                         a.span(),
                         key,
-                        format!("step must be > 0, got {}", crate::error::num(r.step)),
+                        format!("step must be > 0, got {}", crate::num(r.step)),
                     );
                 }
                 if r.start > r.stop || r.start.is_nan() || r.stop.is_nan() {
@@ -701,8 +701,8 @@ impl Ctx<'_> {
                         key,
                         format!(
                             "start {} is above stop {}",
-                            crate::error::num(r.start),
-                            crate::error::num(r.stop)
+                            crate::num(r.start),
+                            crate::num(r.stop)
                         ),
                     );
                 }
@@ -722,8 +722,8 @@ impl Ctx<'_> {
                     key,
                     format!(
                         "values must increase strictly ({} then {})",
-                        crate::error::num(w[0]),
-                        crate::error::num(w[1])
+                        crate::num(w[0]),
+                        crate::num(w[1])
                     ),
                 );
             }
@@ -732,10 +732,7 @@ impl Ctx<'_> {
             return self.err(
                 a.span(),
                 key,
-                format!(
-                    "values must be finite and > 0, got {}",
-                    crate::error::num(*x)
-                ),
+                format!("values must be finite and > 0, got {}", crate::num(*x)),
             );
         }
         Ok(values)

@@ -25,7 +25,7 @@ const ORDER: &[&str] = &[
     "cli",
 ];
 /// Leaves any module may use: they import nothing of the crate but `error`.
-const LEAVES: &[&str] = &["error", "atomic"];
+const LEAVES: &[&str] = &["error", "atomic", "input_file"];
 /// Known upward edges, each with the reason it is still there. Empty is the goal.
 const KNOWN: &[(&str, &str, &str)] = &[];
 

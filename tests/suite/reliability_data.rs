@@ -236,6 +236,7 @@ fn an_absurd_frequency_is_refused_at_load_and_fit_simulate_and_sweep_stop_at_onc
             "[study]\nname = \"s\"\noutput_dir = \"results\"\ncharacteristic_width_m = 10.0\n\
              [device]\nhydro = \"sphere\"\nmass_kg = 2.68e5\n\
              [simulation]\nduration_s = 60.0\nramp_s = 5.0\ntransient_s = 10.0\n\
+             [waves]\nseeds = [1]\n\
              [[grid]]\nname = \"g\"\nkind = \"irregular\"\nhs_m = [1.0]\nte_s = [6.0]\n\
              [[strategy]]\nname = \"damping\"\nkind = \"linear_damping\"\ndamping_n_s_per_m = 1e5\n",
         )

@@ -208,8 +208,8 @@ fn a_many_seed_sweep_holds_a_few_wave_records_at_a_time() {
     eprintln!("150-seed sweep: exit {code:?}, peak RSS {peak_kb} kB, {t:?}");
     assert_eq!(code, Some(0), "{out}");
     assert!(out.contains("150 cells (0 failed)"), "{out}");
-    // Measured here: 43 MB with each record built when its cells run (the old sweep held all
-    // 150 at once: more than 100 MB, growing with the seeds).
+    // Measured here: 44 MB with each record built when its cells run; the old sweep held all
+    // 150 at once: 143 MB, growing by 0.6 MB a seed.
     assert!(peak_kb < 80_000, "peak RSS {peak_kb} kB");
 }
 
