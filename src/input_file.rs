@@ -1,6 +1,6 @@
 //! Input files read with bounds: a regular file only (a FIFO would block the read forever,
 //! `/dev/zero` would fill the memory), at most [`MAX_INPUT_BYTES`]. A leaf like
-//! [`crate::atomic`]: every reader of user files (the BEM readers, the inputs' hashes) goes
+//! `atomic`: every reader of user files (the BEM readers, the inputs' hashes) goes
 //! through it.
 //!
 //! ```no_run

@@ -445,15 +445,22 @@ fn parse_tec(file: &str, text: &str) -> Result<Tec> {
         ));
     };
     close(last)?;
-    // Every zone complete, yet: NEMOH ends every line of a .tec with a line end: a file that stops inside a line was cut
-    // short, and its last number may be cut too (`0.11` of `0.1194817E-04` still reads).
-    if !text.is_empty() && !text.ends_with('\n') {
-        return Err(Error::parse(
-            file,
-            text.lines().count(),
-            "the file ends inside this line (no line end): it was cut short, and the line's \
-             last number may be cut too; copy the file again",
-        ));
+    // Every zone complete, yet cut inside its last number (`0.11` of `0.1194817E-04` still
+    // reads): NEMOH writes each column at a fixed width, so a last number shorter than the
+    // one above it, with no line end after it, was cut.
+    if !text.ends_with('\n') {
+        let mut rows = text.lines().rev().filter(|l| !l.trim().is_empty());
+        let width = |l: &str| l.split_whitespace().last().map_or(0, str::len);
+        if let (Some(last), Some(above)) = (rows.next(), rows.next())
+            && width(last) < width(above)
+        {
+            return Err(Error::parse(
+                file,
+                text.lines().count(),
+                "the file ends inside this line's last number (no line end, and it is shorter \
+                 than the one above): it was cut short; copy the file again",
+            ));
+        }
     }
     let first = names
         .first()
