@@ -39,6 +39,7 @@
 //! Equation numbers in brackets, e.g. [2.48], are the thesis's.
 
 pub mod atomic;
+pub mod input_file;
 pub mod error;
 
 pub mod hydro;
@@ -59,4 +60,4 @@ pub mod serve;
 pub mod bench;
 pub mod cli;
 
-pub use error::{Error, Result};
+pub use error::{Error, Result, num};

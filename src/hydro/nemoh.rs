@@ -445,6 +445,23 @@ fn parse_tec(file: &str, text: &str) -> Result<Tec> {
         ));
     };
     close(last)?;
+    // Every zone complete, yet cut inside its last number (`0.11` of `0.1194817E-04` still
+    // reads): NEMOH writes each column at a fixed width, so a last number shorter than the
+    // one above it, with no line end after it, was cut.
+    if !text.ends_with('\n') {
+        let mut rows = text.lines().rev().filter(|l| !l.trim().is_empty());
+        let width = |l: &str| l.split_whitespace().last().map_or(0, str::len);
+        if let (Some(last), Some(above)) = (rows.next(), rows.next())
+            && width(last) < width(above)
+        {
+            return Err(Error::parse(
+                file,
+                text.lines().count(),
+                "the file ends inside this line's last number (no line end, and it is shorter \
+                 than the one above): it was cut short; copy the file again",
+            ));
+        }
+    }
     let first = names
         .first()
         .map(|s| s.to_ascii_lowercase())
@@ -573,7 +590,7 @@ fn subfolder(dir: &Path, names: &[&str], what: &str) -> Result<PathBuf> {
 }
 
 fn read_text(p: &Path) -> Result<String> {
-    std::fs::read_to_string(p).map_err(|e| Error::file(p.display(), format!("cannot read: {e}")))
+    crate::input_file::read_text(p)
 }
 
 /// True when `head` (the start of a text file) looks like a `Nemoh.cal`.

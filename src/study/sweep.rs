@@ -19,17 +19,17 @@
 //! function of the study, recomputed wherever a later seed needs it).
 
 use std::collections::BTreeMap;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::control::Strategy;
-use crate::simulation::response::energy_balance_closes;
 use crate::study::grid::{Cell, CellKey, SeaStateSpec, Shard};
 use crate::study::journal::Journal;
+use crate::study::progress::Progress;
+pub use crate::study::records::merge_records;
+use crate::study::records::record;
 use crate::study::schema::{BoundScale, GridKind, Objective, StrategyKind};
 use crate::study::tuning::{JointSpec, TuneSpec, maximise, maximise_joint};
 use crate::study::{ParamSpec, StrategySpec, Study};
@@ -152,6 +152,12 @@ pub trait CellEvaluator: Sync {
         params: &Params,
     ) -> Result<CellMetrics>;
 
+    /// A note on a cell's preparation for its record's message (e.g. what its physical
+    /// bounds left out), `None` when there is nothing to say.
+    fn note(&self, _prepared: &Self::Prepared) -> Option<String> {
+        None
+    }
+
     /// A cheap estimate of the optimum of a strategy of kind `kind` in `sea`: its control
     /// parameter and its damping, each in its own unit (`None` where the evaluator has no
     /// model of it; the search then starts mid-span).
@@ -266,6 +272,15 @@ pub struct CellRecord {
 }
 
 impl CellRecord {
+    /// The cell for a person: `iec H=2 T=8 phase_control seed 1` (no seed for regular waves).
+    pub fn describe(&self) -> String {
+        let seed = self.seed.map(|s| format!(" seed {s}")).unwrap_or_default();
+        format!(
+            "{} H={} T={} {}{seed}",
+            self.grid, self.hs_m, self.te_s, self.strategy
+        )
+    }
+
     /// Capture width P/J, m, of the study's objective power.
     pub fn capture_width_m(&self, objective: Objective) -> Option<f64> {
         let p = self.metrics?.power(objective).ok()?;
@@ -282,7 +297,7 @@ pub struct SweepOptions {
     pub journal: Option<PathBuf>,
     /// Take finished cells from the journal instead of recomputing them.
     pub resume: bool,
-    /// Show a progress bar (only when stderr is a terminal).
+    /// Show the progress: a bar on a terminal, else plain lines ([`Progress`]).
     pub progress: bool,
     /// Stop after this many newly evaluated cells (for interrupting on purpose, e.g. tests).
     pub max_new_cells: Option<usize>,
@@ -322,16 +337,7 @@ pub fn run_sweep<E: CellEvaluator>(
     if let Some(n) = opts.max_new_cells {
         todo.truncate(n);
     }
-    let bar = if opts.progress && std::io::stderr().is_terminal() {
-        ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr())
-    } else {
-        ProgressBar::hidden()
-    };
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} cells  {per_sec}  ETA {eta}  {msg}")
-    {
-        bar.set_style(style);
-    }
+    let bar = Progress::new(todo.len(), opts.progress);
     let journal_error: Mutex<Option<Error>> = Mutex::new(None);
     // One task per sea state: its preparations (the wave record and excitation of each seed)
     // are shared by its strategies, and a tuned strategy's parameters, tuned on the first
@@ -348,26 +354,28 @@ pub fn run_sweep<E: CellEvaluator>(
     // takes steps in proportion to the waves it meets, so the shortest periods go first.
     let mut groups: Vec<Vec<&Cell>> = groups.into_values().collect();
     groups.sort_by(|a, b| a[0].sea.period().total_cmp(&b[0].sea.period()));
-    let fresh: Vec<CellRecord> = groups
-        .par_iter()
-        .flat_map(|group| evaluate_sea_state(study, evaluator, group))
-        .map(|rec| {
-            if let Some(j) = &journal {
-                let res = j
-                    .lock()
-                    .map_err(|_| Error::numerical("journal lock poisoned"))
-                    .and_then(|mut j| j.append(&rec));
-                if let Err(e) = res
-                    && let Ok(mut slot) = journal_error.lock()
-                {
-                    slot.get_or_insert(e);
-                }
+    let fresh: Mutex<Vec<CellRecord>> = Mutex::new(Vec::with_capacity(todo.len()));
+    let finished = |rec: CellRecord| {
+        if let Some(j) = &journal {
+            let res = j
+                .lock()
+                .map_err(|_| Error::numerical("journal lock poisoned"))
+                .and_then(|mut j| j.append(&rec));
+            if let Err(e) = res
+                && let Ok(mut slot) = journal_error.lock()
+            {
+                slot.get_or_insert(e);
             }
-            bar.inc(1);
-            rec
-        })
-        .collect();
-    bar.finish_and_clear();
+        }
+        bar.inc();
+        if let Ok(mut v) = fresh.lock() {
+            v.push(rec);
+        }
+    };
+    groups
+        .par_iter()
+        .for_each(|group| evaluate_sea_state(study, evaluator, group, &finished));
+    bar.finish();
     if let Some(e) = journal_error.into_inner().ok().flatten() {
         return Err(e);
     }
@@ -376,7 +384,7 @@ pub fn run_sweep<E: CellEvaluator>(
         .into_iter()
         .filter(|(k, _)| wanted.contains(k))
         .collect();
-    for r in fresh {
+    for r in fresh.into_inner().unwrap_or_else(|e| e.into_inner()) {
         all.insert(r.key, r);
     }
     Ok(all.into_values().collect())
@@ -468,7 +476,8 @@ pub const ESTIMATE_STEP: f64 = 0.15;
 /// What a cell's tuning (or its one evaluation) gave: its parameters, what was measured
 /// there, the evaluations made, and whether the control parameter and the damping sit on a
 /// bound of their search (`None` where not tuned). The error is the record's message.
-type Outcome = std::result::Result<(Params, CellMetrics, usize, [Option<bool>; 2]), String>;
+pub(crate) type Outcome =
+    std::result::Result<(Params, CellMetrics, usize, [Option<bool>; 2]), String>;
 
 /// The cell of the study's first seed that `cell`'s tuned parameters come from: `None` when
 /// its strategy is not tuned or `cell` is on the first seed. A strategy is tuned once per sea
@@ -490,66 +499,79 @@ fn tuning_cell(study: &Study, cell: &Cell) -> Option<Cell> {
 /// Evaluates (and tunes) one cell, as the sweep does (a later seed's tuned strategy is tuned
 /// on the first seed's record); never fails: a failure is a record with its reason.
 pub fn evaluate_cell<E: CellEvaluator>(study: &Study, evaluator: &E, cell: &Cell) -> CellRecord {
-    let mut records = evaluate_sea_state(study, evaluator, &[cell]);
+    let records = Mutex::new(Vec::new());
+    evaluate_sea_state(study, evaluator, &[cell], &|r| {
+        if let Ok(mut v) = records.lock() {
+            v.push(r);
+        }
+    });
+    let mut records = records.into_inner().unwrap_or_else(|e| e.into_inner());
     debug_assert_eq!(records.len(), 1);
     records.swap_remove(0)
 }
 
-/// Evaluates the cells of one sea state (any strategies and seeds): each seed's record is
-/// prepared once, and each tuned strategy is tuned once, on the first seed (see
-/// [`tuning_cell`]), also where only its later seeds are asked for (a shard, a resumed run).
+/// Evaluates the cells of one sea state (any strategies and seeds), handing each record to
+/// `done` as soon as it is made. Each tuned strategy is tuned once, on the first seed (see
+/// [`tuning_cell`]), also where only its later seeds are asked for (a shard, a resumed run);
+/// each seed's record is prepared when its cells run and dropped when they are done, so that
+/// a sea state of many seeds holds a few records at a time, never all of them.
 fn evaluate_sea_state<E: CellEvaluator>(
     study: &Study,
     evaluator: &E,
     group: &[&Cell],
-) -> Vec<CellRecord> {
-    let mut seeds: BTreeMap<usize, Cell> = BTreeMap::new();
-    let mut strategies: BTreeMap<usize, Vec<&Cell>> = BTreeMap::new();
+    done: &(dyn Fn(CellRecord) + Sync),
+) {
+    let mut seeds: BTreeMap<usize, Vec<&Cell>> = BTreeMap::new();
+    // Per tuned strategy with a later seed asked for: the first seed's cell it is tuned on.
+    let mut firsts: BTreeMap<usize, Cell> = BTreeMap::new();
     for c in group {
-        seeds.entry(c.key.i_seed).or_insert_with(|| (*c).clone());
+        seeds.entry(c.key.i_seed).or_default().push(c);
         if let Some(first) = tuning_cell(study, c) {
-            seeds.entry(0).or_insert(first);
+            firsts.entry(c.key.strategy).or_insert(first);
         }
-        strategies.entry(c.key.strategy).or_default().push(c);
     }
-    let prepared: BTreeMap<usize, Result<E::Prepared>> = seeds
-        .into_par_iter()
-        .map(|(i, c)| (i, evaluator.prepare(study, &c)))
-        .collect();
-    strategies
-        .into_par_iter()
-        .flat_map(|(_, cells)| {
-            let tuning = cells
-                .iter()
-                .find_map(|c| tuning_cell(study, c))
-                .map(|first| {
-                    let outcome = outcome_of(study, evaluator, &first, &prepared[&0]);
-                    (first, outcome)
-                });
-            let (first, tuning) = match tuning {
-                Some((first, outcome)) => (Some(first), Some(outcome)),
-                None => (None, None),
-            };
-            let mut records: Vec<CellRecord> = cells
-                .par_iter()
-                .filter(|c| first.as_ref().is_none_or(|f| f.key != c.key))
-                .map(|c| {
-                    let p = &prepared[&c.key.i_seed];
-                    let outcome = match &tuning {
-                        Some(t) => at_tuned(study, evaluator, c, p, t),
-                        None => outcome_of(study, evaluator, c, p),
-                    };
-                    record(study, evaluator, c, outcome)
-                })
-                .collect();
-            if let (Some(first), Some(tuning)) = (first, tuning)
-                && cells.iter().any(|c| c.key == first.key)
-            {
-                records.push(record(study, evaluator, &first, tuning));
+    let finish = |c: &Cell, prepared: &Result<E::Prepared>, outcome: Outcome| {
+        let mut rec = record(study, evaluator, c, outcome);
+        if let Some(n) = prepared.as_ref().ok().and_then(|p| evaluator.note(p)) {
+            if !rec.message.is_empty() {
+                rec.message.push_str("; ");
             }
-            records
-        })
-        .collect()
+            rec.message.push_str(&n);
+        }
+        done(rec);
+    };
+    // The first seed: the tunings the later seeds use, and its own cells (a tuned strategy's
+    // cell there is its tuning).
+    let first_cells = seeds.remove(&0).unwrap_or_default();
+    let tunings: BTreeMap<usize, Outcome> =
+        match first_cells.first().copied().or(firsts.values().next()) {
+            None => BTreeMap::new(),
+            Some(c0) => {
+                let prepared = evaluator.prepare(study, c0);
+                let tunings: BTreeMap<usize, Outcome> = firsts
+                    .par_iter()
+                    .map(|(&s, first)| (s, outcome_of(study, evaluator, first, &prepared)))
+                    .collect();
+                first_cells.par_iter().for_each(|c| {
+                    let outcome = match tunings.get(&c.key.strategy) {
+                        Some(t) => t.clone(),
+                        None => outcome_of(study, evaluator, c, &prepared),
+                    };
+                    finish(c, &prepared, outcome);
+                });
+                tunings
+            }
+        };
+    seeds.into_par_iter().for_each(|(_, cells)| {
+        let prepared = evaluator.prepare(study, cells[0]);
+        cells.par_iter().for_each(|c| {
+            let outcome = match tunings.get(&c.key.strategy) {
+                Some(t) => at_tuned(study, evaluator, c, &prepared, t),
+                None => outcome_of(study, evaluator, c, &prepared),
+            };
+            finish(c, &prepared, outcome);
+        });
+    });
 }
 
 /// A later seed's run at the parameters `tuning` found on the first seed (one evaluation).
@@ -681,165 +703,4 @@ fn tune<E: CellEvaluator>(
         }
     }
     .map_err(|e| e.to_string())
-}
-
-/// The record of a cell from its outcome, with the notes its measurements call for.
-fn record<E: CellEvaluator>(
-    study: &Study,
-    evaluator: &E,
-    cell: &Cell,
-    outcome: Outcome,
-) -> CellRecord {
-    let strategy = &study.strategies[cell.key.strategy];
-    let grid = &study.grids[cell.key.grid];
-    let mut rec = CellRecord {
-        key: cell.key,
-        grid: grid.name.clone(),
-        wave_kind: grid.kind,
-        hs_m: cell.sea.height(),
-        te_s: cell.sea.period(),
-        tp_s: cell.sea.peak_period(),
-        strategy: strategy.name.clone(),
-        seed: cell.seed,
-        duration_s: study.simulation.duration_s,
-        damping_n_s_per_m: None,
-        latch_threshold_m: None,
-        latch_duration_s: None,
-        metrics: None,
-        wave_power_flux_w_per_m: evaluator.wave_power_flux(&cell.sea),
-        evaluations: 0,
-        on_bound: None,
-        damping_on_bound: None,
-        control_on_bound: None,
-        status: Status::Failed,
-        message: String::new(),
-    };
-    match outcome {
-        Ok((params, metrics, evaluations, [control_on_bound, damping_on_bound])) => {
-            // A switching strategy without its own damping uses the ideal PTO's.
-            let pto_damping = match &study.device.pto {
-                crate::simulation::PtoConfig::Ideal(p) => Some(p.damping_n_s_per_m),
-                _ => None,
-            };
-            match params {
-                Strategy::LinearDamping { damping_n_s_per_m } => {
-                    rec.damping_n_s_per_m = Some(damping_n_s_per_m)
-                }
-                Strategy::LatchThreshold { threshold_m, .. } => {
-                    rec.latch_threshold_m = threshold_m.or(metrics.threshold_used_m)
-                }
-                Strategy::LatchDuration { duration_s, .. }
-                | Strategy::DeclutchDuration { duration_s, .. } => {
-                    rec.latch_duration_s = Some(duration_s)
-                }
-                Strategy::None => {}
-            }
-            if params.latches() || matches!(params, Strategy::DeclutchDuration { .. }) {
-                rec.damping_n_s_per_m = params.engaged_damping().or(pto_damping);
-            }
-            let on_bound = match (control_on_bound, damping_on_bound) {
-                (None, None) => None,
-                (a, b) => Some(a.unwrap_or(false) || b.unwrap_or(false)),
-            };
-            rec.metrics = Some(metrics);
-            rec.evaluations = evaluations;
-            rec.on_bound = on_bound;
-            rec.damping_on_bound = damping_on_bound;
-            rec.control_on_bound = control_on_bound;
-            rec.status = Status::Ok;
-            if on_bound == Some(true) {
-                rec.message = "tuned optimum on a bound of the search".to_string();
-            }
-            let mut note = |text: String| {
-                if !rec.message.is_empty() {
-                    rec.message.push_str("; ");
-                }
-                rec.message.push_str(&text);
-            };
-            if metrics.outside_validity_fraction > 0.0 {
-                note(format!(
-                    "buoy outside the linear model's validity {:.1} % of the time",
-                    100.0 * metrics.outside_validity_fraction
-                ));
-            }
-            if let Some(v) = metrics.bound_violation() {
-                note(v);
-            }
-            let finite = [
-                Some(metrics.mean_power_mech_w),
-                metrics.mean_power_elec_w,
-                Some(metrics.max_stroke_m),
-                Some(metrics.energy_residual),
-            ]
-            .into_iter()
-            .flatten()
-            .all(f64::is_finite);
-            if !finite {
-                rec.status = Status::Failed;
-                note("a measured value is not finite (NaN or infinite)".to_string());
-            }
-            if metrics.outside_validity_fraction > OUTSIDE_VALIDITY_LIMIT {
-                rec.status = Status::Failed;
-                note(format!(
-                    "failed: above the limit of {:.0} % outside the linear model (fully \
-                     submerged or out of the water): its power is not a result of this model",
-                    100.0 * OUTSIDE_VALIDITY_LIMIT
-                ));
-            }
-            if metrics.settled == Some(false) {
-                note(format!(
-                    "the run did not settle: its window's halves or its stored energy differ by \
-                     more than {:.0} % (a mean power of a transient; lengthen the run or check \
-                     the drivetrain's limits)",
-                    100.0 * crate::simulation::run::SETTLE_TOLERANCE
-                ));
-            }
-            if let Some(t) = metrics.time_at_speed_limit.filter(|t| *t > 0.0) {
-                note(format!(
-                    "speed limit binds {t:.1} s, {:.3} MJ curtailed",
-                    metrics.curtailed_energy.unwrap_or(0.0) / 1e6
-                ));
-            }
-            if !energy_balance_closes(metrics.energy_residual) {
-                note(format!(
-                    "energy balance closes only to {:.1e} of the absorbed energy (integration \
-                     error: tighten simulation.rtol)",
-                    metrics.energy_residual
-                ));
-            }
-        }
-        Err(e) => rec.message = e,
-    }
-    rec
-}
-
-/// Joins the records of several shards: refuses a cell that appears twice, or cells that are
-/// not the study's; returns them sorted by key. Completeness is checked by the caller
-/// (which knows which shards it read).
-pub fn merge_records(study: &Study, parts: Vec<Vec<CellRecord>>) -> Result<Vec<CellRecord>> {
-    let wanted: std::collections::BTreeSet<CellKey> = study.cells().iter().map(|c| c.key).collect();
-    let mut all: BTreeMap<CellKey, CellRecord> = BTreeMap::new();
-    for (i, part) in parts.into_iter().enumerate() {
-        for r in part {
-            if !wanted.contains(&r.key) {
-                return Err(Error::invalid(
-                    "merge",
-                    format!(
-                        "part {}: cell {:?} is not in the study `{}`",
-                        i + 1,
-                        r.key,
-                        study.name
-                    ),
-                ));
-            }
-            let key = r.key;
-            if all.insert(key, r).is_some() {
-                return Err(Error::invalid(
-                    "merge",
-                    format!("cell {key:?} appears twice (part {})", i + 1),
-                ));
-            }
-        }
-    }
-    Ok(all.into_values().collect())
 }

@@ -24,6 +24,8 @@ mod pto;
 mod radiation;
 mod reliability;
 mod serve_security;
+mod reliability_data;
+mod reliability_files;
 mod simulation;
 mod study;
 mod waves;
