@@ -54,7 +54,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::bail!("invalid `--mass`: {m} must be a finite mass > 0 kg");
     }
     let h = HydroData::load_body(&args.source, &opts, args.body.as_deref())?;
-    let rho_defaulted = h.checks.iter().any(|c| c.name == checks::RHO_ASSUMED);
+    let rho_defaulted = h.checks.iter().any(|c| {
+        c.name == checks::RHO_ASSUMED
+            || (c.name == crate::hydro::capytaine::RHO_NOT_IN_SOURCE && !c.passed)
+    });
     print!("{}", summary(&h, args.mass, rho_defaulted)?);
     Ok(())
 }

@@ -65,6 +65,9 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let shard = args.shard.unwrap_or(Shard::ALL);
     // Everything that can be wrong in the file is found here, before any simulation.
     let study = Study::load(&args.study)?;
+    // Before the model (whose radiation fit is checked over the grid's band, seconds): a
+    // study too large to run by mistake is announced at once.
+    warn_size(&study, shard);
     let evaluator = crate::study::evaluator::SimulationEvaluator::new(&study)?;
     let model = evaluator.model();
     println!("drag: {}", model.device.drag.describe(&model.hydro)?);
@@ -79,7 +82,6 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
             format!("{} (in {}): use a shorter record", e, study.file),
         )
     })?;
-    warn_size(&study, shard);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(worker_threads(args.threads))
         .build()

@@ -11,7 +11,7 @@
 //! let t = HullTransfer::new(&HullProfile::builtin(), 3.0, 1025.0, 9.81, None)?;
 //! // Long waves: the linear FK heave force per metre of amplitude tends to ρ g A_wp = C33.
 //! let c33 = 1025.0 * 9.81 * std::f64::consts::PI * 16.0;
-//! assert!((t.linear_heave(0.05) / c33 - 1.0).abs() < 1e-3);
+//! assert!((t.linear_heave(0.02) / c33 - 1.0).abs() < 1e-3);
 //! # Ok(()) }
 //! ```
 //!

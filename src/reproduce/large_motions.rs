@@ -43,7 +43,7 @@ pub fn hydrostatics(opts: &Options, _ctx: &Context) -> Result<Reproduced<Hydrost
         }
     }
     let h_big = 6.0;
-    let rec = run_config(if opts.quick { 60.0 } else { 200.0 }, 0.0, true);
+    let rec = run_config(if opts.quick { 80.0 } else { 200.0 }, 40.0, true);
     let mut heave = [Vec::new(), Vec::new()];
     let (mut t, mut eta) = (Vec::new(), Vec::new());
     for (k, m) in [&lin, &nl].into_iter().enumerate() {

@@ -29,7 +29,11 @@ fn a_sweep_from_the_studies_page_counts_up_to_every_cell_and_cancel_reports_the_
     let file = f.dir.join("progress.toml");
     std::fs::write(
         &file,
-        sweep_study("progress", &f.results).replace("seeds = [1]", "seeds = [1, 2, 3]"),
+        // Records ten times the fixture's, so that the sweep lasts long enough (seconds) for
+        // the page's polling to see it count up.
+        sweep_study("progress", &f.results)
+            .replace("seeds = [1]", "seeds = [1, 2, 3]")
+            .replace("duration_s = 240.0", "duration_s = 2400.0"),
     )
     .expect("write");
     let mut tab = Tab::open(&browser, &server.url("/studies"), 1280, 900);
