@@ -22,10 +22,25 @@ pub fn draw(d: &HydrostaticsComparison, dir: &Path) -> Result<Vec<PathBuf>> {
             Panel::new("wave height H [m]", "mean power [kW]")
                 .title(format!("regular waves, T = {} s", d.period))
                 .legend(Legend::UpperLeft)
-                .series(Series::dashed("optimal damping, linear", h.clone(), kw(&d.damping[0])).colour(0))
-                .series(Series::line_markers("optimal damping, nonlinear", h.clone(), kw(&d.damping[1])).colour(0))
-                .series(Series::dashed("tuned latching, linear", h.clone(), kw(&d.tuned[0])).colour(2))
-                .series(Series::line_markers("tuned latching, nonlinear", h.clone(), kw(&d.tuned[1])).colour(2)),
+                .series(
+                    Series::dashed("optimal damping, linear", h.clone(), kw(&d.damping[0]))
+                        .colour(0),
+                )
+                .series(
+                    Series::line_markers(
+                        "optimal damping, nonlinear",
+                        h.clone(),
+                        kw(&d.damping[1]),
+                    )
+                    .colour(0),
+                )
+                .series(
+                    Series::dashed("tuned latching, linear", h.clone(), kw(&d.tuned[0])).colour(2),
+                )
+                .series(
+                    Series::line_markers("tuned latching, nonlinear", h.clone(), kw(&d.tuned[1]))
+                        .colour(2),
+                ),
         )
         .panel(
             Panel::new("time t [s]", "heave q₃ [m]")

@@ -220,7 +220,7 @@ impl HullProfile {
             ));
         }
         let top = segments[segments.len() - 1].heights().1;
-        if !(top > segments[0].heights().0) {
+        if top <= segments[0].heights().0 {
             return Err(Error::invalid(FIELD, "the hull has no height"));
         }
         Ok(HullProfile::assemble(segments))

@@ -47,7 +47,10 @@ pub fn hydrostatics(opts: &Options, _ctx: &Context) -> Result<Reproduced<Hydrost
     let mut heave = [Vec::new(), Vec::new()];
     let (mut t, mut eta) = (Vec::new(), Vec::new());
     for (k, m) in [&lin, &nl].into_iter().enumerate() {
-        let r = checked(m.simulate(&regular(h_big, T_DESIGN), &latching(), &rec)?, "heave")?;
+        let r = checked(
+            m.simulate(&regular(h_big, T_DESIGN), &latching(), &rec)?,
+            "heave",
+        )?;
         let s = r.series.unwrap_or_default();
         heave[k] = s.column("q_heave").unwrap_or_default().to_vec();
         if k == 0 {

@@ -96,7 +96,7 @@ pub fn check_against_data(profile: &HullProfile, hydro: &HydroData) -> Result<()
     }
     for (what, data, hull, unit) in pairs {
         let rel = (hull - data).abs() / data.abs().max(f64::MIN_POSITIVE);
-        if !(rel <= GEOMETRY_TOLERANCE) {
+        if rel.is_nan() || rel > GEOMETRY_TOLERANCE {
             return Err(Error::invalid(
                 "device.hull",
                 format!(

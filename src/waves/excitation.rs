@@ -370,12 +370,12 @@ impl WaveExcitation {
 }
 
 /// Position of height `s` among ascending node `heights`: the interval [m, m + 1] with
-/// heights[m] ≤ s < heights[m + 1] and the two distinct, or `None` below the first node;
+/// `heights[m] ≤ s < heights[m + 1]` and the two distinct, or `None` below the first node;
 /// at or above the last, the last interval with u clamped to 1. Returns (m, u, length).
 #[inline]
 pub fn locate_height(heights: &[f64], s: f64) -> Option<(usize, f64, f64)> {
     let n = heights.len();
-    if !(s >= heights[0]) {
+    if s.is_nan() || s < heights[0] {
         return None;
     }
     let m = heights.partition_point(|&h| h <= s);
