@@ -414,19 +414,18 @@ impl Buoy {
         let (v, z) = rest.split_at(n);
         let z = &z[..nr];
         let p = &mut self.parts;
-        let eta = match &self.grid {
-            Some(w) => w.eval(t, &mut p.excitation[..n]),
-            None => self.excitation.eval(t, &mut p.excitation),
+        let (eta, fk) = match (&self.grid, &self.body.nonlinear) {
+            (Some(w), Some(_)) => {
+                w.eval_with_froude_krylov(t, q[self.body.heave], &mut p.excitation[..n])
+            }
+            (Some(w), None) => (w.eval(t, &mut p.excitation[..n]), 0.0),
+            (None, _) => (self.excitation.eval(t, &mut p.excitation), 0.0),
         };
         if let Some(nl) = &self.body.nonlinear {
             // The still-water force, and the waves' part of the pressure force on the wetted
             // surface with the excitation (body::hydrostatics).
             let h = self.body.heave;
             let q3 = q[h];
-            let fk = match &self.grid {
-                Some(w) => w.froude_krylov(t, eta - q3),
-                None => 0.0,
-            };
             let (still, surface) = nl.forces(q3, eta);
             p.hydrostatic[h] = still;
             p.excitation[h] += surface + fk;

@@ -217,13 +217,32 @@ impl WaveExcitation {
     /// the last node, 0 below the keel or without a hull). Allocation-free, O(1).
     #[inline]
     pub fn froude_krylov(&self, t: f64, s: f64) -> f64 {
+        let (i, h) = self.locate(t);
+        self.ramp.factor(t) * self.fk_unramped(i, &h, s)
+    }
+
+    /// [`WaveExcitation::eval`] and [`WaveExcitation::froude_krylov`] at s = η − `q3` in one
+    /// pass (one grid search and one ramp factor for both): fills `force`, returns (η, F_FK).
+    /// What a nonlinear right-hand side calls, the same to the bit as the two calls.
+    #[inline(always)]
+    pub fn eval_with_froude_krylov(&self, t: f64, q3: f64, force: &mut [f64]) -> (f64, f64) {
+        let (i, h) = self.locate(t);
+        let r = self.ramp.factor(t);
+        let (a, b) = self.rows(i);
+        self.fill_force(r, &h, a, b, force);
+        let eta = r * (h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1]);
+        (eta, r * self.fk_unramped(i, &h, eta - q3))
+    }
+
+    /// The unramped FK force at grid interval `i` with Hermite weights `h`, surface height `s`.
+    #[inline(always)]
+    fn fk_unramped(&self, i: usize, h: &[f64; 4], s: f64) -> f64 {
         let Some(fk) = &self.froude_krylov else {
             return 0.0;
         };
         let Some((m, u, len)) = locate_height(&fk.heights, s) else {
             return 0.0;
         };
-        let (i, h) = self.locate(t);
         let at = |node: usize| {
             let o = 4 * (node * fk.n_points + i);
             let r = &fk.data[o..o + 8];
@@ -234,11 +253,10 @@ impl WaveExcitation {
         };
         let ((g0, d0), (g1, d1)) = (at(m), at(m + 1));
         let (u2, u3) = (u * u, u * u * u);
-        let v = (2.0 * u3 - 3.0 * u2 + 1.0) * g0
+        (2.0 * u3 - 3.0 * u2 + 1.0) * g0
             + (u3 - 2.0 * u2 + u) * len * d0
             + (-2.0 * u3 + 3.0 * u2) * g1
-            + (u3 - u2) * len * d1;
-        self.ramp.factor(t) * v
+            + (u3 - u2) * len * d1
     }
 
     /// The DOF whose excitation holds diffraction only (heave), when built with a hull.

@@ -357,3 +357,33 @@ fn the_fast_axisymmetric_path_agrees_with_the_panel_integration_along_latched_ru
         );
     }
 }
+
+#[test]
+fn the_one_pass_evaluation_is_the_excitation_and_the_fk_force_to_the_bit() {
+    // The right-hand side's single grid search gives what the two separate calls give.
+    let m = model(Hydrostatics::Nonlinear, false);
+    let cfg = SimulationConfig {
+        duration_s: 200.0,
+        ..SimulationConfig::default()
+    };
+    let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 5.0, 9.0);
+    let comps = m.components(&sea, &cfg).unwrap().components;
+    let rec = m.excitation(&comps, &cfg).unwrap();
+    for (t, q3) in [
+        (0.0, 0.0),
+        (7.3, 1.2),
+        (55.5, -3.9),
+        (120.0, 6.5),
+        (199.9, 0.4),
+    ] {
+        let (mut a, mut b) = ([0.0], [0.0]);
+        let (eta, fk) = rec.eval_with_froude_krylov(t, q3, &mut a);
+        let eta2 = rec.eval(t, &mut b);
+        assert_eq!((eta, a), (eta2, b));
+        assert_eq!(
+            fk.to_bits(),
+            rec.froude_krylov(t, eta2 - q3).to_bits(),
+            "t {t}"
+        );
+    }
+}
