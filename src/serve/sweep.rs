@@ -354,6 +354,13 @@ impl Sweep {
     pub fn cancel(&mut self) -> SweepState {
         // A sweep that has just ended is reported as it ended, not as cancelled.
         if !self.poll().ended() {
+            if self.staging.update() >= self.total {
+                // Every cell is in the journal: the child is writing the outputs (a fraction
+                // of a second). Killing it now would report "cancelled after N of N cells"
+                // over a study whose results are already complete, so it is let finish.
+                let _ = self.child.wait();
+                return self.poll();
+            }
             let _ = self.child.kill();
             let _ = self.child.wait();
             self.state = SweepState::Cancelled {

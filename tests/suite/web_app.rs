@@ -81,13 +81,18 @@ fn a_sweep_from_the_studies_page_counts_up_to_every_cell_and_cancel_reports_the_
     );
     eprintln!("progress seen while running: {seen:?}");
 
-    // A longer sweep, cancelled once the page shows some cells done.
+    // A longer sweep (tens of seconds even on a fast machine: steps of at most 0.5 ms and
+    // twice the tuning evaluations), cancelled once the page shows some cells done.
     let file = f.dir.join("cancelme.toml");
     std::fs::write(
         &file,
         sweep_study("cancelme", &f.results)
             .replace("seeds = [1]", "seeds = [1, 2, 3, 4, 5, 6, 7, 8]")
-            .replace("max_evaluations = 4", "max_evaluations = 8"),
+            .replace("max_evaluations = 4", "max_evaluations = 8")
+            .replace(
+                "duration_s = 240.0",
+                "duration_s = 240.0\nmax_step_s = 0.0005",
+            ),
     )
     .expect("write");
     tab.eval("document.querySelector('#sweep-form [name=study]').value = 'cancelme.toml'; document.querySelector('#sweep-run').click(); true");
@@ -113,6 +118,7 @@ fn a_sweep_from_the_studies_page_counts_up_to_every_cell_and_cancel_reports_the_
         .unwrap_or_else(|| panic!("no count in `{text}`"));
     let journal = journal_records(&f.results.join(".cancelme.staging/journal.tsv"));
     assert!(done >= 3, "{text}");
+    assert!(done < 64, "the sweep ended before the cancel: {text}");
     assert_eq!(
         done, journal,
         "the page says {done} cells, the journal keeps {journal}"
