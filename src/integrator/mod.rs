@@ -61,6 +61,7 @@
 // Index loops over several parallel work vectors read more clearly than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
 
+mod events;
 mod outcome;
 mod system;
 
@@ -456,66 +457,6 @@ impl Dopri5 {
         }
     }
 
-    /// The earliest event inside the accepted step [t, t + h]: (switch, time), located on
-    /// the dense output (module docs: sign changes, grazes, functions armed at a restart).
-    fn scan_events<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        h: f64,
-        stats: &mut Stats,
-    ) -> Option<(usize, f64)> {
-        let t1 = t + h;
-        let ns = sys.n_switches();
-        let mut event: Option<(usize, f64)> = None;
-        if ns > 0 {
-            sys.switches(t1, &self.y1, &mut self.g1[..ns]);
-            stats.switch_evals += 1;
-            if self.rates {
-                self.rates = sys.switch_rates(t1, &self.y1, &self.k[6], &mut self.dg1[..ns]);
-            }
-            // A function that was at zero at the restart is armed with its sign a
-            // little way into the step, so a crossing later in this step is still seen.
-            let probe = (t + 2.0 * self.opts.event_time_tol).min(t1);
-            let mut probed = false;
-            for k in 0..ns {
-                let mut a = t;
-                if !self.armed[k] {
-                    if !probed {
-                        let refs = coeffs(&self.r);
-                        dense_eval(&refs, t, h, probe, &mut self.yt);
-                        sys.switches(probe, &self.yt, &mut self.gt[..ns]);
-                        stats.switch_evals += 1;
-                        probed = true;
-                    }
-                    if self.gt[k] == 0.0 || !self.gt[k].is_finite() {
-                        continue;
-                    }
-                    self.g0[k] = self.gt[k];
-                    self.armed[k] = true;
-                    a = probe;
-                }
-                let dir = sys.direction(k);
-                let te = if dir.fires(self.g0[k], self.g1[k]) {
-                    Some(self.locate(sys, k, (a, self.g0[k]), (t1, self.g1[k]), t, h, stats))
-                } else if self.rates
-                    && dir.may_graze(self.g0[k], self.g1[k], self.dg0[k], self.dg1[k])
-                {
-                    self.graze(sys, k, a, t, h, stats)
-                } else {
-                    None
-                };
-                if let Some(te) = te
-                    && event.is_none_or(|(_, tb)| te < tb)
-                {
-                    event = Some((k, te));
-                }
-            }
-        }
-
-        event
-    }
-
     /// Moves to the end of an accepted step without an event: y = y1, FSAL, and the switching
     /// functions' values there become the next step's starting values.
     fn accept<S: HybridSystem + ?Sized>(&mut self, sys: &S, y: &mut [f64]) {
@@ -530,62 +471,8 @@ impl Dopri5 {
         }
     }
 
-    /// Switching function `k` fired at `t` (y already at the event): lets the system switch
-    /// mode and restarts there; returns the status to end the run with, if any.
-    fn handle_event<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &mut S,
-        k: usize,
-        t: f64,
-        y: &mut [f64],
-        stats: &mut Stats,
-    ) -> Option<Status> {
-        if sys.on_event(k, t, y) == EventAction::Stop {
-            return Some(Status::Stopped { t, switch: k });
-        }
-        if y.iter().any(|v| !v.is_finite()) {
-            return Some(Status::NonFinite { t });
-        }
-        sys.rhs(t, y, &mut self.k[0]);
-        stats.rhs_evals += 1;
-        self.arm_switches(sys, t, y, stats);
-        None
-    }
-
     fn step_refs(&self) -> [&[f64]; 5] {
         coeffs(&self.r)
-    }
-
-    /// Evaluates the switching functions at a (re)start and arms those not at zero.
-    fn arm_switches<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        y: &[f64],
-        stats: &mut Stats,
-    ) {
-        let ns = sys.n_switches();
-        if self.g0.len() < ns {
-            self.g0.resize(ns, 0.0);
-            self.g1.resize(ns, 0.0);
-            self.gt.resize(ns, 0.0);
-            self.gs.resize(ns, 0.0);
-            self.dg0.resize(ns, f64::NAN);
-            self.dg1.resize(ns, f64::NAN);
-            self.armed.resize(ns, false);
-        }
-        if ns == 0 {
-            return;
-        }
-        sys.switches(t, y, &mut self.g0[..ns]);
-        stats.switch_evals += 1;
-        // Expects k[0] = f(t, y), as at every (re)start.
-        self.dg0[..ns].fill(f64::NAN);
-        self.dg1[..ns].fill(f64::NAN);
-        self.rates = sys.switch_rates(t, y, &self.k[0], &mut self.dg0[..ns]);
-        for k in 0..ns {
-            self.armed[k] = self.g0[k] != 0.0 && self.g0[k].is_finite();
-        }
     }
 
     /// Stages 2–7 of a step of length `h` from (t, y), with k[0] = f(t, y); y1 = 5th-order solution.
@@ -663,132 +550,6 @@ impl Dopri5 {
             (0.01 / der12).powf(0.2)
         };
         (100.0 * h).min(h1).min(h_max)
-    }
-
-    /// Switching function `k` has the same sign at `start` and at t + h but turns between
-    /// them towards zero: locates the extremum (the root of dg_k/dt, Illinois on the dense
-    /// output and its derivative) and, if g has crossed zero there in its direction,
-    /// returns the first crossing. `None` when the extremum stays short of zero.
-    fn graze<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &mut S,
-        k: usize,
-        start: f64,
-        t: f64,
-        h: f64,
-        stats: &mut Stats,
-    ) -> Option<f64> {
-        let ns = sys.n_switches();
-        let t1 = t + h;
-        let (mut a, mut b) = (start, t1);
-        let (mut da, mut db) = (self.dg0[k], self.dg1[k]);
-        // The extremum need not be found to the event tolerance: g is flat there.
-        let tol = (1e-9 * h).max(self.opts.event_time_tol);
-        let mut side = 0i8;
-        let mut g_ext = f64::NAN;
-        let mut t_ext = 0.5 * (a + b);
-        for _ in 0..100 {
-            let mut c = (a * db - b * da) / (db - da);
-            if !c.is_finite() || c <= a || c >= b {
-                c = 0.5 * (a + b);
-            }
-            {
-                let refs = coeffs(&self.r);
-                dense_eval(&refs, t, h, c, &mut self.yt);
-                dense_rate(&refs, t, h, c, &mut self.ydt);
-            }
-            let gc = sys.switch(k, c, &self.yt, &mut self.gs[..ns]);
-            stats.switch_evals += 1;
-            (t_ext, g_ext) = (c, gc);
-            if sys.direction(k).fires(self.g0[k], gc) || gc == 0.0 {
-                break; // crossed before the extremum: enough to bracket the first crossing
-            }
-            if b - a <= tol {
-                break;
-            }
-            if !sys.switch_rates(c, &self.yt, &self.ydt, &mut self.gs[..ns]) {
-                break;
-            }
-            let dc = self.gs[k];
-            if !dc.is_finite() {
-                break;
-            }
-            if (dc > 0.0) == (da > 0.0) && dc != 0.0 {
-                a = c;
-                da = dc;
-                if side == 1 {
-                    db *= 0.5;
-                }
-                side = 1;
-            } else {
-                b = c;
-                db = dc;
-                if side == -1 {
-                    da *= 0.5;
-                }
-                side = -1;
-            }
-        }
-        let g_start = self.g0[k];
-        if !(sys.direction(k).fires(g_start, g_ext) || g_ext == 0.0) {
-            return None;
-        }
-        Some(self.locate(sys, k, (start, g_start), (t_ext, g_ext), t, h, stats))
-    }
-
-    /// Locates the crossing of switching function `k` on the dense output of the step
-    /// [t, t + h] (Illinois regula falsi) between `lo` = (time, g) before it and `hi` after
-    /// it; returns the end of the final bracket, past the crossing.
-    #[allow(clippy::too_many_arguments)]
-    fn locate<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &mut S,
-        k: usize,
-        lo: (f64, f64),
-        hi: (f64, f64),
-        t: f64,
-        h: f64,
-        stats: &mut Stats,
-    ) -> f64 {
-        let ns = sys.n_switches();
-        let (mut a, mut b) = (lo.0, hi.0);
-        let (mut ga, mut gb) = (lo.1, hi.1);
-        let tol = self.opts.event_time_tol.max(4.0 * f64::EPSILON * b.abs());
-        let mut side = 0i8;
-        for _ in 0..200 {
-            if b - a <= tol {
-                break;
-            }
-            let mut c = (a * gb - b * ga) / (gb - ga);
-            if !c.is_finite() || c <= a || c >= b {
-                c = 0.5 * (a + b);
-            }
-            // Keep every new point at least tol/2 inside the bracket, so it always shrinks.
-            c = c.max(a + 0.5 * tol).min(b - 0.5 * tol);
-            {
-                let refs = coeffs(&self.r);
-                dense_eval(&refs, t, h, c, &mut self.yt);
-            }
-            let gc = sys.switch(k, c, &self.yt, &mut self.gs[..ns]);
-            stats.switch_evals += 1;
-            let crossed_at_c = sys.direction(k).fires(ga, gc) || gc == 0.0;
-            if crossed_at_c {
-                b = c;
-                gb = gc;
-                if side == -1 {
-                    ga *= 0.5;
-                }
-                side = -1;
-            } else {
-                a = c;
-                ga = gc;
-                if side == 1 {
-                    gb *= 0.5;
-                }
-                side = 1;
-            }
-        }
-        b
     }
 }
 
