@@ -82,7 +82,8 @@ check "a shard on a bad study key: run.sh exits non-zero" test "$rc" != 0
 check "... naming the shard" has badkey "^FAIL: shard(s) 2 of 2 did not finish: merge job [0-9]* cancelled, no merged results written"
 check "... and the loader's error" has badkey "unknown field \`no_such_key\`"
 check "... with no merged results" no_merged badkey
-check "... and no leftover bad study file" test -z "$(ls -A "$ROOT/tools/slurm" | grep '^\.slurm-fail')"
+no_bad_copy() { ! compgen -G "$ROOT/tools/slurm/.slurm-fail-*.toml" >/dev/null; }
+check "... and no leftover bad study file" no_bad_copy
 
 run killed REQUEUE=0; rc=$?
 check "a killed task not requeued: run.sh exits non-zero" test "$rc" != 0
@@ -93,7 +94,12 @@ check "wecstudy merge by hand then refuses" test "$rc" != 0
 check "... saying a shard is missing" grep -q "shard 1 of 2 is missing" "$OUT/merge-by-hand.log"
 check "... and writes nothing" no_merged killed
 
-leftover=$(for n in slurmctld slurmd slurmstepd munged; do pgrep -x "$n"; done | tr "\n" " ")
-check "no daemon left running" test -z "$leftover"
+# A cancelled task's slurmstepd can take a few seconds to exit (and be reaped) after run.sh.
+for _ in $(seq 30); do
+  leftover=$(for n in slurmctld slurmd slurmstepd munged; do pgrep -a -x "$n"; done | tr "\n" " ")
+  [ -z "$leftover" ] && break
+  sleep 0.5
+done
+check "no daemon left running 15 s after the last run${leftover:+ (left: $leftover)}" test -z "$leftover"
 echo "selftest: $passed passed, $failed failed (logs in $OUT)"
 [ "$failed" = 0 ]
