@@ -60,6 +60,26 @@ impl NonlinearHydrostatics {
         &self.profile
     }
 
+    /// The heights in the body frame where the waterline s = η − q₃ changes the wetted
+    /// surface's topology, ascending: the keel, the top and every flat disc or annulus
+    /// between. There the waterplane area A(s) jumps (to or from a flat face), so the surface
+    /// force ρ g [V(s) − η A(s) − V(−q₃)] jumps by ρ g η ΔA: a run places a switching function
+    /// at each ([`crate::body::Body`] users: the PTO systems' wetting events), so that no
+    /// integration step straddles a jump and the energy accumulators stay exact.
+    pub fn wetting_levels(&self) -> Vec<f64> {
+        let mut levels = vec![self.profile.z_bottom(), self.profile.z_top()];
+        for seg in self.profile.segments() {
+            if let crate::geometry::profile::Segment::Line { z0, z1, .. } = *seg
+                && z0 == z1
+            {
+                levels.push(z0);
+            }
+        }
+        levels.sort_by(f64::total_cmp);
+        levels.dedup();
+        levels
+    }
+
     /// The displaced volume at equilibrium V₀, m³.
     pub fn equilibrium_volume(&self) -> f64 {
         self.v0
@@ -110,6 +130,28 @@ mod tests {
 
     fn builtin() -> NonlinearHydrostatics {
         NonlinearHydrostatics::new(HullProfile::builtin(), 1025.0, 9.81)
+    }
+
+    #[test]
+    fn the_surface_force_jumps_only_at_the_wetting_levels() {
+        let nl = builtin();
+        // Built-in hull: keel at -6 m (a hemisphere's pole: A -> 0 there), flat top at +3 m.
+        assert_eq!(nl.wetting_levels(), vec![-6.0, 3.0]);
+        let jump = |s: f64| {
+            let (q3, d) = (-0.7, 1e-9);
+            let f = |s: f64| nl.forces(q3, s + q3).1;
+            (f(s + d) - f(s - d)).abs()
+        };
+        // At the top, the lid's area (π 4² m²) times ρ g η with η = 3 - 0.7 = 2.3 m.
+        let expected = 1025.0 * 9.81 * 2.3 * std::f64::consts::PI * 16.0;
+        assert!(
+            (jump(3.0) - expected).abs() < 1e-3 * expected,
+            "{}",
+            jump(3.0)
+        );
+        for s in [-5.0, -2.0, 0.0, 1.0, 2.9] {
+            assert!(jump(s) < 1.0, "a jump at s = {s}: {}", jump(s));
+        }
     }
 
     #[test]

@@ -167,6 +167,8 @@ pub struct Buoy {
     others: Vec<usize>,
     parts: ForceParts,
     total: Vec<f64>,
+    /// The hull's wetting levels with nonlinear hydrostatics (empty otherwise), m.
+    wetting: Vec<f64>,
 }
 
 impl std::fmt::Debug for Buoy {
@@ -256,6 +258,11 @@ impl Buoy {
             drag: z.clone(),
             external: z.clone(),
         };
+        let wetting = body
+            .nonlinear
+            .as_ref()
+            .map(|nl| nl.wetting_levels())
+            .unwrap_or_default();
         Ok(Buoy {
             body,
             radiation,
@@ -268,6 +275,7 @@ impl Buoy {
             others,
             parts,
             total: z,
+            wetting,
         })
     }
 
@@ -297,6 +305,42 @@ impl Buoy {
             Some(w) => w.elevation_rate(t),
             None => self.excitation.elevation_rate(t),
         }
+    }
+
+    /// Number of wetting switches: one per [`NonlinearHydrostatics::wetting_levels`] with
+    /// nonlinear hydrostatics, else none.
+    ///
+    /// [`NonlinearHydrostatics::wetting_levels`]: crate::body::hydrostatics::NonlinearHydrostatics::wetting_levels
+    pub fn n_wetting_switches(&self) -> usize {
+        self.wetting.len()
+    }
+
+    /// The wetting switches at (t, y) into `g` ([`Buoy::n_wetting_switches`] of them):
+    /// gᵢ = s − zᵢ, the waterline s = η − q₃ in the body frame against wetting level zᵢ.
+    /// An event in either direction: the PTO systems only restart the step there.
+    pub fn wetting_switches(&self, t: f64, y: &[f64], g: &mut [f64]) {
+        if self.wetting.is_empty() {
+            return;
+        }
+        let s = self.elevation(t) - y[self.body.heave];
+        for (g, z) in g.iter_mut().zip(&self.wetting) {
+            *g = s - z;
+        }
+    }
+
+    /// Wetting switch `i` alone (as [`Buoy::wetting_switches`]).
+    pub fn wetting_switch(&self, i: usize, t: f64, y: &[f64]) -> f64 {
+        self.elevation(t) - y[self.body.heave] - self.wetting[i]
+    }
+
+    /// The rates dgᵢ/dt = η̇ − q̇₃ of [`Buoy::wetting_switches`], from the state's
+    /// derivative `dy`.
+    pub fn wetting_switch_rates(&self, t: f64, dy: &[f64], dg: &mut [f64]) {
+        if self.wetting.is_empty() {
+            return;
+        }
+        let rate = self.elevation_rate(t) - dy[self.body.heave];
+        dg[..self.wetting.len()].fill(rate);
     }
 
     /// Number of DOFs n.

@@ -179,6 +179,12 @@ impl IdealSystem {
     }
 
     /// Index of the convolution's sampling switch, if any (after the latch switch).
+    /// Index of the first wetting switch ([`Buoy::wetting_switches`]): after the latch and
+    /// sample switches.
+    fn first_wetting_switch(&self) -> usize {
+        usize::from(self.controller.latches()) + usize::from(self.buoy.convolution_dt().is_some())
+    }
+
     fn sample_switch(&self) -> Option<usize> {
         self.buoy
             .convolution_dt()
@@ -253,12 +259,14 @@ impl HybridSystem for IdealSystem {
     }
 
     fn n_switches(&self) -> usize {
-        usize::from(self.controller.latches()) + usize::from(self.buoy.convolution_dt().is_some())
+        self.first_wetting_switch() + self.buoy.n_wetting_switches()
     }
 
     fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
         let n = self.buoy.n_dofs();
         let h = self.buoy.heave();
+        let w = self.first_wetting_switch();
+        self.buoy.wetting_switches(t, y, &mut g[w..]);
         if let Some(k) = self.sample_switch() {
             g[k] = t - self.next_sample;
         }
@@ -277,6 +285,8 @@ impl HybridSystem for IdealSystem {
     fn switch_rates(&mut self, t: f64, _y: &[f64], dy: &[f64], dg: &mut [f64]) -> bool {
         let n = self.buoy.n_dofs();
         let h = self.buoy.heave();
+        let w = self.first_wetting_switch();
+        self.buoy.wetting_switch_rates(t, dy, &mut dg[w..]);
         if let Some(k) = self.sample_switch() {
             dg[k] = 1.0;
         }
@@ -293,6 +303,9 @@ impl HybridSystem for IdealSystem {
     }
 
     fn direction(&self, k: usize) -> Direction {
+        if k >= self.first_wetting_switch() {
+            return Direction::Either;
+        }
         if Some(k) == self.sample_switch() {
             return Direction::Rising;
         }
@@ -305,6 +318,11 @@ impl HybridSystem for IdealSystem {
     fn on_event(&mut self, k: usize, t: f64, y: &mut [f64]) -> EventAction {
         let n = self.buoy.n_dofs();
         let h = self.buoy.heave();
+        if k >= self.first_wetting_switch() {
+            // The waterline reached a wetting level: nothing changes but the step's restart
+            // there, so that no step straddles the surface force's jump.
+            return EventAction::Continue;
+        }
         if Some(k) == self.sample_switch() {
             // A velocity sample of the convolution memory, at its grid time.
             let dt = self.buoy.convolution_dt().unwrap_or(f64::INFINITY);

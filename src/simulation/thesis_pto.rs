@@ -49,6 +49,9 @@
 //! 3. control: free and taut → ẋ_osc (latch at its zero; for a taut wire in heave that is the
 //!    buoy's heave velocity zero of the thesis), free and slack → none (never latch a falling
 //!    oscillator), latched → the controller's release function (rising).
+//! 4. and 5. converter j's speed limit ([`crate::simulation::thesis_pto`]'s `limit` module).
+//! 6. … with nonlinear hydrostatics, one per wetting level of the hull
+//!    ([`Buoy::wetting_switches`], either direction): the step restarts there, nothing else.
 //!
 //! Latching is an exact constraint on the oscillator (see [`crate::pto::thesis::oscillator`]).
 //! The natural period given to the controller is [2.59]'s, of the buoy alone (m_b + A∞,33 and
@@ -516,7 +519,7 @@ impl HybridSystem for ThesisSystem<'_> {
     }
 
     fn n_switches(&self) -> usize {
-        N_SWITCHES
+        N_SWITCHES + self.buoy.n_wetting_switches()
     }
 
     fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
@@ -525,11 +528,17 @@ impl HybridSystem for ThesisSystem<'_> {
         for (k, g) in g.iter_mut().enumerate().take(N_SWITCHES) {
             *g = self.switch_value(k, t, mode, &e);
         }
+        if g.len() > N_SWITCHES {
+            self.buoy.wetting_switches(t, y, &mut g[N_SWITCHES..]);
+        }
     }
 
     /// Only what switch `k` reads: most located events (latch, release, a clutch catching its
     /// flywheel) need positions and velocities, not the accelerations.
     fn switch(&mut self, k: usize, t: f64, y: &[f64], _scratch: &mut [f64]) -> f64 {
+        if k >= N_SWITCHES {
+            return self.buoy.wetting_switch(k - N_SWITCHES, t, y);
+        }
         let mode = self.mode;
         let e = self.switch_inputs(t, y, mode, self.reads_accelerations(k, mode));
         self.switch_value(k, t, mode, &e)
@@ -540,6 +549,7 @@ impl HybridSystem for ThesisSystem<'_> {
         // oscillator's velocity zero); the wire and clutch functions opt out.
         dg[..3].fill(f64::NAN);
         dg[S_LIMIT..N_SWITCHES].fill(f64::NAN);
+        self.buoy.wetting_switch_rates(t, dy, &mut dg[N_SWITCHES..]);
         dg[3] = if !self.ctl.latches() {
             0.0
         } else if let Some(l) = &self.latch {
@@ -553,6 +563,9 @@ impl HybridSystem for ThesisSystem<'_> {
     }
 
     fn direction(&self, k: usize) -> Direction {
+        if k >= N_SWITCHES {
+            return Direction::Either;
+        }
         if k == 3 && self.ctl.latches() {
             if self.latch.is_some() {
                 return Direction::Rising;
@@ -567,6 +580,11 @@ impl HybridSystem for ThesisSystem<'_> {
     }
 
     fn on_event(&mut self, k: usize, t: f64, y: &mut [f64]) -> EventAction {
+        if k >= N_SWITCHES {
+            // The waterline reached a wetting level (Buoy::wetting_switches): the mode does
+            // not change, the step restarts there so that none straddles the force's jump.
+            return EventAction::Continue;
+        }
         self.last_t = f64::NAN;
         self.sync_taut(y);
         self.sync_engaged(y);

@@ -187,15 +187,8 @@ fn large_motions_under_and_out_of_the_water_close_the_energy_balance_to_1e_4() {
     };
     for thesis in [false, true] {
         let m = model(Hydrostatics::Nonlinear, thesis);
-        // The force jumps (by ~1 % of ρ g A_wp η) where the water reaches the flat top, which
-        // the step control sees only through the rejected steps: at the default rtol 1e-5 the
-        // thesis PTO's balance closes to 4.6e-4 (flagged, as any run above 1e-4), at 1e-6 to
-        // 1.9e-5 with the mean power unchanged to 1e-4 (measured).
-        let cfg = SimulationConfig {
-            rtol: if thesis { 1e-6 } else { cfg.rtol },
-            atol: if thesis { 1e-8 } else { cfg.atol },
-            ..cfg.clone()
-        };
+        // At the default tolerances, both PTOs: the surface force jumps where the water
+        // reaches the flat top, and the wetting events restart the step there.
         let r = m
             .simulate(
                 &SeaState::Regular {
