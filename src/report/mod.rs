@@ -134,14 +134,25 @@ pub fn flagged_table(r: &StudyResults) -> String {
     s
 }
 
-/// The whole report.
 /// Every matrix as a heat map, one `<h2>` section of maps per quantity (the matrices come
 /// ordered by quantity); with `captions`, the unit in the heading and a caption per map (the
 /// report), else the title alone (the interactive study page, which shows values on hover).
-pub fn heatmap_sections(matrices: &[Matrix], captions: bool) -> String {
+///
+/// With `shared`, the maps of one quantity and grid share one colour scale (one colour is
+/// one value on every strategy's map: comparable by eye); else each map has its own.
+pub fn heatmap_sections(matrices: &[Matrix], captions: bool, shared: bool) -> String {
     let mut s = String::new();
     let mut current = "";
     for m in matrices {
+        let scale = if shared {
+            svg::scale_of(
+                matrices
+                    .iter()
+                    .filter(|o| o.quantity == m.quantity && o.grid == m.grid),
+            )
+        } else {
+            svg::scale_of([m])
+        };
         if m.quantity != current {
             if !current.is_empty() {
                 s.push_str("</div>");
@@ -159,16 +170,113 @@ pub fn heatmap_sections(matrices: &[Matrix], captions: bool) -> String {
             let _ = write!(
                 s,
                 "<figure>{}<figcaption>{}</figcaption></figure>",
-                svg::heatmap(m),
+                svg::heatmap_on(m, scale),
                 esc_html(&caption(m))
             );
         } else {
-            let _ = write!(s, "<figure>{}</figure>", svg::heatmap(m));
+            let _ = write!(s, "<figure>{}</figure>", svg::heatmap_on(m, scale));
         }
     }
     if !current.is_empty() {
         s.push_str("</div>");
     }
+    s
+}
+
+/// The mean-power difference `a − b` of two strategies, one matrix per grid where both have
+/// a power matrix on the same sea states (quantity `power_difference_w`, strategy
+/// `a_minus_b`); a cell is empty where either is.
+pub fn power_difference(matrices: &[Matrix], a: &str, b: &str) -> Vec<Matrix> {
+    let power = |name: &str, grid: &str| {
+        matrices
+            .iter()
+            .find(|m| m.quantity == "power_w" && m.strategy == name && m.grid == grid)
+    };
+    matrices
+        .iter()
+        .filter(|m| m.quantity == "power_w" && m.strategy == a)
+        .filter_map(|ma| {
+            let mb = power(b, &ma.grid)?;
+            (ma.heights == mb.heights && ma.periods == mb.periods).then(|| Matrix {
+                quantity: "power_difference_w".into(),
+                grid: ma.grid.clone(),
+                kind: ma.kind,
+                strategy: format!("{a}_minus_{b}"),
+                heights: ma.heights.clone(),
+                periods: ma.periods.clone(),
+                values: ma
+                    .values
+                    .iter()
+                    .zip(&mb.values)
+                    .map(|(ra, rb)| {
+                        ra.iter()
+                            .zip(rb)
+                            .map(|(x, y)| Some((*x)? - (*y)?))
+                            .collect()
+                    })
+                    .collect(),
+            })
+        })
+        .collect()
+}
+
+/// The ratio the study compares (`[study] ratio`, as its ratio matrix names it): numerator
+/// and denominator strategies.
+fn ratio_pair(r: &StudyResults) -> Option<(&str, &str)> {
+    r.matrices
+        .iter()
+        .find(|m| m.quantity == "ratio")
+        .and_then(|m| m.strategy.split_once("_over_"))
+}
+
+/// A study's results in a few lines, for the top of its report and page: the AEP of each
+/// strategy and the ratio the study compares, the cells failed or flagged, the physical
+/// bounds check (the line `summary.md` has).
+pub fn summary_block(r: &StudyResults) -> String {
+    let mut s =
+        String::from("<section class=\"summary\" id=\"summary-block\"><h2>Summary</h2><ul>");
+    if !r.aep.is_empty() {
+        let list: Vec<String> = r
+            .aep
+            .iter()
+            .map(|a| {
+                format!(
+                    "<b>{}</b> <span class=\"aep\" data-strategy=\"{}\">{:.1}</span> MWh/yr",
+                    esc_html(&a.strategy),
+                    esc_html(&a.strategy),
+                    a.aep_wh / 1e6
+                )
+            })
+            .collect();
+        let _ = write!(s, "<li>AEP: {}", list.join(", "));
+        let aep = |name: &str| r.aep.iter().find(|a| a.strategy == name).map(|a| a.aep_wh);
+        if let Some((a, b)) = ratio_pair(r)
+            && let (Some(x), Some(y)) = (aep(a), aep(b))
+            && y > 0.0
+        {
+            let _ = write!(
+                s,
+                "; {} / {} = <span id=\"aep-ratio\">{:.3}</span>",
+                esc_html(a),
+                esc_html(b),
+                x / y
+            );
+        }
+        s.push_str("</li>");
+    }
+    let failed = r
+        .records
+        .iter()
+        .filter(|c| c.status == Status::Failed)
+        .count();
+    let _ = write!(
+        s,
+        "<li>{} cells: {} failed, {} failed or flagged (listed below).</li><li>{}</li></ul></section>",
+        r.records.len(),
+        failed,
+        r.flagged().len(),
+        esc_html(crate::output::summary::bounds_line(&r.records).trim())
+    );
     s
 }
 
@@ -204,6 +312,7 @@ pub fn render(r: &StudyResults) -> String {
         sims,
         esc_html(&r.dir.display().to_string())
     );
+    s.push_str(&summary_block(r));
     if !r.aep.is_empty() {
         s.push_str("<h2>Annual energy production</h2>");
         s.push_str(&aep_table(r));
@@ -215,9 +324,16 @@ pub fn render(r: &StudyResults) -> String {
         }
         s.push_str("</div>");
     }
-    s.push_str(&heatmap_sections(&r.matrices, true));
+    s.push_str(&heatmap_sections(&r.matrices, true, true));
     s.push_str("<h2>Failed or flagged cells</h2>");
     s.push_str(&flagged_table(r));
+    let flagged = r.flagged().len();
+    if flagged > 25 {
+        let _ = write!(
+            s,
+            "<p class=\"print-only\">Printed: the first 25 of the {flagged} failed or flagged cells; the report's page and <code>cells.parquet</code> have them all.</p>"
+        );
+    }
     s.push_str("<h2>Provenance</h2>");
     s.push_str(&provenance_table(r));
     if let Some(text) = &r.study_text {

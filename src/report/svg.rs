@@ -32,6 +32,7 @@ pub fn display_unit(quantity: &str) -> (&'static str, f64, &'static str) {
         "ratio" => ("", 1.0, "power ratio"),
         "occurrence" => ("%", 100.0, "occurrence"),
         "aep_contribution_wh" => ("MWh/yr", 1e-6, "AEP contribution"),
+        "power_difference_w" => ("kW", 1e-3, "mean power difference"),
         "tuned_damping_n_s_per_m" => ("kN·s/m", 1e-3, "tuned damping"),
         "tuned_latch_threshold_m" => ("m", 1.0, "tuned latching threshold"),
         "tuned_latch_duration_s" => ("s", 1.0, "tuned latching duration"),
@@ -70,7 +71,13 @@ pub fn caption(m: &Matrix) -> String {
     let (unit, _, title) = display_unit(&m.quantity);
     let mut s = title.to_string();
     if !m.strategy.is_empty() {
-        let _ = write!(s, ", {}", m.strategy.replace("_over_", " / "));
+        let _ = write!(
+            s,
+            ", {}",
+            m.strategy
+                .replace("_over_", " / ")
+                .replace("_minus_", " − ")
+        );
     }
     let _ = write!(s, " (grid {})", m.grid);
     if !unit.is_empty() {
@@ -108,25 +115,34 @@ fn label(t: f64) -> String {
     format!("{t}")
 }
 
-/// The heat map of `m` (rows: H or Hs from the bottom up; columns: T or Te).
-pub fn heatmap(m: &Matrix) -> String {
-    let (unit, _, _) = display_unit(&m.quantity);
-    let (nr, nc) = (m.heights.len(), m.periods.len());
-    let finite: Vec<f64> = m
-        .values
-        .iter()
-        .flatten()
-        .flatten()
-        .copied()
+/// The colour scale of maps `ms` shown together: from the least value (or 0, when all are
+/// positive) to the largest, over every finite value of them all; (0, 1) when there is none.
+pub fn scale_of<'a>(ms: impl IntoIterator<Item = &'a Matrix>) -> (f64, f64) {
+    let finite: Vec<f64> = ms
+        .into_iter()
+        .flat_map(|m| m.values.iter().flatten().flatten().copied())
         .filter(|v| v.is_finite())
         .collect();
     let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let (lo, hi) = if finite.is_empty() {
+    if finite.is_empty() {
         (0.0, 1.0)
     } else {
         (lo.min(0.0), hi)
-    };
+    }
+}
+
+/// The heat map of `m` (rows: H or Hs from the bottom up; columns: T or Te) on its own
+/// colour scale.
+pub fn heatmap(m: &Matrix) -> String {
+    heatmap_on(m, scale_of([m]))
+}
+
+/// The heat map of `m` with the colours of the scale `(lo, hi)` (shared between maps, so
+/// that one colour is one value on all of them; [`scale_of`]).
+pub fn heatmap_on(m: &Matrix, (lo, hi): (f64, f64)) -> String {
+    let (unit, _, _) = display_unit(&m.quantity);
+    let (nr, nc) = (m.heights.len(), m.periods.len());
     let span = if hi > lo { hi - lo } else { 1.0 };
     // Wide enough for its title too (12 px bold: about 7.5 px a character), not clipped.
     let title_w = LEFT + 7.5 * caption(m).chars().count() as f64;
@@ -226,10 +242,10 @@ pub fn heatmap(m: &Matrix) -> String {
             bh / steps as f64 + 0.5
         );
     }
-    for (v, y) in [(hi, TOP + 8.0), (lo, TOP + bh)] {
+    for (v, y, class) in [(hi, TOP + 8.0, "bar-hi"), (lo, TOP + bh, "bar-lo")] {
         let _ = write!(
             s,
-            r#"<text x="{}" y="{y}">{}</text>"#,
+            r#"<text class="{class}" x="{}" y="{y}">{}</text>"#,
             bx + 16.0,
             esc_html(&format_value(&m.quantity, v))
         );

@@ -11,8 +11,10 @@
 //! ```
 //!
 //! Routes: `/` (run a case), `/studies`, `/studies/{name}`, `/files/{path}` (files inside
-//! the results folder only), `/api/defaults`, `POST /api/run`, `/api/runs/{id}/series.csv`
-//! and `.parquet`, `/api/studies/{name}/cell`, `POST /api/sweep`, `/api/sweep/events` (SSE),
+//! the results folder only), `/api/defaults`, `POST /api/run`, `/api/runs` (the queue),
+//! `/api/runs/{id}/series.csv`
+//! and `.parquet`, `POST /api/study-file` (the form's case as a study file),
+//! `/api/studies/{name}/cell`, `POST /api/sweep`, `/api/sweep/events` (SSE),
 //! `POST /api/sweep/cancel`. Runs execute in worker processes ([`runner::Runner`]), never on
 //! the request threads, and end when their request goes away; a full queue answers 503.
 //! Every request is checked for its Host and, when it changes anything, its Origin
@@ -25,6 +27,7 @@ pub mod pages;
 pub mod runner;
 pub mod runs;
 pub mod studies;
+pub mod study_file;
 pub mod sweep;
 
 use std::collections::BTreeMap;
@@ -178,6 +181,8 @@ fn router(app: Shared) -> Router {
         .route("/assets/{name}", get(asset))
         .route("/api/defaults", get(defaults))
         .route("/api/run", post(run))
+        .route("/api/study-file", post(study_file))
+        .route("/api/runs", get(runs_queue))
         .route("/api/runs/{id}/{file}", get(series_file))
         .route("/api/studies/{name}/cell", get(cell))
         .route("/api/sweep", post(sweep_start))
@@ -215,11 +220,15 @@ async fn studies_page(State(app): State<Shared>) -> Html<String> {
     ))
 }
 
-async fn study_page(State(app): State<Shared>, Path(name): Path<String>) -> Response {
+async fn study_page(
+    State(app): State<Shared>,
+    Path(name): Path<String>,
+    Query(view): Query<studies::View>,
+) -> Response {
     let root = app.results.clone();
     let n = name.clone();
     match tokio::task::spawn_blocking(move || studies::load(&root, &n)).await {
-        Ok(Ok(r)) => Html(pages::study_page(&r)).into_response(),
+        Ok(Ok(r)) => Html(pages::study_page(&r, &view)).into_response(),
         Ok(Err(e)) => (
             StatusCode::NOT_FOUND,
             Html(pages::error_page(&e.to_string())),
@@ -301,6 +310,44 @@ async fn run(State(app): State<Shared>, Json(body): Json<RunBody>) -> Response {
     }
 }
 
+/// The form's case as a one-cell study file ([`study_file`]), checked as a run is and read
+/// back as `wecstudy sweep` reads it before it is handed out.
+async fn study_file(State(app): State<Shared>, Json(body): Json<RunBody>) -> Response {
+    let (text, file) = (app.prefill_text.clone(), app.prefill_file.clone());
+    let served = vec![app.studies.clone(), app.results.clone()];
+    let made = tokio::task::spawn_blocking(move || {
+        let (case, sea) = runs::checked_case(&text, &file, &body.fields, &served)?;
+        let invalid = |e: Error| {
+            let (field, message) = runs::field_error(&e, &body.fields);
+            RunError::Invalid { field, message }
+        };
+        let toml = study_file::study_file(&case, &sea, &body.label).map_err(invalid)?;
+        let name = study_file::study_name(&body.label);
+        crate::study::Study::parse(&toml, &format!("{name}.toml"))
+            .map_err(|e| RunError::Failed(format!("the study file does not read back: {e}")))?;
+        Ok::<_, RunError>((name, toml))
+    })
+    .await;
+    match made {
+        Ok(Ok((name, toml))) => (
+            [
+                (
+                    header::CONTENT_TYPE,
+                    "text/plain; charset=utf-8".to_string(),
+                ),
+                (
+                    header::CONTENT_DISPOSITION,
+                    format!("attachment; filename=\"{name}.toml\""),
+                ),
+            ],
+            toml,
+        )
+            .into_response(),
+        Ok(Err(e)) => run_error(e),
+        Err(e) => run_error(RunError::Failed(e.to_string())),
+    }
+}
+
 fn run_error(e: RunError) -> Response {
     match e {
         RunError::Invalid { field, message } => {
@@ -316,6 +363,10 @@ fn run_error(e: RunError) -> Response {
             ),
         ),
     }
+}
+
+async fn runs_queue(State(app): State<Shared>) -> Response {
+    Json(app.runner.queue()).into_response()
 }
 
 async fn series_file(State(app): State<Shared>, Path((id, file)): Path<(u64, String)>) -> Response {

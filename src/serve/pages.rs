@@ -94,8 +94,8 @@ Only the study files of <code>{folder}</code> (and the <code>--study</code> give
     shell("Studies", &body, "studies")
 }
 
-/// A study's page.
-pub fn study_page(r: &StudyResults) -> String {
+/// A study's page, its maps shown as `view` asks.
+pub fn study_page(r: &StudyResults, view: &crate::serve::studies::View) -> String {
     let name = r
         .dir
         .file_name()
@@ -106,7 +106,7 @@ pub fn study_page(r: &StudyResults) -> String {
         &format!(
             "<div id=\"study\" data-study=\"{}\">{}</div>",
             esc_html(&name),
-            crate::serve::studies::page_body(r)
+            crate::serve::studies::page_body(r, view)
         ),
         "study",
     )

@@ -21,11 +21,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
-use crate::serve::runs::{RunError, checked_case, limits, run_case, run_json};
+use crate::serve::runs::{RunError, checked_case, limits, reported_settings, run_case, run_json};
 use crate::{Error, Result};
 
 /// Runs waiting at most (beyond those running): a further one is refused as busy.
@@ -81,7 +81,32 @@ pub struct Kept {
     pub id: u64,
     /// Its folder (`series.parquet`).
     pub dir: PathBuf,
+    /// Its label.
+    pub label: String,
+    /// How long it took, s (waiting for a worker excluded).
+    pub run_s: f64,
     bytes: u64,
+}
+
+/// A run the server has not finished: waiting for a worker, or running since `started`.
+#[derive(Debug, Clone)]
+struct Active {
+    ticket: u64,
+    label: String,
+    queued: Instant,
+    started: Option<Instant>,
+}
+
+/// Takes a run off the list of active runs when it ends, however it ends (finished,
+/// failed, cancelled: its request went away).
+struct Listed<'a>(&'a Mutex<Vec<Active>>, u64);
+
+impl Drop for Listed<'_> {
+    fn drop(&mut self) {
+        if let Ok(mut a) = self.0.lock() {
+            a.retain(|r| r.ticket != self.1);
+        }
+    }
 }
 
 impl Kept {
@@ -98,6 +123,8 @@ pub struct Runner {
     slots: Arc<tokio::sync::Semaphore>,
     pending: AtomicUsize,
     next: AtomicU64,
+    tickets: AtomicU64,
+    active: Mutex<Vec<Active>>,
     kept: Mutex<VecDeque<Kept>>,
 }
 
@@ -144,6 +171,8 @@ impl Runner {
             slots: Arc::new(tokio::sync::Semaphore::new(WORKERS)),
             pending: AtomicUsize::new(0),
             next: AtomicU64::new(1),
+            tickets: AtomicU64::new(1),
+            active: Mutex::new(Vec::new()),
             kept: Mutex::new(VecDeque::new()),
         })
     }
@@ -156,12 +185,29 @@ impl Runner {
             return Err(RunError::Busy);
         }
         let _pending = Pending(&self.pending);
+        let ticket = self.tickets.fetch_add(1, Ordering::SeqCst);
+        if let Ok(mut a) = self.active.lock() {
+            a.push(Active {
+                ticket,
+                label: job.label.clone(),
+                queued: Instant::now(),
+                started: None,
+            });
+        }
+        let _listed = Listed(&self.active, ticket);
         let _slot = self
             .slots
             .clone()
             .acquire_owned()
             .await
             .map_err(|_| RunError::Failed("the server is stopping".into()))?;
+        let started = Instant::now();
+        if let Ok(mut a) = self.active.lock()
+            && let Some(r) = a.iter_mut().find(|r| r.ticket == ticket)
+        {
+            r.started = Some(started);
+        }
+        let label = job.label.clone();
         let id = self.next.fetch_add(1, Ordering::SeqCst);
         let dir = self.tmp.join(format!("run-{id}"));
         std::fs::create_dir_all(&dir)
@@ -230,7 +276,7 @@ impl Runner {
         };
         match answer {
             Ok(json) => {
-                self.keep(id, &dir);
+                self.keep(id, &dir, label, started.elapsed().as_secs_f64());
                 Ok(json)
             }
             Err(e) => {
@@ -240,7 +286,7 @@ impl Runner {
         }
     }
 
-    fn keep(&self, id: u64, dir: &Path) {
+    fn keep(&self, id: u64, dir: &Path, label: String, run_s: f64) {
         let bytes = std::fs::read_dir(dir)
             .into_iter()
             .flatten()
@@ -252,6 +298,8 @@ impl Runner {
         k.push_back(Kept {
             id,
             dir: dir.to_path_buf(),
+            label,
+            run_s,
             bytes,
         });
         while k.len() > KEEP || (k.len() > 1 && k.iter().map(|r| r.bytes).sum::<u64>() > KEEP_BYTES)
@@ -260,6 +308,44 @@ impl Runner {
                 let _ = std::fs::remove_dir_all(&old.dir);
             }
         }
+    }
+
+    /// The server's runs for the page's queue view: those running (label, seconds since
+    /// they started), those waiting for a worker (label, seconds waited), and the kept
+    /// finished ones, newest first (number, label, seconds they took).
+    pub fn queue(&self) -> serde_json::Value {
+        let now = Instant::now();
+        let active = self.active.lock().map(|a| a.clone()).unwrap_or_default();
+        let running: Vec<serde_json::Value> = active
+            .iter()
+            .filter_map(|r| {
+                r.started.map(|t| {
+                    serde_json::json!({"label": r.label, "for_s": now.duration_since(t).as_secs_f64()})
+                })
+            })
+            .collect();
+        let waiting: Vec<serde_json::Value> = active
+            .iter()
+            .filter(|r| r.started.is_none())
+            .map(|r| serde_json::json!({"label": r.label, "for_s": now.duration_since(r.queued).as_secs_f64()}))
+            .collect();
+        let done: Vec<serde_json::Value> = self
+            .kept
+            .lock()
+            .map(|k| {
+                k.iter()
+                    .rev()
+                    .map(|r| serde_json::json!({"id": r.id, "label": r.label, "run_s": r.run_s}))
+                    .collect()
+            })
+            .unwrap_or_default();
+        serde_json::json!({
+            "running": running,
+            "waiting": waiting,
+            "done": done,
+            "workers": WORKERS,
+            "queue": QUEUE,
+        })
     }
 
     /// A finished run still kept.
@@ -331,7 +417,8 @@ fn work(w: &WorkerInput) -> std::result::Result<serde_json::Value, RunError> {
         crate::output::write_series(series, &w.dir.join("series.parquet"))
             .map_err(|e| RunError::Failed(e.to_string()))?;
     }
-    Ok(run_json(w.id, &j.label, &resp, &warnings))
+    let settings = reported_settings(&case, &sea, &j.fields);
+    Ok(run_json(w.id, &j.label, &resp, &warnings, &settings))
 }
 
 /// A kept run's series as CSV (header of column names, one row per sample, shortest

@@ -189,13 +189,16 @@ pub fn warnings(model_warnings: &[String], rtol: f64, r: &Response) -> Vec<Strin
             s.energy_residual
         ));
     }
-    if s.submerged_time_s > 0.0 {
+    // With nonlinear hydrostatics the buoy submerged or out of the water is in the model
+    // (`simulate` reports it as its "wetting" line, not as a warning): the summary shows it.
+    let linear = s.hydrostatics != "nonlinear";
+    if linear && s.submerged_time_s > 0.0 {
         out.push(format!(
             "the buoy is fully submerged for {:.2} s of the window: the model (linear hydrostatics of the floating buoy) does not hold there; the power is not to be trusted",
             s.submerged_time_s
         ));
     }
-    if s.emerged_time_s > 0.0 {
+    if linear && s.emerged_time_s > 0.0 {
         out.push(format!(
             "the buoy is out of the water for {:.2} s of the window: the model does not hold there; the power is not to be trusted",
             s.emerged_time_s
@@ -212,9 +215,16 @@ pub fn warnings(model_warnings: &[String], rtol: f64, r: &Response) -> Vec<Strin
     out
 }
 
-/// The page's JSON of a finished run: summary, warnings, the plotted series (decimated to
+/// The page's JSON of a finished run: summary, warnings, the settings as the run read them
+/// (dotted study-file paths, [`case_settings`]), the plotted series (decimated to
 /// [`limits::SENT_POINTS`] samples each, the envelope kept) and the latched intervals.
-pub fn run_json(id: u64, label: &str, response: &Response, warnings: &[String]) -> Value {
+pub fn run_json(
+    id: u64,
+    label: &str,
+    response: &Response,
+    warnings: &[String],
+    settings: &BTreeMap<String, Value>,
+) -> Value {
     let sr = response.series.as_ref();
     let cols: Vec<(&str, &[f64])> = sr
         .into_iter()
@@ -245,6 +255,7 @@ pub fn run_json(id: u64, label: &str, response: &Response, warnings: &[String]) 
         "id": id,
         "label": label,
         "warnings": warnings,
+        "settings": settings,
         "samples": samples,
         "summary": {
             "mean_power_mech_w": s.mean_power_mech_w,
@@ -262,6 +273,8 @@ pub fn run_json(id: u64, label: &str, response: &Response, warnings: &[String]) 
             "freewheel_share": s.freewheel_share,
             "submerged_time_s": s.submerged_time_s,
             "emerged_time_s": s.emerged_time_s,
+            "reentry_speed_m_per_s": s.reentry_speed_m_per_s,
+            "hydrostatics": s.hydrostatics,
             "threshold_m": s.threshold_m,
             "latch_duration_s": s.latch_duration_s,
             "pto_damping_n_s_per_m": s.pto_damping_n_s_per_m,
@@ -370,13 +383,9 @@ pub fn run_case(
     Ok((resp, w))
 }
 
-/// The form's initial values: the case of the study file (or the defaults) as dotted paths.
-pub fn form_defaults(text: &str, file: &str) -> Result<BTreeMap<String, Value>> {
-    let case = Case::from_text(text, file, &[])?;
-    let sea = case.sea.clone().unwrap_or(SeaState::Regular {
-        height: 2.0,
-        period: 8.0,
-    });
+/// A case's settings as dotted study-file paths (`device.mass_kg`, `simulation.rtol`,
+/// `sea.hs`, `control.kind`, …): what a run of it reads, whatever the form sent.
+pub fn case_settings(case: &Case, sea: &SeaState) -> BTreeMap<String, Value> {
     let mut out = BTreeMap::new();
     let mut add = |name: &str, v: std::result::Result<toml::Value, toml::ser::Error>| {
         if let Ok(v) = v {
@@ -385,8 +394,50 @@ pub fn form_defaults(text: &str, file: &str) -> Result<BTreeMap<String, Value>> 
     };
     add("device", toml::Value::try_from(&case.device));
     add("simulation", toml::Value::try_from(&case.simulation));
-    add("control", toml::Value::try_from(case.strategy));
+    add("control", toml::Value::try_from(&case.strategy));
     add("sea", toml::Value::try_from(sea));
+    out
+}
+
+/// The settings a run reports to its page: those of `fields` (what the form sent) and the
+/// few that say what kind of run it was, each as the run read it ([`case_settings`]; null
+/// for a field the case does not have, such as a kind's key after its kind changed).
+pub fn reported_settings(
+    case: &Case,
+    sea: &SeaState,
+    fields: &BTreeMap<String, String>,
+) -> BTreeMap<String, Value> {
+    const ALWAYS: [&str; 8] = [
+        "device.hydrostatics",
+        "device.pto.kind",
+        "sea.kind",
+        "control.kind",
+        "simulation.duration_s",
+        "simulation.rtol",
+        "simulation.atol",
+        "simulation.max_step_s",
+    ];
+    let all = case_settings(case, sea);
+    ALWAYS
+        .iter()
+        .map(|k| k.to_string())
+        .chain(fields.keys().cloned())
+        .map(|k| {
+            let v = all.get(&k).cloned().unwrap_or(Value::Null);
+            (k, v)
+        })
+        .filter(|(k, v)| !(v.is_null() && k == "simulation.max_step_s"))
+        .collect()
+}
+
+/// The form's initial values: the case of the study file (or the defaults) as dotted paths.
+pub fn form_defaults(text: &str, file: &str) -> Result<BTreeMap<String, Value>> {
+    let case = Case::from_text(text, file, &[])?;
+    let sea = case.sea.clone().unwrap_or(SeaState::Regular {
+        height: 2.0,
+        period: 8.0,
+    });
+    let mut out = case_settings(&case, &sea);
     // The fields of the kinds the case does not have show their defaults too (a switch to
     // the thesis PTO or to an irregular sea starts from them, not from blanks).
     let mut other = BTreeMap::new();

@@ -60,8 +60,73 @@ pub fn load(root: &Path, name: &str) -> Result<StudyResults> {
     StudyResults::load(&dir)
 }
 
-/// The body of a study's page: heat maps (clickable cells), AEP, flagged cells, provenance.
-pub fn page_body(r: &StudyResults) -> String {
+/// How a study's page shows its maps: one colour scale per quantity (`shared`, the default)
+/// or per map, and the mean-power difference of two strategies (`diff` minus `minus`).
+#[derive(Debug, Clone, Default, serde::Deserialize)]
+pub struct View {
+    /// `per_map` for a colour scale per map; anything else (or nothing): shared.
+    #[serde(default)]
+    pub scale: Option<String>,
+    /// The strategy the difference map subtracts from.
+    #[serde(default)]
+    pub diff: Option<String>,
+    /// The strategy it subtracts.
+    #[serde(default)]
+    pub minus: Option<String>,
+}
+
+impl View {
+    /// Whether the maps of a quantity share their colour scale.
+    pub fn shared(&self) -> bool {
+        self.scale.as_deref() != Some("per_map")
+    }
+}
+
+/// The form that chooses the colour scale and the two strategies of the difference map.
+fn view_form(r: &StudyResults, view: &View) -> String {
+    use std::fmt::Write as _;
+    let e = svg::esc_html;
+    let mut names: Vec<&str> = Vec::new();
+    for m in r.matrices.iter().filter(|m| m.quantity == "power_w") {
+        if !names.contains(&m.strategy.as_str()) {
+            names.push(&m.strategy);
+        }
+    }
+    let options = |chosen: Option<&str>| -> String {
+        names
+            .iter()
+            .map(|n| {
+                let sel = if chosen == Some(*n) { " selected" } else { "" };
+                format!("<option value=\"{0}\"{sel}>{0}</option>", e(n))
+            })
+            .collect()
+    };
+    let mut s = String::new();
+    let per_map = !view.shared();
+    let _ = write!(
+        s,
+        "<form id=\"view-form\" method=\"get\" class=\"view\"><label>colour scale <select name=\"scale\">\
+<option value=\"shared\"{}>one per quantity, across strategies</option><option value=\"per_map\"{}>one per map</option></select></label> ",
+        if per_map { "" } else { " selected" },
+        if per_map { " selected" } else { "" }
+    );
+    if names.len() >= 2 {
+        let a = view.diff.as_deref().or(names.first().copied());
+        let b = view.minus.as_deref().or(names.get(1).copied());
+        let _ = write!(
+            s,
+            "<label>difference map <select name=\"diff\">{}</select></label> − <select name=\"minus\" aria-label=\"the strategy subtracted\">{}</select> ",
+            options(a),
+            options(b)
+        );
+    }
+    s.push_str("<button type=\"submit\" id=\"view-apply\">Show</button></form>");
+    s
+}
+
+/// The body of a study's page: heat maps (clickable cells), AEP, flagged cells, provenance,
+/// with the colour scale and the difference map of `view`.
+pub fn page_body(r: &StudyResults, view: &View) -> String {
     use std::fmt::Write as _;
     let e = svg::esc_html;
     let mut s = String::new();
@@ -75,12 +140,27 @@ pub fn page_body(r: &StudyResults) -> String {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default())
     );
+    s.push_str(&crate::report::summary_block(r));
     if !r.aep.is_empty() {
         s.push_str("<h2>Annual energy production</h2>");
         s.push_str(&aep_table(r));
     }
     s.push_str("<div id=\"cell-detail\" class=\"cell-detail\" hidden></div>");
-    s.push_str(&heatmap_sections(&r.matrices, false));
+    s.push_str(&view_form(r, view));
+    if let (Some(a), Some(b)) = (&view.diff, &view.minus) {
+        let diff = crate::report::power_difference(&r.matrices, a, b);
+        if diff.is_empty() {
+            let _ = write!(
+                s,
+                "<p class=\"status error\" id=\"diff-error\">No difference map: `{}` and `{}` are not two strategies with power matrices on the same grid.</p>",
+                e(a),
+                e(b)
+            );
+        } else {
+            s.push_str(&heatmap_sections(&diff, false, true));
+        }
+    }
+    s.push_str(&heatmap_sections(&r.matrices, false, view.shared()));
     // Collapsed: a study can flag hundreds of cells.
     let flagged = r.flagged().len();
     s.push_str("<h2>Failed or flagged cells</h2>");
@@ -117,6 +197,8 @@ pub fn cell_json(r: &StudyResults, grid: &str, strategy: &str, i: usize, j: usiz
                 "max_stroke_m": m.map(|m| m.max_stroke_m),
                 "latched_fraction": m.map(|m| m.latched_fraction),
                 "energy_residual": m.map(|m| m.energy_residual),
+                "radiation_limit_w": m.and_then(|m| m.radiation_limit_w),
+                "stroke_limit_w": m.and_then(|m| m.stroke_limit_w),
             })
         })
         .collect();

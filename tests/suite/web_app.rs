@@ -350,15 +350,47 @@ fn three_kept_runs_are_drawn_in_three_colours() {
 }
 
 #[test]
-#[ignore = "on the merged tree the run the link starts ends in 3.2 s, before the page first polls, whatever its settings: to fix (the HTTP test serve_security::… holds the server side of cancelling)"]
 fn a_long_run_is_cancelled_from_the_page_and_stops_on_the_server() {
     let Some(browser) = chromium() else { return };
     let f = fixture();
     let server = Server::start(&f.results, &f.run_study);
-    // Long whatever the machine: a 50 kg oscillator on the gas spring at rtol 1e-12 (with the
-    // default 2 t the run took 3.2 s on a quiet machine, less than opening the page).
-    let long = "device.pto.kind=thesis&sea.kind=irregular&sea.hs=2&sea.te=8&control.kind=latch_threshold&simulation.duration_s=20000&simulation.output_dt_s=0.5&simulation.rtol=1e-12&simulation.atol=1e-14&device.pto.m_osc_kg=50";
-    let mut tab = Tab::open(&browser, &server.url(&run_link(&[long])), 1280, 900);
+    // Long by construction: steps of at most 1 ms (`max_step_s`, not a field of the form: the
+    // link's own) over 20 000 s are at least 2·10⁷ steps, minutes on any machine. The same
+    // link over 100 s first: every setting reaches the run, as its settings table shows.
+    let slow = "device.pto.kind=thesis&sea.kind=irregular&sea.hs=2&sea.te=8&control.kind=latch_threshold\
+                &simulation.output_dt_s=0.5&simulation.rtol=1e-12&simulation.atol=1e-14&device.pto.m_osc_kg=50\
+                &simulation.max_step_s=0.001&simulation.max_steps=100000000";
+    let short = format!("{slow}&simulation.duration_s=100");
+    let mut tab = run_page(&browser, &server, &[&short], 1200);
+    // The link's setting without a field of its own is on the form, not dropped.
+    assert_eq!(
+        tab.eval("document.querySelector('#extra-fields [name=\"simulation.max_step_s\"]')?.value ?? 'dropped'"),
+        "0.001"
+    );
+    for (key, value) in [
+        ("simulation.rtol", "1e-12"),
+        ("simulation.atol", "1e-14"),
+        ("simulation.max_step_s", "0.001"),
+        ("simulation.duration_s", "100"),
+        ("device.pto.m_osc_kg", "50"),
+        ("device.pto.kind", "thesis"),
+        ("sea.hs", "2"),
+    ] {
+        assert_eq!(setting(&mut tab, key), value, "{key} as the run read it");
+    }
+    let steps: f64 = tab
+        .eval("document.querySelector('#sum-steps').dataset.value")
+        .as_str()
+        .and_then(|v| v.parse().ok())
+        .expect("steps");
+    assert!(
+        steps >= 1e5,
+        "{steps} steps: 100 s at ≤ 1 ms a step is ≥ 10⁵"
+    );
+    drop(tab);
+
+    let long = format!("{slow}&simulation.duration_s=20000");
+    let mut tab = Tab::open(&browser, &server.url(&run_link(&[&long])), 1280, 900);
     tab.wait(
         "document.body.dataset.state === 'running'",
         20,
@@ -375,9 +407,23 @@ fn a_long_run_is_cancelled_from_the_page_and_stops_on_the_server() {
         1,
         "no run on the server"
     );
+    // Let it run a while: what the page then says about it is checked against that.
+    std::thread::sleep(std::time::Duration::from_secs(2));
     tab.eval("document.querySelector('#cancel').click(); true");
-    let s = tab.wait("document.body.dataset.state === 'cancelled' && document.querySelector('#status').textContent", 10, "not cancelled", status_js());
-    assert!(s.as_str().unwrap_or("").contains("Cancelled"), "{s}");
+    let s = tab.wait(
+        "document.body.dataset.state === 'cancelled' && document.querySelector('#status').textContent",
+        10,
+        "not cancelled",
+        status_js(),
+    );
+    let s = s.as_str().unwrap_or("").to_string();
+    let after: f64 = s
+        .split("Cancelled after ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no time in `{s}`"));
+    assert!(after >= 2.0, "{s}");
     let t0 = std::time::Instant::now();
     while crate::serve_security::workers(pid) > 0 && t0.elapsed().as_secs() < 5 {
         std::thread::sleep(std::time::Duration::from_millis(50));
@@ -386,5 +432,433 @@ fn a_long_run_is_cancelled_from_the_page_and_stops_on_the_server() {
         crate::serve_security::workers(pid),
         0,
         "the run went on after Cancel"
+    );
+}
+
+/// The text of the summary row whose heading starts with `quantity`, one cell per run (the
+/// current run first).
+fn summary_row(tab: &mut Tab, quantity: &str) -> Vec<String> {
+    let v = tab.eval(&format!(
+        "[...document.querySelectorAll('#summary tr')].filter(tr => tr.querySelector('th').textContent.startsWith({quantity:?})) \
+         .map(tr => [...tr.querySelectorAll('td')].map(td => td.textContent))[0] || []"
+    ));
+    v.as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|x| x.as_str().map(str::to_string))
+        .collect()
+}
+
+/// What the settings table says the current run read for `key`.
+fn setting(tab: &mut Tab, key: &str) -> String {
+    tab.eval(&format!(
+        "(document.getElementById('set-' + {key:?}) || {{textContent: 'no row'}}).textContent"
+    ))
+    .as_str()
+    .unwrap_or("")
+    .to_string()
+}
+
+#[test]
+fn a_case_saved_as_a_study_file_sweeps_to_the_numbers_of_its_run_on_the_page() {
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    // Irregular (seed 2, γ 2) with a latching damping of its own: the file must carry the
+    // record (seed, spectrum) and move that damping to the PTO, as a study states it.
+    let case = "sea.kind=irregular&sea.hs=1.5&sea.te=7&sea.spectrum.gamma=2&simulation.seed=2\
+                &control.kind=latch_threshold&control.damping_n_s_per_m=300000&simulation.rtol=2e-6&label=saved case";
+    let mut tab = run_page(&browser, &server, &[case], 1200);
+    let page_power: f64 = tab
+        .eval("document.querySelector('#sum-mean_power_mech_w').dataset.value")
+        .as_str()
+        .and_then(|v| v.parse().ok())
+        .expect("the page's mean power");
+    assert_eq!(setting(&mut tab, "control.damping_n_s_per_m"), "300000");
+    assert_eq!(setting(&mut tab, "simulation.seed"), "2");
+    tab.eval("document.querySelector('#save-study').click(); true");
+    let text = tab.wait(
+        "document.querySelector('#study-file') && fetch(document.querySelector('#study-file').href).then(r => r.text())",
+        20,
+        "no study file offered",
+        status_js(),
+    );
+    let text = text.as_str().expect("the file's text").to_string();
+    let name = tab.eval("document.querySelector('#study-file').getAttribute('download')");
+    assert_eq!(name, "saved_case.toml");
+    // The user's steps: save it, `wecstudy sweep saved_case.toml` in a folder of their own.
+    let dir = crate::common::temp_dir("saved-study");
+    std::fs::write(dir.join("saved_case.toml"), &text).expect("write");
+    let out = std::process::Command::new(crate::browser::BIN)
+        .args(["sweep", "--quiet", "saved_case.toml"])
+        .current_dir(&dir)
+        .output()
+        .expect("run sweep");
+    assert!(
+        out.status.success(),
+        "the saved file does not sweep: {}\n{text}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv =
+        std::fs::read_to_string(dir.join("results/saved_case/power_w_case_latch_threshold.csv"))
+            .expect("the power matrix");
+    let cell: f64 = csv
+        .lines()
+        .nth(1)
+        .and_then(|l| l.split(',').nth(1))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no cell in {csv}"));
+    eprintln!("page {page_power} W, sweep of the saved file {cell} W");
+    // The same simulation (device, numerics, record, strategy): equal to round-off.
+    assert!(
+        (cell - page_power).abs() <= 1e-12 * page_power.abs(),
+        "the page ran {page_power} W, the sweep of its study file {cell} W\n{text}"
+    );
+}
+
+#[test]
+fn nonlinear_hydrostatics_chosen_on_the_form_reach_the_run_and_its_summary() {
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    // A 6 m wave latched to a 2.5 m threshold: the linear model throws the buoy under
+    // (the page warns), the nonlinear buoyancy caps the motion and the power.
+    let base = "sea.kind=regular&sea.height=6&sea.period=9&control.kind=latch_threshold&control.threshold_m=2.5";
+    let lin = format!("{base}&device.hydrostatics=linear&label=linear");
+    let nl = format!("{base}&device.hydrostatics=nonlinear&label=nonlinear");
+    let mut tab = run_page(&browser, &server, &[&lin, &nl], 1400);
+    // Current run (nonlinear) first, then the kept one.
+    assert_eq!(
+        summary_row(&mut tab, "hydrostatics"),
+        ["nonlinear", "linear"]
+    );
+    assert_eq!(setting(&mut tab, "device.hydrostatics"), "nonlinear");
+    let p: Vec<f64> = tab
+        .eval("[...[...document.querySelectorAll('#summary tr')].find(tr => tr.querySelector('th').textContent.startsWith('mean mechanical power')) \
+               .querySelectorAll('td')].map(td => +td.dataset.value)")
+        .as_array()
+        .expect("powers")
+        .iter()
+        .filter_map(Value::as_f64)
+        .collect();
+    assert_eq!(p.len(), 2, "{p:?}");
+    let (p_nl, p_lin) = (p[0], p[1]);
+    eprintln!("H 6 T 9, threshold 2.5 m: linear {p_lin} W, nonlinear {p_nl} W");
+    assert!(
+        p_nl < 0.9 * p_lin,
+        "the nonlinear run's power {p_nl} W is not below the linear {p_lin} W: the setting did not reach the run"
+    );
+    // Submerged time is in the nonlinear model: shown in its summary, not warned about.
+    let under = summary_row(&mut tab, "time fully submerged");
+    assert!(
+        under.first().and_then(|v| v.parse::<f64>().ok()).is_some(),
+        "{under:?}"
+    );
+    let w = tab.eval("document.querySelector('#warnings').hidden ? '' : document.querySelector('#warnings').textContent");
+    assert!(
+        !w.as_str().unwrap_or("").contains("not to be trusted"),
+        "the nonlinear run is warned as if linear: {w}"
+    );
+}
+
+/// Each power map of the study page: its strategy, its colour bar's top label, and its
+/// cells as [i, j, value (W), printed text, fill].
+fn power_maps(tab: &mut Tab, quantity: &str) -> Vec<(String, String, Vec<Value>)> {
+    let v = tab.eval(&format!(
+        "[...document.querySelectorAll('svg.heatmap[data-quantity={quantity}]')].map(s => [s.dataset.strategy, s.querySelector('.bar-hi').textContent, \
+         [...s.querySelectorAll('.cell[data-value]')].map(c => [+c.dataset.i, +c.dataset.j, +c.dataset.value, c.querySelector('text').textContent, c.querySelector('rect').getAttribute('fill')])])"
+    ));
+    v.as_array()
+        .into_iter()
+        .flatten()
+        .map(|m| {
+            (
+                m[0].as_str().unwrap_or("").to_string(),
+                m[1].as_str().unwrap_or("").to_string(),
+                m[2].as_array().cloned().unwrap_or_default(),
+            )
+        })
+        .collect()
+}
+
+fn max_cell(cells: &[Value]) -> &Value {
+    cells
+        .iter()
+        .max_by(|a, b| {
+            a[2].as_f64()
+                .unwrap_or(0.0)
+                .total_cmp(&b[2].as_f64().unwrap_or(0.0))
+        })
+        .expect("a cell")
+}
+
+#[test]
+fn the_power_maps_share_one_colour_scale_and_the_difference_map_is_their_difference() {
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    let mut tab = Tab::open(&browser, &server.url("/studies/small"), 1280, 900);
+    tab.wait(
+        "document.querySelectorAll('svg.heatmap').length > 0",
+        20,
+        "no maps",
+        "document.body.innerText.slice(0, 300)",
+    );
+    // The brightest colour of the scale: the largest value of the scale's maps.
+    const TOP: &str = "rgb(253,231,37)";
+    let maps = power_maps(&mut tab, "power_w");
+    assert_eq!(maps.len(), 2, "{maps:?}");
+    let (lat, free) = if maps[0].0 == "latching" {
+        (&maps[0], &maps[1])
+    } else {
+        (&maps[1], &maps[0])
+    };
+    let (lat_max, free_max) = (max_cell(&lat.2), max_cell(&free.2));
+    assert!(
+        lat_max[2].as_f64() > free_max[2].as_f64(),
+        "{lat_max} {free_max}"
+    );
+    // One scale: both bars end at the larger map's largest value, printed as its cell is.
+    let shown = format!("{} kW", lat_max[3].as_str().unwrap_or(""));
+    assert_eq!(
+        (lat.1.as_str(), free.1.as_str()),
+        (shown.as_str(), shown.as_str())
+    );
+    assert_eq!(lat_max[4], TOP);
+    assert_ne!(
+        free_max[4], TOP,
+        "the smaller map's largest cell coloured as the larger's"
+    );
+
+    // Per map, on request: each bar ends at its own map's largest value.
+    drop(tab);
+    let mut tab = Tab::open(
+        &browser,
+        &server.url("/studies/small?scale=per_map"),
+        1280,
+        900,
+    );
+    tab.wait(
+        "document.querySelectorAll('svg.heatmap').length > 0",
+        20,
+        "no maps",
+        "document.body.innerText.slice(0, 300)",
+    );
+    let per = power_maps(&mut tab, "power_w");
+    for (name, hi, cells) in &per {
+        let m = max_cell(cells);
+        assert_eq!(hi, &format!("{} kW", m[3].as_str().unwrap_or("")), "{name}");
+        assert_eq!(m[4], TOP, "{name}");
+    }
+
+    // The difference map chosen on the page: latching − free, cell by cell.
+    tab.eval(
+        "(() => { const f = document.querySelector('#view-form'); f.elements.diff.value = 'latching'; f.elements.minus.value = 'free'; \
+         setTimeout(() => document.querySelector('#view-apply').click(), 100); return true; })()",
+    );
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    tab.wait(
+        "document.querySelectorAll('svg.heatmap[data-quantity=power_difference_w]').length > 0",
+        20,
+        "no difference map",
+        "document.body.innerText.slice(0, 300)",
+    );
+    let title = tab.eval(
+        "document.querySelector('svg.heatmap[data-quantity=power_difference_w] text').textContent",
+    );
+    assert_eq!(
+        title,
+        "mean power difference, latching − free (grid small), kW"
+    );
+    let diff = power_maps(&mut tab, "power_difference_w");
+    assert_eq!(diff.len(), 1);
+    let value = |cells: &[Value], i: &Value, j: &Value| -> f64 {
+        cells
+            .iter()
+            .find(|c| &c[0] == i && &c[1] == j)
+            .and_then(|c| c[2].as_f64())
+            .unwrap_or(f64::NAN)
+    };
+    assert_eq!(diff[0].2.len(), lat.2.len());
+    for c in &diff[0].2 {
+        let want = value(&lat.2, &c[0], &c[1]) - value(&free.2, &c[0], &c[1]);
+        let got = c[2].as_f64().unwrap_or(f64::NAN);
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+            "{c}: {want}"
+        );
+        // The printed number, in kW to its shown digits.
+        let printed: f64 = c[3]
+            .as_str()
+            .and_then(|t| t.parse().ok())
+            .unwrap_or(f64::NAN);
+        let kw = want / 1e3;
+        assert!(
+            (printed - kw).abs() <= (5e-4 * kw.abs()).max(0.05),
+            "{c}: printed {printed} kW for {kw} kW"
+        );
+    }
+}
+
+#[test]
+fn the_study_page_opens_with_its_summary_and_a_cells_records_show_their_bounds() {
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    let mut tab = Tab::open(&browser, &server.url("/studies/small"), 1280, 900);
+    tab.wait(
+        "document.querySelectorAll('svg.heatmap').length > 0",
+        20,
+        "no maps",
+        "document.body.innerText.slice(0, 300)",
+    );
+    let num = |v: &Value| -> f64 {
+        v.as_str()
+            .and_then(|t| t.trim().parse().ok())
+            .unwrap_or(f64::NAN)
+    };
+    // The summary's AEP per strategy is the AEP table's, and its ratio is theirs.
+    let summary = tab.eval(
+        "[...document.querySelectorAll('#summary-block .aep')].map(e => [e.dataset.strategy, e.textContent])",
+    );
+    let table = tab.eval(
+        "[...document.querySelectorAll('table.aep tr')].slice(1).map(tr => [tr.cells[0].textContent, tr.cells[1].textContent])",
+    );
+    assert_eq!(summary, table, "the summary's AEP is not the table's");
+    let aep = |name: &str| -> f64 {
+        table
+            .as_array()
+            .into_iter()
+            .flatten()
+            .find(|r| r[0] == name)
+            .map_or(f64::NAN, |r| num(&r[1]))
+    };
+    let (lat, free) = (aep("latching"), aep("free"));
+    let ratio = num(&tab.eval("document.querySelector('#aep-ratio')?.textContent ?? ''"));
+    eprintln!("AEP latching {lat} MWh/yr, free {free}, ratio shown {ratio}");
+    // The table prints 0.1 MWh/yr: the ratio of its rounded values agrees to that.
+    let tol = (lat / free) * (0.05 / lat + 0.05 / free) + 5e-4;
+    assert!(
+        (ratio - lat / free).abs() <= tol,
+        "{ratio} against {}",
+        lat / free
+    );
+    let text = tab.eval("document.querySelector('#summary-block').textContent");
+    assert!(
+        text.as_str()
+            .unwrap_or("")
+            .contains("Physical bounds: 0 of"),
+        "{text}"
+    );
+
+    // A cell's records with the bounds each run is held to: its power below both.
+    tab.eval(
+        "document.querySelector('svg.heatmap[data-quantity=power_w][data-strategy=latching] .cell[data-value]').dispatchEvent(new MouseEvent('click', {bubbles: true})); true",
+    );
+    let rows = tab.wait(
+        "!document.querySelector('#cell-detail').hidden && document.querySelector('#cell-detail td.falnes') && \
+         [...document.querySelectorAll('#cell-detail tr')].slice(1).map(tr => [tr.cells[10].textContent, tr.querySelector('.falnes').textContent, tr.querySelector('.stroke').textContent])",
+        20,
+        "no records",
+        "document.querySelector('#cell-detail').outerHTML.slice(0, 300)",
+    );
+    let rows = rows.as_array().cloned().unwrap_or_default();
+    assert!(!rows.is_empty());
+    for r in &rows {
+        let (p, falnes, stroke) = (num(&r[0]), num(&r[1]), num(&r[2]));
+        assert!(
+            p > 0.0 && p <= falnes && p <= stroke,
+            "P {p} kW against Falnes {falnes} kW and stroke {stroke} kW"
+        );
+    }
+}
+
+#[test]
+fn the_queue_view_shows_what_runs_waits_and_is_done_on_the_server() {
+    use std::io::Write as _;
+    let Some(browser) = chromium() else { return };
+    let f = fixture();
+    let server = Server::start(&f.results, &f.run_study);
+    // Three runs from other clients, long by construction (≥ 2·10⁷ steps of ≤ 1 ms): two
+    // run (the workers), the third waits.
+    let mut clients = Vec::new();
+    for k in 0..3 {
+        let body = format!(
+            r#"{{"label":"long {k}","fields":{{"sea.kind":"regular","sea.height":"1","sea.period":"8","simulation.duration_s":"20000","simulation.output_dt_s":"0.5","simulation.max_step_s":"0.001","simulation.max_steps":"100000000"}}}}"#
+        );
+        let mut s = std::net::TcpStream::connect(("127.0.0.1", server.port)).expect("connect");
+        write!(
+            s,
+            "POST /api/run HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+            server.port,
+            body.len()
+        )
+        .expect("send");
+        clients.push(s);
+        // In this order: the first two get the workers.
+        let t0 = std::time::Instant::now();
+        while crate::serve_security::workers(server.child.id()) < (k + 1).min(2)
+            && t0.elapsed().as_secs() < 10
+        {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+    }
+    let mut tab = Tab::open(&browser, &server.url("/"), 1280, 1200);
+    let counts = tab.wait(
+        "(document.querySelector('#queue-counts')?.textContent || '').startsWith('2 running, 1 waiting') && document.querySelector('#queue-counts').textContent",
+        20,
+        "the queue view never showed 2 running and 1 waiting",
+        "document.querySelector('#queue').innerText",
+    );
+    assert_eq!(
+        counts,
+        "2 running, 1 waiting (at most 2 at once and 4 waiting), 0 done"
+    );
+    let list = |tab: &mut Tab, id: &str| -> String {
+        tab.eval(&format!("document.querySelector('#{id}').textContent"))
+            .as_str()
+            .unwrap_or("")
+            .to_string()
+    };
+    let running = list(&mut tab, "queue-running");
+    assert!(
+        running.contains("long 0: running") && running.contains("long 1: running"),
+        "{running}"
+    );
+    assert!(list(&mut tab, "queue-waiting").contains("long 2: waiting"));
+    // Their clients leave: the server stops them, and the view says so.
+    drop(clients);
+    tab.wait(
+        "(document.querySelector('#queue-counts').textContent || '').startsWith('0 running, 0 waiting')",
+        20,
+        "the runs stayed in the queue view after their clients left",
+        "document.querySelector('#queue').innerText",
+    );
+    drop(tab);
+    // A run from the page is listed as done, with its number and label.
+    let mut tab = run_page(
+        &browser,
+        &server,
+        &["sea.kind=regular&sea.height=1&sea.period=8&label=short one"],
+        1200,
+    );
+    let status = tab.eval(status_js());
+    let id: u64 = status
+        .as_str()
+        .and_then(|s| s.strip_prefix("Run "))
+        .and_then(|s| s.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no run number in {status}"));
+    let done = tab.wait(
+        "document.querySelector('#queue-done li a') && document.querySelector('#queue-done li').textContent",
+        10,
+        "no run done in the queue view",
+        "document.querySelector('#queue').innerText",
+    );
+    assert!(
+        done.as_str()
+            .unwrap_or("")
+            .starts_with(&format!("run {id} short one (")),
+        "{done}"
     );
 }

@@ -36,6 +36,30 @@ function fillForm(form, fields) {
   switchVisibility(form);
 }
 
+// A link's settings that have no field on the form (simulation.max_step_s, …) are shown
+// and sent as fields of their own, never dropped: the run is the link's.
+function clearExtraFields(form) {
+  const box = $("#extra-fields", form);
+  for (const l of $$("label, .err", box)) l.remove();
+  box.hidden = true;
+}
+
+function addExtraField(form, name, value) {
+  const box = $("#extra-fields", form);
+  const label = document.createElement("label");
+  const code = document.createElement("code");
+  code.textContent = name;
+  const input = document.createElement("input");
+  input.name = name;
+  input.value = value;
+  label.append(code, " ", input);
+  const err = document.createElement("span");
+  err.className = "err";
+  err.dataset.errFor = name;
+  box.append(label, err);
+  box.hidden = false;
+}
+
 // A number as a study file writes it: digits, one point, an exponent. "2,26" is refused
 // (not read as 226 or 2), and so is "abc", at the field.
 const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
@@ -96,8 +120,10 @@ const SUMMARY = [
   ["max_wire_tension_n", "max wire tension", "kN", 1e-3],
   ["min_taut_tension_n", "least taut wire tension", "kN", 1e-3],
   ["freewheel_share", "generator energy drawn while the clutch is free", "%", 100],
+  ["hydrostatics", "hydrostatics", "", 1],
   ["submerged_time_s", "time fully submerged", "s", 1],
   ["emerged_time_s", "time out of the water", "s", 1],
+  ["reentry_speed_m_per_s", "fastest keel re-entry", "m/s", 1],
   ["threshold_m", "latching threshold", "m", 1],
   ["pto_damping_n_s_per_m", "PTO damping", "N·s/m", 1],
   ["natural_period_s", "heave natural period", "s", 1],
@@ -133,6 +159,27 @@ function renderSummary() {
   }
   table.innerHTML = html;
   table.hidden = false;
+}
+
+// The settings each run reports as it read them (study-file paths), one column per run: what
+// a link or the form asked for is there to be checked, not assumed.
+function renderSettings() {
+  const table = $("#settings");
+  const runs = [state.current, ...state.pinned].filter(Boolean);
+  const keys = [...new Set(runs.flatMap((r) => Object.keys(r.settings || {})))].sort();
+  $("#settings-box").hidden = !keys.length;
+  if (!keys.length) return;
+  let html = "<tr><th>setting</th>" + runs.map((r) => `<th>${escapeHtml(r.label)}</th>`).join("") + "</tr>";
+  for (const key of keys) {
+    html += `<tr><th><code>${escapeHtml(key)}</code></th>`;
+    runs.forEach((r, k) => {
+      const v = (r.settings || {})[key];
+      const id = k === 0 ? ` id="set-${escapeHtml(key)}"` : "";
+      html += `<td${id}>${v === null || v === undefined ? "–" : escapeHtml(String(v))}</td>`;
+    });
+    html += "</tr>";
+  }
+  table.innerHTML = html;
 }
 
 function escapeHtml(s) {
@@ -278,6 +325,7 @@ async function runCase(form, label) {
     $("#pin").disabled = false;
     renderWarnings(body);
     renderSummary();
+    renderSettings();
     renderPlots();
     document.body.dataset.state = "done";
     return true;
@@ -299,11 +347,68 @@ async function runCase(form, label) {
   }
 }
 
+// The form's case as a one-cell study file (the server writes it, as `wecstudy sweep` reads
+// it): offered as a download, named by the run's label.
+async function saveStudyFile(form) {
+  clearErrors(form);
+  const status = $("#status");
+  const { fields, errors } = readForm(form);
+  if (errors.length) {
+    for (const [f, m] of errors) showFieldError(form, f, m);
+    status.className = "status error";
+    status.textContent = "Fix the marked field: " + errors[0][1];
+    return;
+  }
+  const label = form.elements.label.value.trim() || describe(fields);
+  const res = await fetch("/api/study-file", {
+    method: "POST",
+    headers: { "Content-Type": "application/json" },
+    body: JSON.stringify({ fields, label }),
+  });
+  if (!res.ok) {
+    const body = await res.json();
+    const placed = showFieldError(form, body.field, body.error);
+    status.className = "status error";
+    status.textContent = (placed ? "Fix the marked field: " : "No study file: ") + body.error;
+    return;
+  }
+  const name = (/filename="([^"]+)"/.exec(res.headers.get("Content-Disposition") || "") || [])[1] || "case.toml";
+  const text = await res.text();
+  const box = $("#study-file-box");
+  if (box.dataset.url) URL.revokeObjectURL(box.dataset.url);
+  const url = URL.createObjectURL(new Blob([text], { type: "text/plain" }));
+  box.dataset.url = url;
+  box.innerHTML = `Study file: <a id="study-file" download="${escapeHtml(name)}" href="${url}">${escapeHtml(name)}</a> (run it with <code>wecstudy sweep ${escapeHtml(name)}</code>)`;
+  $("#study-file").click();
+}
+
 function describe(fields) {
   return [fields["control.kind"], fields["sea.kind"] === "irregular" ? `Hs ${fields["sea.hs"]} Te ${fields["sea.te"]}` : `H ${fields["sea.height"]} T ${fields["sea.period"]}`].join(", ");
 }
 
+// The queue view: what runs on the server (from every page), what waits for a worker, what
+// is done and kept for download, refreshed every second.
+function renderQueue(q) {
+  const li = (items, f) => items.map((r) => `<li>${f(r)}</li>`).join("") || "<li>–</li>";
+  $("#queue-counts").textContent = `${q.running.length} running, ${q.waiting.length} waiting (at most ${q.workers} at once and ${q.queue} waiting), ${q.done.length} done`;
+  $("#queue-running").innerHTML = li(q.running, (r) => `${escapeHtml(r.label)}: running ${r.for_s.toFixed(0)} s`);
+  $("#queue-waiting").innerHTML = li(q.waiting, (r) => `${escapeHtml(r.label)}: waiting ${r.for_s.toFixed(0)} s`);
+  $("#queue-done").innerHTML = li(q.done, (r) => `run ${r.id} ${escapeHtml(r.label)} (${r.run_s.toFixed(2)} s): <a href="/api/runs/${r.id}/series.csv">CSV</a> · <a href="/api/runs/${r.id}/series.parquet">Parquet</a>`);
+}
+
+function followQueue() {
+  const poll = async () => {
+    try {
+      const res = await fetch("/api/runs");
+      if (res.ok) renderQueue(await res.json());
+    } catch (e) { /* the server is gone: keep the last view */ }
+    setTimeout(poll, 1000);
+  };
+  poll();
+}
+
 async function initRunPage() {
+  followQueue();
   const form = $("#case-form");
   const res = await fetch("/api/defaults");
   const d = await res.json();
@@ -316,6 +421,7 @@ async function initRunPage() {
     runCase(form, label);
   });
   $("#cancel").addEventListener("click", () => { if (state.abort) state.abort.abort(); });
+  $("#save-study").addEventListener("click", () => saveStudyFile(form));
   $("#pin").addEventListener("click", () => {
     if (!state.current) return;
     state.pinned.unshift(state.current);
@@ -323,12 +429,14 @@ async function initRunPage() {
     $("#pin").disabled = true;
     $("#unpin").disabled = false;
     renderSummary();
+    renderSettings();
     renderPlots();
   });
   $("#unpin").addEventListener("click", () => {
     state.pinned = [];
     $("#unpin").disabled = true;
     renderSummary();
+    renderSettings();
     renderPlots();
   });
   const cases = new URLSearchParams(location.search).getAll("run");
@@ -337,7 +445,9 @@ async function initRunPage() {
     const p = new URLSearchParams(cases[k]);
     const fields = {};
     for (const [key, v] of p) if (key !== "label") fields[key] = v;
+    clearExtraFields(form);
     fillForm(form, fields);
+    for (const [key, v] of Object.entries(fields)) if (!form.elements[key]) addExtraField(form, key, v);
     form.elements.label.value = p.get("label") || "";
     const label = p.get("label") || describe(formFields(form));
     const ok = await runCase(form, label);
@@ -356,7 +466,9 @@ function initStudyPage() {
     const cell = ev.target.closest(".cell");
     const svg = ev.target.closest("svg.heatmap");
     if (!cell || !svg || !svg.dataset.strategy) return;
-    const strategy = svg.dataset.quantity === "ratio" ? svg.dataset.strategy.split("_over_")[0] : svg.dataset.strategy;
+    // A ratio or difference map's cell opens the records of its first strategy.
+    const strategy = svg.dataset.quantity === "ratio" ? svg.dataset.strategy.split("_over_")[0]
+      : svg.dataset.quantity === "power_difference_w" ? svg.dataset.strategy.split("_minus_")[0] : svg.dataset.strategy;
     const q = new URLSearchParams({ grid: svg.dataset.grid, strategy, i: cell.dataset.i, j: cell.dataset.j });
     // The address names the open cell, so a colleague given the link sees the same records.
     history.replaceState(null, "", `#cell=${[svg.dataset.quantity, svg.dataset.grid, svg.dataset.strategy, cell.dataset.i, cell.dataset.j].map(encodeURIComponent).join("/")}`);
@@ -364,16 +476,16 @@ function initStudyPage() {
     const body = await res.json();
     const recs = body.records || [];
     let html = `<b>${escapeHtml(strategy)}</b>, grid ${escapeHtml(body.grid)}: ${recs.length} seed(s) <button type="button" id="cell-close">close</button>`;
-    html += "<table><tr><th>H/Hs (m)</th><th>T/Te (s)</th><th>Tp (s)</th><th>seed</th><th>status</th><th>evaluations</th><th>on bound</th><th>damping (N·s/m)</th><th>threshold (m)</th><th>duration (s)</th><th>P mech (kW)</th><th>P elec (kW)</th><th>latched</th><th>energy residual</th><th>message</th></tr>";
+    html += "<table><tr><th>H/Hs (m)</th><th>T/Te (s)</th><th>Tp (s)</th><th>seed</th><th>status</th><th>evaluations</th><th>on bound</th><th>damping (N·s/m)</th><th>threshold (m)</th><th>duration (s)</th><th>P mech (kW)</th><th>P elec (kW)</th><th>latched</th><th>Falnes limit (kW)</th><th>stroke bound (kW)</th><th>energy residual</th><th>message</th></tr>";
     for (const r of recs) {
-      html += `<tr class="${r.status}"><td>${r.hs_m}</td><td>${r.te_s}</td><td>${fmt(r.tp_s)}</td><td>${r.seed ?? "–"}</td><td>${r.status}</td><td>${r.evaluations}</td><td>${r.on_bound ?? "–"}</td><td>${fmt(r.damping_n_s_per_m)}</td><td>${fmt(r.latch_threshold_m)}</td><td>${fmt(r.latch_duration_s)}</td><td>${r.mean_power_mech_w === null ? "–" : fmt(r.mean_power_mech_w / 1e3)}</td><td>${r.mean_power_elec_w === null ? "–" : fmt(r.mean_power_elec_w / 1e3)}</td><td>${r.latched_fraction === null ? "–" : fmt(100 * r.latched_fraction) + " %"}</td><td>${fmt(r.energy_residual)}</td><td>${escapeHtml(r.message)}</td></tr>`;
+      html += `<tr class="${r.status}"><td>${r.hs_m}</td><td>${r.te_s}</td><td>${fmt(r.tp_s)}</td><td>${r.seed ?? "–"}</td><td>${r.status}</td><td>${r.evaluations}</td><td>${r.on_bound ?? "–"}</td><td>${fmt(r.damping_n_s_per_m)}</td><td>${fmt(r.latch_threshold_m)}</td><td>${fmt(r.latch_duration_s)}</td><td>${r.mean_power_mech_w === null ? "–" : fmt(r.mean_power_mech_w / 1e3)}</td><td>${r.mean_power_elec_w === null ? "–" : fmt(r.mean_power_elec_w / 1e3)}</td><td>${r.latched_fraction === null ? "–" : fmt(100 * r.latched_fraction) + " %"}</td><td class="falnes">${r.radiation_limit_w == null ? "–" : fmt(r.radiation_limit_w / 1e3)}</td><td class="stroke">${r.stroke_limit_w == null ? "–" : fmt(r.stroke_limit_w / 1e3)}</td><td>${fmt(r.energy_residual)}</td><td>${escapeHtml(r.message)}</td></tr>`;
     }
     html += "</table>";
     detail.innerHTML = html;
     detail.hidden = false;
     $("#cell-close").addEventListener("click", () => {
       detail.hidden = true;
-      history.replaceState(null, "", location.pathname);
+      history.replaceState(null, "", location.pathname + location.search);
     });
   });
   // A shared link (#cell=quantity/grid/strategy/i/j) opens its cell as a click on it would.
