@@ -394,7 +394,7 @@ pub fn case_settings(case: &Case, sea: &SeaState) -> BTreeMap<String, Value> {
     };
     add("device", toml::Value::try_from(&case.device));
     add("simulation", toml::Value::try_from(&case.simulation));
-    add("control", toml::Value::try_from(&case.strategy));
+    add("control", toml::Value::try_from(case.strategy));
     add("sea", toml::Value::try_from(sea));
     out
 }
