@@ -106,6 +106,20 @@ impl LoadArgs {
 
 /// Runs `wecstudy fit`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    let hydro = HydroData::load_body(
+        &args.source,
+        &args.load.options(),
+        args.load.body.as_deref(),
+    )?;
+    let (rf, text) = fit_report(&hydro, args)?;
+    print!("{text}");
+    write_out(&rf, args)
+}
+
+/// The fit of `args` (its modes, order, band, …; not its source) on the loaded `hydro`, and
+/// the text `wecstudy fit` prints: the fit's report and its power check. The one fit of the
+/// command line and the Python binding's `Hydro.fit`.
+pub fn fit_report(hydro: &HydroData, args: &Args) -> anyhow::Result<(RadiationFit, String)> {
     let dofs: Vec<Dof> = args
         .dof
         .iter()
@@ -117,12 +131,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !dofs.contains(&Dof::Heave) {
         anyhow::bail!("invalid `--dof`: the power check needs heave among the modes");
     }
-    let hydro = HydroData::load_body(
-        &args.source,
-        &args.load.options(),
-        args.load.body.as_deref(),
-    )?
-    .select_dofs(&dofs)?;
+    let hydro = hydro.select_dofs(&dofs)?;
     let opts = FitOptions {
         omega_max: args.omega_max,
         order: args.order,
@@ -143,15 +152,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let Some(body) = check_body(&hydro, args.mass)? else {
         // Without a mass there is no body to check the power of: the fit alone.
         let rf = crate::radiation::fit(&hydro, &opts)?;
-        print!("{}", report(&hydro, &rf));
-        println!("power check: skipped, the data give no mass (give --mass)");
-        return write_out(&rf, args);
+        let text = format!(
+            "{}power check: skipped, the data give no mass (give --mass)\n",
+            report(&hydro, &rf)
+        );
+        return Ok((rf, text));
     };
     let band = band.unwrap_or_else(|| default_band(&body, &hydro));
     let (rf, check) = fit_checked(&body, &hydro, &opts, band, 0.0, args.tolerance)?;
-    print!("{}", report(&hydro, &rf));
-    println!(
-        "power check ({} kg, optimal damper): {}{}",
+    let text = format!(
+        "{}power check ({} kg, optimal damper): {}{}\n",
+        report(&hydro, &rf),
         body.mass[(body.heave, body.heave)],
         check.describe(),
         if check.passed() {
@@ -163,7 +174,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             )
         }
     );
-    write_out(&rf, args)
+    Ok((rf, text))
 }
 
 /// `--out`, when given.

@@ -54,12 +54,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::bail!("invalid `--mass`: {m} must be a finite mass > 0 kg");
     }
     let h = HydroData::load_body(&args.source, &opts, args.body.as_deref())?;
-    let rho_defaulted = h.checks.iter().any(|c| {
+    print!("{}", summary(&h, args.mass, rho_defaulted(&h))?);
+    Ok(())
+}
+
+/// Whether ρ was not given and is not in the source of `h` (the checks say so), for
+/// [`summary`].
+pub fn rho_defaulted(h: &HydroData) -> bool {
+    h.checks.iter().any(|c| {
         c.name == checks::RHO_ASSUMED
             || (c.name == crate::hydro::capytaine::RHO_NOT_IN_SOURCE && !c.passed)
-    });
-    print!("{}", summary(&h, args.mass, rho_defaulted)?);
-    Ok(())
+    })
 }
 
 /// The text `wecstudy hydro` prints. `rho_defaulted` says ρ was not given and is

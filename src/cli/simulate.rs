@@ -78,36 +78,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let file = args.study.display().to_string();
     let text =
         std::fs::read_to_string(&args.study).with_context(|| format!("{file}: cannot read"))?;
-    let mut settings = Vec::new();
-    if let Some(s) = &args.strategy {
-        settings.push(Setting {
-            path: "control.kind".into(),
-            value: toml::Value::String(s.clone()),
-        });
-    }
-    if let Some(h) = args.heading {
-        settings.push(Setting {
-            path: "device.heading_deg".into(),
-            value: toml::Value::Float(h),
-        });
-    }
-    for p in &args.params {
-        settings.push(Setting::parse(p)?);
-    }
-    let mut case = Case::from_text(&text, &file, &settings)?;
-    // The same resolution as `sweep`: relative to the study file's folder.
-    case.device.hydro = crate::study::resolve_hydro_source(&case.device.hydro, &file)
-        .map_err(|e| anyhow::anyhow!("{file}: `device.hydro`: {e}"))?;
-    let sea = match (args.hs, args.te, args.height, args.period) {
-        (Some(hs), Some(te), _, _) => {
-            SeaState::irregular(SpectrumShape::jonswap(args.gamma), hs, te)
-        }
-        (_, _, Some(height), Some(period)) => SeaState::Regular { height, period },
-        _ => case
-            .sea
-            .clone()
-            .context("no sea state: give --hs/--te or --height/--period, or a [sea] table")?,
-    };
+    let (case, sea) = prepare(args, &text)?;
     let (model, resp) = case.run(&sea)?;
     print!(
         "{}",
@@ -135,8 +106,47 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The case and the sea of `args` with `text` the study file's content (`args.study` names
+/// it in errors): the settings of `--strategy`, `--heading` and `--param` applied, the hydro
+/// source resolved beside the file, the sea from the arguments or the file's `[sea]`. The one
+/// reading of `wecstudy simulate` and the Python binding's `simulate`.
+pub fn prepare(args: &Args, text: &str) -> anyhow::Result<(Case, SeaState)> {
+    let file = args.study.display().to_string();
+    let mut settings = Vec::new();
+    if let Some(s) = &args.strategy {
+        settings.push(Setting {
+            path: "control.kind".into(),
+            value: toml::Value::String(s.clone()),
+        });
+    }
+    if let Some(h) = args.heading {
+        settings.push(Setting {
+            path: "device.heading_deg".into(),
+            value: toml::Value::Float(h),
+        });
+    }
+    for p in &args.params {
+        settings.push(Setting::parse(p)?);
+    }
+    let mut case = Case::from_text(text, &file, &settings)?;
+    // The same resolution as `sweep`: relative to the study file's folder.
+    case.device.hydro = crate::study::resolve_hydro_source(&case.device.hydro, &file)
+        .map_err(|e| anyhow::anyhow!("{file}: `device.hydro`: {e}"))?;
+    let sea = match (args.hs, args.te, args.height, args.period) {
+        (Some(hs), Some(te), _, _) => {
+            SeaState::irregular(SpectrumShape::jonswap(args.gamma), hs, te)
+        }
+        (_, _, Some(height), Some(period)) => SeaState::Regular { height, period },
+        _ => case
+            .sea
+            .clone()
+            .context("no sea state: give --hs/--te or --height/--period, or a [sea] table")?,
+    };
+    Ok((case, sea))
+}
+
 /// The printed summary of one run.
-fn report(
+pub fn report(
     model: &Model,
     sea: &SeaState,
     strategy: &Strategy,

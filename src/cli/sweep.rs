@@ -9,6 +9,7 @@
 //! ```
 
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use anyhow::Context;
@@ -16,7 +17,7 @@ use anyhow::Context;
 use super::outcome::{exit_status, report};
 use crate::output;
 use crate::study::grid::Shard;
-use crate::study::sweep::{SweepOptions, run_sweep};
+use crate::study::sweep::{SweepOptions, run_sweep_until};
 use crate::study::{CellEvaluator, Study};
 
 /// Arguments of `wecstudy sweep`.
@@ -65,23 +66,13 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let shard = args.shard.unwrap_or(Shard::ALL);
     // Everything that can be wrong in the file is found here, before any simulation.
     let study = Study::load(&args.study)?;
-    // Before the model (whose radiation fit is checked over the grid's band, seconds): a
-    // study too large to run by mistake is announced at once.
-    warn_size(&study, shard);
-    let evaluator = crate::study::evaluator::SimulationEvaluator::new(&study)?;
+    let evaluator = prepare(&study, shard)?;
     let model = evaluator.model();
     println!("drag: {}", model.device.drag.describe(&model.hydro)?);
     println!("radiation fit: {}", model.fit_check.describe());
     for w in model.warnings() {
         println!("warning: {w}");
     }
-    let w_max = evaluator.model().hydro.omega_range().1;
-    crate::waves::excitation::grid(study.simulation.duration_s, w_max).map_err(|e| {
-        crate::Error::invalid(
-            "simulation.duration_s",
-            format!("{} (in {}): use a shorter record", e, study.file),
-        )
-    })?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(worker_threads(args.threads))
         .build()
@@ -93,6 +84,28 @@ pub fn run(args: &Args) -> anyhow::Result<std::process::ExitCode> {
     let secs = t0.elapsed().as_secs_f64();
     report(&study, &records, &files, secs, threads, shard == Shard::ALL);
     exit_status(&records).map(std::process::ExitCode::from)
+}
+
+/// The evaluator of `shard` of `study`, after the checks made before any cell: the size
+/// warnings, the device's model (its radiation fit checked over the grid's band), a record
+/// the excitation grid can hold. The one preparation of `wecstudy sweep` and the Python
+/// binding's `sweep`.
+pub fn prepare(
+    study: &Study,
+    shard: Shard,
+) -> anyhow::Result<crate::study::evaluator::SimulationEvaluator> {
+    // Before the model (whose radiation fit is checked over the grid's band, seconds): a
+    // study too large to run by mistake is announced at once.
+    warn_size(study, shard);
+    let evaluator = crate::study::evaluator::SimulationEvaluator::new(study)?;
+    let w_max = evaluator.model().hydro.omega_range().1;
+    crate::waves::excitation::grid(study.simulation.duration_s, w_max).map_err(|e| {
+        crate::Error::invalid(
+            "simulation.duration_s",
+            format!("{} (in {}): use a shorter record", e, study.file),
+        )
+    })?;
+    Ok(evaluator)
 }
 
 /// A study of more cells than this is announced with a warning before it starts.
@@ -139,6 +152,27 @@ pub fn sweep<E: CellEvaluator>(
     resume: bool,
     progress: bool,
 ) -> anyhow::Result<(Vec<crate::study::CellRecord>, Vec<PathBuf>)> {
+    sweep_until(
+        study,
+        evaluator,
+        shard,
+        resume,
+        progress,
+        &AtomicBool::new(false),
+    )
+}
+
+/// [`sweep`] that stops starting sea states once `stop` is set
+/// ([`crate::study::sweep::run_sweep_until`]) and then writes no output: the error says how
+/// many cells the journal in the staging folder holds for a resume.
+pub fn sweep_until<E: CellEvaluator>(
+    study: &Study,
+    evaluator: &E,
+    shard: Shard,
+    resume: bool,
+    progress: bool,
+    stop: &AtomicBool,
+) -> anyhow::Result<(Vec<crate::study::CellRecord>, Vec<PathBuf>)> {
     let started = output::metadata::now_utc();
     let whole = shard == Shard::ALL;
     let unit = if whole {
@@ -157,7 +191,16 @@ pub fn sweep<E: CellEvaluator>(
         progress,
         max_new_cells: None,
     };
-    let records = run_sweep(study, evaluator, &opts)?;
+    let records = run_sweep_until(study, evaluator, &opts, stop)?;
+    if stop.load(Ordering::Relaxed) {
+        anyhow::bail!(
+            "interrupted: {} of {} cells finished and journalled in {}; run again with resume \
+             to keep them",
+            records.len(),
+            shard.select(study.cells()).len(),
+            unit.staging().join("journal.tsv").display()
+        );
+    }
     let mut meta =
         output::study_metadata(study, &started, output::metadata::git_commit().as_deref());
     meta.push(("wecstudy.shard".into(), format!("{}/{}", shard.k, shard.n)));

@@ -21,6 +21,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
@@ -322,6 +323,19 @@ pub fn run_sweep<E: CellEvaluator>(
     evaluator: &E,
     opts: &SweepOptions,
 ) -> Result<Vec<CellRecord>> {
+    run_sweep_until(study, evaluator, opts, &AtomicBool::new(false))
+}
+
+/// [`run_sweep`] that starts no new sea state once `stop` is set (an interrupt from a caller
+/// that cannot kill the process, e.g. the Python binding's Ctrl-C): the sea states already
+/// running finish and are journalled, and the records returned are those finished, so a
+/// caller that saw `stop` set must not take them for the whole shard.
+pub fn run_sweep_until<E: CellEvaluator>(
+    study: &Study,
+    evaluator: &E,
+    opts: &SweepOptions,
+    stop: &AtomicBool,
+) -> Result<Vec<CellRecord>> {
     let cells = opts.shard.select(study.cells());
     let (done, journal) = match &opts.journal {
         Some(path) => {
@@ -372,9 +386,11 @@ pub fn run_sweep<E: CellEvaluator>(
             v.push(rec);
         }
     };
-    groups
-        .par_iter()
-        .for_each(|group| evaluate_sea_state(study, evaluator, group, &finished));
+    groups.par_iter().for_each(|group| {
+        if !stop.load(Ordering::Relaxed) {
+            evaluate_sea_state(study, evaluator, group, &finished);
+        }
+    });
     bar.finish();
     if let Some(e) = journal_error.into_inner().ok().flatten() {
         return Err(e);
