@@ -21,7 +21,7 @@ print(hydro.summary().split("Per mode")[0])
 study = {
     "study": {"name": "sphere_capytaine", "output_dir": "results",
               "characteristic_width_m": 10.0, "ratio": ["phase_control", "linear_damping"]},
-    "device": {"hydro": hydro, "dofs": ["heave"], "mass_kg": hydro.rho * hydro.displaced_volume,
+    "device": {"hydro": hydro, "dofs": ["heave"], "mass_kg": 261364.0,  # ρV, the summary's displaced mass
                "pto": {"kind": "ideal", "damping_n_s_per_m": 2.0e5}},
     "simulation": {"duration_s": 600.0, "ramp_s": 20.0, "transient_s": 100.0},
     "waves": {"spectrum": "jonswap", "gamma": 3.3, "seeds": [1]},
@@ -29,9 +29,9 @@ study = {
               "hs_m": [1.0, 2.0, 3.0, 4.0], "te_s": [6.0, 8.0, 10.0, 12.0]}],
     "strategy": [
         {"name": "phase_control", "kind": "latch_threshold",
-         "tune": {"lower": 0.0, "upper": 1.2, "scale": "half_height", "max_evaluations": 12}},
+         "tune": {"lower": 0.0, "upper": 1.2, "scale": "half_height", "max_evaluations": 10}},
         {"name": "linear_damping", "kind": "linear_damping",
-         "tune": {"lower": 2.0e4, "upper": 5.0e6, "max_evaluations": 12}},
+         "tune": {"lower": 2.0e4, "upper": 5.0e6, "max_evaluations": 10}},
     ],
     "site": {"name": "northern North Sea", "model": "haver_nyhus", "grid": "iec",
              "hours_per_year": 8766.0},
@@ -54,12 +54,12 @@ except ImportError:  # MHKiT's formula: 8766 h × Σ L J f, f summing to one
     def aep_matrix(L, J, f):
         return 8766 * np.nansum(np.asarray(L) * np.asarray(J) * np.asarray(f))
     who = "MHKiT's formula (MHKiT not installed)"
-J = res.cells.pivot_table(index="hs_m", columns="te_s", values="wave_power_flux_w_per_m")
+J = res.wave_energy_flux("iec")                  # W/m, the same layout (MHKiT's JM)
 covered = res.occurrence.to_numpy().sum()
 print(f"the grid covers {covered:.3f} of the year; MHKiT's frequencies sum to one: occurrence / {covered:.3f}")
 for strategy in ("phase_control", "linear_damping"):
     L = res.capture_width[("iec", strategy)]
     ours = res.aep.set_index("strategy").loc[strategy, "aep_wh"]
-    theirs = float(aep_matrix(L, J.to_numpy(), res.occurrence / covered))
+    theirs = float(aep_matrix(L, J, res.occurrence / covered))
     print(f"{strategy:15s} wecstudy {ours / 1e6:7.2f} MWh/yr in the grid's {covered:.3f} of the year; "
           f"{who}: {theirs / 1e6:7.2f} MWh/yr renormalised, × {covered:.3f} = {theirs * covered / 1e6:7.2f}")

@@ -101,12 +101,12 @@ def test_mhkit_s_aep_of_the_returned_matrices_is_wecstudy_s_aep(swept):
     # of the year the grid covers. The same table: MHKiT's on occ / covered.
     with pytest.raises(ValueError, match="sum to one"):
         mhkit_aep(swept.capture_width[("iec", "phase_control")], occ, occ)
-    cells = swept.cells[swept.cells["grid"] == "iec"]
-    flux = cells.pivot_table(index="hs_m", columns="te_s", values="wave_power_flux_w_per_m")
+    flux = swept.wave_energy_flux("iec")
+    assert flux.attrs["units"] == "W/m" and (flux.to_numpy() > 0).all()
     for _, row in swept.aep.iterrows():
         assert row["occurrence_covered"] == pytest.approx(covered, rel=1e-12)
         L = swept.capture_width[("iec", row["strategy"])]
-        got = mhkit_aep(L, flux.to_numpy(), occ / covered)
+        got = mhkit_aep(L, flux, occ / covered)
         # Σ P f h against Σ (P/J) J f h: the same sum to rounding.
         assert math.isclose(float(got) * covered, row["aep_wh"], rel_tol=1e-12), row["strategy"]
         assert row["aep_wh"] > 0

@@ -282,6 +282,18 @@ class SweepResult:
             out[self.occurrence.attrs["stem"]] = _to_dataarray(self.occurrence)
         return xr.Dataset(out)
 
+    def wave_energy_flux(self, grid: str) -> pd.DataFrame:
+        """The wave energy flux J (W/m) of each sea state of ``grid``, in the layout of its
+        matrices (MHKiT's ``JM``): the engine's ``wave_power_flux_w_per_m`` of cells.parquet."""
+        ref = next(m for (g, _), m in self.power.items() if g == grid)
+        cells = self.cells[self.cells["grid"] == grid]
+        j = cells.groupby(["hs_m", "te_s"])["wave_power_flux_w_per_m"].first()
+        values = np.array([[j.get((h, t), np.nan) for t in ref.columns] for h in ref.index])
+        df = pd.DataFrame(values, index=ref.index.copy(), columns=ref.columns.copy())
+        df.attrs.update(ref.attrs, quantity="wave_energy_flux_w_per_m", units="W/m",
+                        strategy="", stem=f"wave_energy_flux_w_per_m_{grid}")
+        return df
+
     @property
     def matrices(self):
         return self.to_xarray()
