@@ -98,3 +98,27 @@ def test_a_bad_value_in_params_names_its_field(tmp_path, cli):
                           params={"simulation.duration_s": -5.0})
     assert str(e.value) == cli_message
     assert "simulation.duration_s" in str(e.value)
+
+
+def test_the_engine_runs_with_the_gil_released(tmp_path):
+    import threading
+    import time
+
+    study = tmp_path / "design.toml"
+    # A long record with small steps: the run lasts well over a second by construction.
+    study.write_text(DESIGN_WAVE.replace("duration_s = 300.0",
+                                         "duration_s = 600.0\nmax_step_s = 0.002"))
+    done = threading.Event()
+    t = threading.Thread(target=lambda: (wecstudy.simulate(
+        study, sea={"height": 2.26, "period": 8.0}), done.set()))
+    t0 = time.perf_counter()
+    t.start()
+    ticks = 0
+    while not done.is_set() and t.is_alive():
+        time.sleep(0.001)
+        ticks += 1
+    t.join()
+    elapsed = time.perf_counter() - t0
+    assert done.is_set()
+    # Held for the run, the GIL would stop this loop for all of it: it ran through it.
+    assert elapsed > 0.3 and ticks > 50, (elapsed, ticks)
