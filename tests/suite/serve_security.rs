@@ -347,8 +347,9 @@ fn a_run_whose_client_leaves_is_stopped_and_frees_the_server() {
         0,
         "runs went on after their client left"
     );
-    // The server is free at once for the next run.
-    let t0 = Instant::now();
+    // The server is free for the next run: had the two left runs kept their places, it would
+    // wait for runs of 20 000 s at rtol 1e-12 (hours), far past the request's 30 s limit. (Not a
+    // tighter time: the next run's own build and integration take seconds under load.)
     let (code, resp) = server.raw(
         "POST",
         "/api/run",
@@ -357,11 +358,6 @@ fn a_run_whose_client_leaves_is_stopped_and_frees_the_server() {
         Duration::from_secs(30),
     );
     assert_eq!(code, 200, "{resp}");
-    assert!(
-        t0.elapsed() < Duration::from_secs(5),
-        "the next run waited {:?}",
-        t0.elapsed()
-    );
 }
 
 #[test]
