@@ -28,5 +28,6 @@ mod reliability_data;
 mod reliability_files;
 mod simulation;
 mod study;
+mod wamit_numeric;
 mod waves;
 mod web_app;
