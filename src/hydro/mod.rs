@@ -12,10 +12,11 @@
 //! ```
 //!
 //! Readers: [`wamit`] (the `.out` report or the numeric `.1/.3/.hst` files),
-//! [`capytaine`] (NetCDF datasets), [`nemoh`] (NEMOH 2/3 run folders) and
-//! [`aqwa`] (`.AH1` databases). Checks run on load are in [`checks`].
+//! [`capytaine`] (NetCDF datasets), [`nemoh`] (NEMOH 2/3 run folders),
+//! [`aqwa`] (`.AH1` databases) and [`bemio`] (WEC-Sim's BEMIO `.h5`). Checks run on load are in [`checks`].
 
 pub mod aqwa;
+pub mod bemio;
 pub mod body;
 pub mod builtin;
 pub mod capytaine;
@@ -337,6 +338,8 @@ pub enum Format {
     Nemoh,
     /// An AQWA `.AH1` database.
     Aqwa,
+    /// A WEC-Sim BEMIO `.h5` file.
+    Bemio,
 }
 
 impl Format {
@@ -353,6 +356,7 @@ impl Format {
         match ext.as_deref() {
             Some("out") => Ok(Format::WamitOut),
             Some("nc") => Ok(Format::Capytaine),
+            Some("h5" | "hdf5") => Ok(Format::Bemio),
             Some("1" | "2" | "3" | "hst") => Ok(Format::WamitNumeric),
             _ if path.is_dir() => Ok(Format::Nemoh),
             // `.exists()`, not `.is_file()`: a FIFO there is the reader's to refuse, by name.
@@ -377,7 +381,9 @@ impl Format {
                     .and_then(|mut f| std::io::Read::read(&mut f, &mut head))
                     .map_err(|e| Error::file(source, format!("cannot read: {e}")))?;
                 let text = String::from_utf8_lossy(&head[..n]);
-                if head[..n].starts_with(b"CDF") || head[..n].starts_with(b"\x89HDF") {
+                if head[..n].starts_with(b"\x89HDF") && bemio::looks_like_bemio(source) {
+                    Ok(Format::Bemio)
+                } else if head[..n].starts_with(b"CDF") || head[..n].starts_with(b"\x89HDF") {
                     Ok(Format::Capytaine)
                 } else if aqwa::looks_like_ah1(&text) {
                     Ok(Format::Aqwa)
@@ -386,7 +392,7 @@ impl Format {
                 } else {
                     Err(Error::file(
                         source,
-                        "unknown kind of hydrodynamic data: expected `builtin`, a WAMIT .out, .1/.3/.hst (or their stem), a Capytaine .nc, a NEMOH run folder or Nemoh.cal (first line `--- Environment ---`), or an AQWA .AH1 (a `*` header naming AQWA-LINE)",
+                        "unknown kind of hydrodynamic data: expected `builtin`, a WAMIT .out, .1/.3/.hst (or their stem), a Capytaine .nc, a NEMOH run folder or Nemoh.cal (first line `--- Environment ---`), or an AQWA .AH1 (a `*` header naming AQWA-LINE), or a WEC-Sim BEMIO .h5",
                     ))
                 }
             }
@@ -472,7 +478,7 @@ impl HydroData {
     }
 
     /// [`HydroData::load`] of one body of a multi-body source, by name or 1-based number,
-    /// the others held fixed ([`body`]); `None` as `load`. WAMIT files only: for the other
+    /// the others held fixed ([`body`]); `None` as `load`. WAMIT and BEMIO files only: for the other
     /// readers a choice other than the single body they read is an error.
     pub fn load_body(source: &str, opts: &LoadOptions, body: Option<&str>) -> Result<HydroData> {
         opts.validate()?;
@@ -480,6 +486,7 @@ impl HydroData {
         let body_read = match format {
             Format::WamitOut => Some(wamit::read_out_body(source, opts, body)?),
             Format::WamitNumeric => Some(wamit::read_numeric_body(source, opts, body)?),
+            Format::Bemio => Some(bemio::read_body(source, opts, body)?),
             _ => None,
         };
         if let Some(h) = body_read {
@@ -492,7 +499,7 @@ impl HydroData {
             return Err(Error::invalid(
                 "device.body",
                 format!(
-                    "`{b}`: choosing one body is implemented for WAMIT files (`.out`, `.1`/`.3`/`.hst`); {source} is read as a single body"
+                    "`{b}`: choosing one body is implemented for WAMIT files (`.out`, `.1`/`.3`/`.hst`) and BEMIO `.h5`; {source} is read as a single body"
                 ),
             ));
         }
@@ -505,6 +512,7 @@ impl HydroData {
             Format::Capytaine => capytaine::read(source, opts),
             Format::Nemoh => nemoh::read(source, opts),
             Format::Aqwa => aqwa::read(source, opts),
+            Format::Bemio => bemio::read(source, opts),
         }?;
         validate_frequencies(&h)?;
         Ok(h)

@@ -5,6 +5,7 @@
 mod common;
 
 mod bem_users;
+mod bemio;
 mod browser;
 mod capytaine;
 mod cdp;
@@ -15,6 +16,7 @@ mod drivetrain;
 mod figures;
 mod fuzz;
 mod geometry;
+mod h5_writer;
 mod hydro;
 mod integrator;
 mod layers;
