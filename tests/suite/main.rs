@@ -5,6 +5,7 @@
 mod common;
 
 mod bem_users;
+mod bemio;
 mod browser;
 mod capytaine;
 mod cdp;
@@ -15,6 +16,7 @@ mod drivetrain;
 mod figures;
 mod fuzz;
 mod geometry;
+mod h5_writer;
 mod hydro;
 mod integrator;
 mod layers;
@@ -29,5 +31,6 @@ mod reliability_files;
 mod simulation;
 mod study;
 mod thesis_wec;
+mod wamit_numeric;
 mod waves;
 mod web_app;
