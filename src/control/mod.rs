@@ -20,6 +20,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::{Error, Result};
 
+pub mod predictive;
+pub mod predictor;
+
+use predictive::PlannerSettings;
+use predictor::PredictorKind;
+
 /// The control strategies a study can compare (model.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StrategyKind {
@@ -33,6 +39,10 @@ pub enum StrategyKind {
     LatchDuration,
     /// Switch the PTO damping off at zero heave velocity for a fixed duration (declutching).
     DeclutchDuration,
+    /// Latch at zero heave velocity, release when a forecast of the excitation says best.
+    LatchPredictive,
+    /// The non-causal bound of latching on one record: an upper bound, not a controller.
+    LatchOptimal,
 }
 
 impl StrategyKind {
@@ -44,6 +54,8 @@ impl StrategyKind {
             StrategyKind::LatchThreshold => "latch_threshold",
             StrategyKind::LatchDuration => "latch_duration",
             StrategyKind::DeclutchDuration => "declutch_duration",
+            StrategyKind::LatchPredictive => "latch_predictive",
+            StrategyKind::LatchOptimal => "latch_optimal",
         }
     }
 
@@ -55,18 +67,22 @@ impl StrategyKind {
             StrategyKind::LatchThreshold
                 | StrategyKind::LatchDuration
                 | StrategyKind::DeclutchDuration
+                | StrategyKind::LatchPredictive
+                | StrategyKind::LatchOptimal
         )
     }
 }
 
 impl StrategyKind {
     /// Every kind, in the order of the documentation.
-    pub const ALL: [StrategyKind; 5] = [
+    pub const ALL: [StrategyKind; 7] = [
         StrategyKind::None,
         StrategyKind::LinearDamping,
         StrategyKind::LatchThreshold,
         StrategyKind::LatchDuration,
         StrategyKind::DeclutchDuration,
+        StrategyKind::LatchPredictive,
+        StrategyKind::LatchOptimal,
     ];
 
     /// The kind named `s`; the old kebab-case spelling (`latch-threshold`) is refused with a
@@ -156,6 +172,38 @@ pub enum Strategy {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         damping_n_s_per_m: Option<f64>,
     },
+    /// Latch at each heave velocity zero; release at the time that maximises the linear
+    /// model's absorbed energy over a horizon of forecast excitation ([`predictive`]).
+    LatchPredictive {
+        /// Where the forecast comes from (`ar`, `kalman`, `perfect`).
+        predictor: PredictorKind,
+        /// The horizon, s (`None`: one wave period T or Te).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        horizon_s: Option<f64>,
+        /// The AR order (`None`: 12, on samples T/12 apart).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        order: Option<usize>,
+        /// The past window the AR model is fitted on, s (`None`: 30 T).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        window_s: Option<f64>,
+        /// The damping while unlatched, N·s/m; `None`: the PTO's own.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        damping_n_s_per_m: Option<f64>,
+    },
+    /// The bound: every release chosen with the record's whole future known (the planner of
+    /// [`predictive`] on the true excitation, horizon 2 T, grid T/64 by default). An upper
+    /// bound for latching to compare controllers with, not a controller.
+    LatchOptimal {
+        /// The horizon, s (`None`: two wave periods).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        horizon_s: Option<f64>,
+        /// Planning grid steps per wave period (`None`: 64).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        steps_per_period: Option<f64>,
+        /// The damping while unlatched, N·s/m; `None`: the PTO's own.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        damping_n_s_per_m: Option<f64>,
+    },
 }
 
 /// A `[control]` table as written: `kind` and whichever fields it has.
@@ -167,6 +215,11 @@ struct StrategyTable {
     rule: Option<ThresholdRule>,
     damping_n_s_per_m: Option<f64>,
     duration_s: Option<f64>,
+    predictor: Option<PredictorKind>,
+    horizon_s: Option<f64>,
+    order: Option<usize>,
+    window_s: Option<f64>,
+    steps_per_period: Option<f64>,
 }
 
 impl StrategyTable {
@@ -182,7 +235,39 @@ impl StrategyTable {
         let need = |field: &str, v: Option<f64>| {
             v.ok_or_else(|| format!("missing field `{field}` (kind `{kind}`)"))
         };
+        let planned = matches!(
+            self.kind,
+            StrategyKind::LatchPredictive | StrategyKind::LatchOptimal
+        );
+        if !planned {
+            not_for("horizon_s", self.horizon_s.is_some())?;
+        }
+        if self.kind != StrategyKind::LatchOptimal {
+            not_for("steps_per_period", self.steps_per_period.is_some())?;
+        }
+        if self.kind != StrategyKind::LatchPredictive {
+            not_for("predictor", self.predictor.is_some())?;
+            not_for("order", self.order.is_some())?;
+            not_for("window_s", self.window_s.is_some())?;
+        }
+        if planned {
+            not_for("threshold_m", self.threshold_m.is_some())?;
+            not_for("rule", self.rule.is_some())?;
+            not_for("duration_s", self.duration_s.is_some())?;
+        }
         Ok(match self.kind {
+            StrategyKind::LatchPredictive => Strategy::LatchPredictive {
+                predictor: self.predictor.unwrap_or_default(),
+                horizon_s: self.horizon_s,
+                order: self.order,
+                window_s: self.window_s,
+                damping_n_s_per_m: self.damping_n_s_per_m,
+            },
+            StrategyKind::LatchOptimal => Strategy::LatchOptimal {
+                horizon_s: self.horizon_s,
+                steps_per_period: self.steps_per_period,
+                damping_n_s_per_m: self.damping_n_s_per_m,
+            },
             StrategyKind::None => {
                 not_for("threshold_m", self.threshold_m.is_some())?;
                 not_for("rule", self.rule.is_some())?;
@@ -254,6 +339,8 @@ impl Strategy {
             Strategy::LatchThreshold { .. } => StrategyKind::LatchThreshold,
             Strategy::LatchDuration { .. } => StrategyKind::LatchDuration,
             Strategy::DeclutchDuration { .. } => StrategyKind::DeclutchDuration,
+            Strategy::LatchPredictive { .. } => StrategyKind::LatchPredictive,
+            Strategy::LatchOptimal { .. } => StrategyKind::LatchOptimal,
         }
     }
 
@@ -266,7 +353,10 @@ impl Strategy {
     pub fn latches(&self) -> bool {
         matches!(
             self,
-            Strategy::LatchThreshold { .. } | Strategy::LatchDuration { .. }
+            Strategy::LatchThreshold { .. }
+                | Strategy::LatchDuration { .. }
+                | Strategy::LatchPredictive { .. }
+                | Strategy::LatchOptimal { .. }
         )
     }
 
@@ -281,6 +371,12 @@ impl Strategy {
                 damping_n_s_per_m, ..
             }
             | Strategy::DeclutchDuration {
+                damping_n_s_per_m, ..
+            }
+            | Strategy::LatchPredictive {
+                damping_n_s_per_m, ..
+            }
+            | Strategy::LatchOptimal {
                 damping_n_s_per_m, ..
             } => damping_n_s_per_m,
             Strategy::None | Strategy::LinearDamping { .. } => None,
@@ -310,6 +406,9 @@ impl Strategy {
                 if !(d.is_finite() && d >= 0.0) =>
             {
                 Err(bad("duration_s", d, "must be finite and ≥ 0"))
+            }
+            Strategy::LatchPredictive { .. } | Strategy::LatchOptimal { .. } => {
+                predictive::validate(self, prefix)
             }
             _ => match self.engaged_damping() {
                 Some(b) if !(b.is_finite() && b >= 0.0) => {
@@ -378,6 +477,8 @@ pub struct Latch {
     pub side: LatchSide,
     /// When it was latched, s.
     pub since: f64,
+    /// When a planned release is to happen, s (set by the simulation from its planner).
+    pub until: Option<f64>,
 }
 
 /// A strategy resolved for one run (threshold or duration fixed).
@@ -394,6 +495,7 @@ enum LatchKind {
     Threshold(f64),
     Duration(f64),
     Declutch(f64),
+    Planned(PlannerSettings),
 }
 
 impl Controller {
@@ -442,6 +544,11 @@ impl Controller {
             Strategy::DeclutchDuration { duration_s, .. } => {
                 (ctx.pto_damping_n_s_per_m, LatchKind::Declutch(duration_s))
             }
+            Strategy::LatchPredictive { .. } | Strategy::LatchOptimal { .. } => {
+                need(ctx.wave_period_s, "sea.period")?;
+                let s = predictive::resolve(strategy, ctx.wave_period_s);
+                (ctx.pto_damping_n_s_per_m, LatchKind::Planned(s))
+            }
         };
         let damping = strategy.engaged_damping().unwrap_or(damping);
         if !(damping.is_finite() && damping >= 0.0) {
@@ -488,6 +595,14 @@ impl Controller {
         }
     }
 
+    /// How a planned release is forecast and searched (predictive latching, the bound).
+    pub fn planner_settings(&self) -> Option<PlannerSettings> {
+        match self.kind {
+            LatchKind::Planned(s) => Some(s),
+            _ => None,
+        }
+    }
+
     /// The hold (latch) or free (declutch) time in s, for the duration strategies.
     pub fn duration(&self) -> Option<f64> {
         match self.kind {
@@ -518,9 +633,14 @@ impl Controller {
         } else {
             LatchSide::Top
         };
-        let latch = Latch { side, since: t };
+        let latch = Latch {
+            side,
+            since: t,
+            until: None,
+        };
         match self.kind {
             LatchKind::Never => None,
+            LatchKind::Planned(_) => Some(latch),
             LatchKind::Duration(d) | LatchKind::Declutch(d) => (d > 0.0).then_some(latch),
             LatchKind::Threshold(_) => (self.release_switch(&latch, t, eta) < 0.0).then_some(latch),
         }
@@ -533,6 +653,7 @@ impl Controller {
     pub fn release_switch(&self, latch: &Latch, t: f64, eta: f64) -> f64 {
         match (self.kind, latch.side) {
             (LatchKind::Never, _) => -1.0,
+            (LatchKind::Planned(_), _) => t - latch.until.unwrap_or(latch.since),
             (LatchKind::Duration(d) | LatchKind::Declutch(d), _) => t - (latch.since + d),
             (LatchKind::Threshold(h), LatchSide::Bottom) => eta - h,
             (LatchKind::Threshold(h), LatchSide::Top) => -(eta + h),
@@ -544,7 +665,7 @@ impl Controller {
     pub fn release_switch_rate(&self, latch: &Latch, eta_rate: f64) -> f64 {
         match (self.kind, latch.side) {
             (LatchKind::Never, _) => 0.0,
-            (LatchKind::Duration(_) | LatchKind::Declutch(_), _) => 1.0,
+            (LatchKind::Duration(_) | LatchKind::Declutch(_) | LatchKind::Planned(_), _) => 1.0,
             (LatchKind::Threshold(_), LatchSide::Bottom) => eta_rate,
             (LatchKind::Threshold(_), LatchSide::Top) => -eta_rate,
         }
@@ -558,131 +679,4 @@ impl Controller {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn ctx() -> ControlContext {
-        ControlContext {
-            wave_height_m: 2.0,
-            wave_period_s: 8.0,
-            natural_period_s: 2.7,
-            pto_damping_n_s_per_m: 1e5,
-        }
-    }
-
-    #[test]
-    fn thresholds_follow_2_60_and_the_timing_rule_and_agree_at_tn_equal_t() {
-        let s = (std::f64::consts::PI * 2.7 / 16.0).sin();
-        assert!((threshold_thesis(2.0, 8.0, 2.7) - (1.0 - s)).abs() < 1e-15);
-        let c = (std::f64::consts::PI * 2.7 / 16.0).cos();
-        assert!((threshold_timing(2.0, 8.0, 2.7) - c).abs() < 1e-15);
-        assert!(threshold_thesis(2.0, 8.0, 8.0).abs() < 1e-15);
-        assert!(threshold_timing(2.0, 8.0, 8.0).abs() < 1e-15);
-        assert!((threshold_timing(2.0, 8.0, 0.0) - 1.0).abs() < 1e-15);
-        assert!((threshold_thesis(2.0, 8.0, 0.0) - 1.0).abs() < 1e-15);
-    }
-
-    #[test]
-    fn threshold_release_is_signed_by_the_latch_side() {
-        let c = Controller::new(&Strategy::default(), &ctx()).unwrap();
-        let h = c.threshold().unwrap();
-        let bottom = Latch {
-            side: LatchSide::Bottom,
-            since: 0.0,
-        };
-        let top = Latch {
-            side: LatchSide::Top,
-            since: 0.0,
-        };
-        assert!(c.release_switch(&bottom, 1.0, h - 0.01) < 0.0);
-        assert!(c.release_switch(&bottom, 1.0, h + 0.01) > 0.0);
-        assert!(c.release_switch(&top, 1.0, -h + 0.01) < 0.0);
-        assert!(c.release_switch(&top, 1.0, -h - 0.01) > 0.0);
-        // A latch whose release condition already holds is not taken.
-        assert_eq!(c.on_velocity_zero(1.0, h + 0.1, true), None);
-        assert!(c.on_velocity_zero(1.0, -0.5, true).is_some());
-        assert_eq!(c.damping(), 1e5);
-    }
-
-    #[test]
-    fn duration_latch_releases_after_its_hold_time() {
-        let s = Strategy::LatchDuration {
-            duration_s: 2.5,
-            damping_n_s_per_m: None,
-        };
-        let c = Controller::new(&s, &ctx()).unwrap();
-        let l = c.on_velocity_zero(10.0, 0.3, false).unwrap();
-        assert_eq!(l.side, LatchSide::Top);
-        assert!(c.release_switch(&l, 12.4, 0.0) < 0.0 && c.release_switch(&l, 12.6, 0.0) > 0.0);
-        assert_eq!(c.velocity_crossing(Some(LatchSide::Top)), Crossing::Rising);
-        assert!(!c.declutches());
-    }
-
-    #[test]
-    fn a_switching_strategy_sets_its_engaged_damping_and_declutching_frees_for_its_duration() {
-        let s = Strategy::DeclutchDuration {
-            duration_s: 0.8,
-            damping_n_s_per_m: Some(4e5),
-        };
-        let c = Controller::new(&s, &ctx()).unwrap();
-        assert!(c.latches() && c.declutches());
-        assert_eq!(c.damping(), 4e5);
-        assert_eq!(c.duration(), Some(0.8));
-        let l = c.on_velocity_zero(3.0, 0.0, true).unwrap();
-        assert!(c.release_switch(&l, 3.7, 0.0) < 0.0 && c.release_switch(&l, 3.9, 0.0) > 0.0);
-        // Without an override the PTO's own damping is used.
-        let s = Strategy::LatchThreshold {
-            threshold_m: Some(0.2),
-            rule: ThresholdRule::Thesis,
-            damping_n_s_per_m: None,
-        };
-        assert_eq!(Controller::new(&s, &ctx()).unwrap().damping(), 1e5);
-        let s: Strategy = toml::from_str("kind = \"declutch_duration\"\nduration_s = 0.5").unwrap();
-        assert_eq!(s.name(), "declutch_duration");
-    }
-
-    #[test]
-    fn linear_damping_overrides_the_pto_and_never_latches() {
-        let c = Controller::new(
-            &Strategy::LinearDamping {
-                damping_n_s_per_m: 3e5,
-            },
-            &ctx(),
-        )
-        .unwrap();
-        assert_eq!(c.damping(), 3e5);
-        assert!(!c.latches());
-        assert_eq!(c.on_velocity_zero(0.0, 0.0, true), None);
-    }
-
-    #[test]
-    fn strategies_parse_by_kind_and_refuse_bad_values() {
-        let s: Strategy =
-            toml::from_str("kind = \"latch_threshold\"\nrule = \"timing\"\nthreshold_m = 0.4")
-                .unwrap();
-        assert_eq!(
-            s,
-            Strategy::LatchThreshold {
-                threshold_m: Some(0.4),
-                rule: ThresholdRule::Timing,
-                damping_n_s_per_m: None,
-            }
-        );
-        let s: Strategy = toml::from_str("kind = \"none\"").unwrap();
-        assert_eq!(s, Strategy::None);
-        assert!(toml::from_str::<Strategy>("kind = \"latch_duration\"\nduration = 1").is_err());
-        let bad = Strategy::LatchDuration {
-            duration_s: -1.0,
-            damping_n_s_per_m: None,
-        };
-        let e = Controller::new(&bad, &ctx()).unwrap_err().to_string();
-        assert!(e.contains("control.duration_s"), "{e}");
-        let bad = Strategy::DeclutchDuration {
-            duration_s: 1.0,
-            damping_n_s_per_m: Some(-1.0),
-        };
-        let e = Controller::new(&bad, &ctx()).unwrap_err().to_string();
-        assert!(e.contains("control.damping_n_s_per_m"), "{e}");
-        assert!((classical_latch_duration(8.0, 2.7) - 2.65).abs() < 1e-12);
-    }
-}
+mod tests;

@@ -54,6 +54,7 @@
 //! # Ok(()) }
 //! ```
 
+use crate::control::predictive::Planner;
 use crate::control::{Controller, Crossing, Latch, LatchSide};
 use crate::integrator::{Direction, EventAction, HybridSystem};
 use crate::pto::ideal::IdealPto;
@@ -108,6 +109,8 @@ pub struct IdealSystem {
     scratch: Vec<f64>,
     /// Next velocity sample time of a convolution memory (∞ without one).
     next_sample: f64,
+    /// The release planner of a planned controller (predictive latching, the bound).
+    planner: Option<Box<Planner>>,
 }
 
 impl IdealSystem {
@@ -125,7 +128,19 @@ impl IdealSystem {
             impulse_energy: 0.0,
             scratch: vec![0.0; dim],
             next_sample: f64::INFINITY,
+            planner: None,
         }
+    }
+
+    /// The same system with a release planner for a planned controller.
+    pub fn with_planner(mut self, planner: Option<Planner>) -> IdealSystem {
+        self.planner = planner.map(Box::new);
+        self
+    }
+
+    /// The planner, if any (its decision count).
+    pub fn planner(&self) -> Option<&Planner> {
+        self.planner.as_deref()
     }
 
     /// The buoy.
@@ -322,7 +337,16 @@ impl HybridSystem for IdealSystem {
                     Crossing::Either => self.free_heave_acceleration(t, y) > 0.0,
                 };
                 let eta = self.buoy.elevation(t);
-                match self.controller.on_velocity_zero(t, eta, rising) {
+                let decision = match (
+                    self.controller.on_velocity_zero(t, eta, rising),
+                    self.planner.as_deref_mut(),
+                ) {
+                    (Some(l), Some(p)) => {
+                        super::planned::plan_release(p, &self.controller, &self.buoy, t, y, l)
+                    }
+                    (d, _) => d,
+                };
+                match decision {
                     Some(latch) => {
                         let v3 = y[n + h];
                         if !self.controller.declutches() {

@@ -18,6 +18,7 @@ pub mod hull;
 pub mod ideal;
 pub mod layout;
 pub mod model;
+pub mod planned;
 pub mod response;
 pub mod run;
 pub mod thesis_device;
@@ -137,6 +138,22 @@ pub fn run_ideal(
     q0: &[f64],
     v0: &[f64],
 ) -> Result<Response> {
+    run_ideal_planned(buoy, pto, controller, None, config, info, q0, v0)
+}
+
+/// [`run_ideal`] with the release planner of a planned controller (predictive latching,
+/// the bound; see [`planned`]).
+#[allow(clippy::too_many_arguments)]
+pub fn run_ideal_planned(
+    buoy: Buoy,
+    pto: &IdealPtoConfig,
+    controller: Controller,
+    planner: Option<crate::control::predictive::Planner>,
+    config: &SimulationConfig,
+    info: RunInfo,
+    q0: &[f64],
+    v0: &[f64],
+) -> Result<Response> {
     pto.validate()?;
     let n = buoy.n_dofs();
     if q0.len() != n || v0.len() != n {
@@ -149,7 +166,8 @@ pub fn run_ideal(
         buoy,
         IdealPto::new(pto.damping_n_s_per_m, pto.stiffness_n_per_m),
         controller,
-    );
+    )
+    .with_planner(planner);
     let y = sys.initial_state(q0, v0);
     run::run(sys, y, config, info)
 }

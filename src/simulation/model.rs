@@ -23,8 +23,9 @@ use super::buoy::{Buoy, ConvolutionMemory, Excitation, RadiationForce};
 use super::config::{DeviceConfig, PtoConfig, RadiationMethod, SimulationConfig};
 use super::fit_check::{FitCheck, check, fit_checked};
 use super::frequency_domain::FrequencyDomain;
-use super::{Calm, Response, RunInfo, prepare_hydro, run_ideal};
+use super::{Calm, Response, RunInfo, prepare_hydro, run_ideal_planned};
 use crate::body::Body;
+use crate::control::predictive::Planner;
 use crate::control::{ControlContext, Controller, Strategy};
 use crate::geometry::froude_krylov::HullTransfer;
 use crate::hydro::{HydroData, LoadOptions};
@@ -323,13 +324,17 @@ impl Model {
         config.validate()?;
         if let (Some(dev), PtoConfig::Thesis(_)) = (&self.thesis, &self.device.pto) {
             // Its latching runs have no damper: the generators behind the flywheels load it.
-            if matches!(strategy, Strategy::DeclutchDuration { .. })
-                || strategy.engaged_damping().is_some()
+            if matches!(
+                strategy,
+                Strategy::DeclutchDuration { .. }
+                    | Strategy::LatchPredictive { .. }
+                    | Strategy::LatchOptimal { .. }
+            ) || strategy.engaged_damping().is_some()
             {
                 return Err(Error::invalid(
                     "strategy",
-                    "declutching and a latching strategy's damping are modelled with the \
-                     ideal PTO only (`device.pto.kind = \"ideal\"`)",
+                    "declutching, planned releases (latch_predictive, latch_optimal) and a \
+                     latching strategy's damping are modelled with the ideal PTO only (`device.pto.kind = \"ideal\"`)",
                 ));
             }
             let ctx = ControlContext {
@@ -413,7 +418,29 @@ impl Model {
             natural_period: self.natural_period,
             wave_period_s: t,
         };
-        run_ideal(buoy, pto, controller, config, info, &q0, &vec![0.0; n])
+        let planner = match controller.planner_settings() {
+            Some(s) => {
+                let lin = super::planned::linear_heave(
+                    &self.body,
+                    &self.radiation,
+                    pto.stiffness_n_per_m,
+                    controller.damping(),
+                    matches!(strategy, Strategy::LatchOptimal { .. }),
+                )?;
+                Some(Planner::new(&lin, s)?)
+            }
+            None => None,
+        };
+        run_ideal_planned(
+            buoy,
+            pto,
+            controller,
+            planner,
+            config,
+            info,
+            &q0,
+            &vec![0.0; n],
+        )
     }
 
     /// Eigenvalues (1/s) of the linear coupled system — body, hydrostatics, PTO damper

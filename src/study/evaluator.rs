@@ -269,7 +269,9 @@ impl CellEvaluator for SimulationEvaluator {
             StrategyKind::LatchDuration => [Some(control::classical_latch_duration(tp, tn)), None],
             StrategyKind::DeclutchDuration => [(tn <= tp).then_some(0.0), magnitude],
             StrategyKind::LinearDamping => [magnitude, None],
-            StrategyKind::None => [None, None],
+            StrategyKind::None | StrategyKind::LatchPredictive | StrategyKind::LatchOptimal => {
+                [None, None]
+            }
         }
     }
 

@@ -67,7 +67,9 @@ pub(crate) fn record<E: CellEvaluator>(
                 | Strategy::DeclutchDuration { duration_s, .. } => {
                     rec.latch_duration_s = Some(duration_s)
                 }
-                Strategy::None => {}
+                Strategy::None
+                | Strategy::LatchPredictive { .. }
+                | Strategy::LatchOptimal { .. } => {}
             }
             if params.latches() || matches!(params, Strategy::DeclutchDuration { .. }) {
                 rec.damping_n_s_per_m = params.engaged_damping().or(pto_damping);

@@ -437,6 +437,19 @@ fn params_of(kind: StrategyKind, x: f64, b: Option<f64>) -> Params {
             duration_s: x,
             damping_n_s_per_m: b,
         },
+        // The planned kinds' one parameter is their horizon.
+        StrategyKind::LatchPredictive => Strategy::LatchPredictive {
+            predictor: Default::default(),
+            horizon_s: x.is_finite().then_some(x),
+            order: None,
+            window_s: None,
+            damping_n_s_per_m: b,
+        },
+        StrategyKind::LatchOptimal => Strategy::LatchOptimal {
+            horizon_s: x.is_finite().then_some(x),
+            steps_per_period: None,
+            damping_n_s_per_m: b,
+        },
     }
 }
 

@@ -20,6 +20,7 @@ mod integrator;
 mod layers;
 mod nemoh_aqwa;
 mod nonlinear_hydrostatics;
+mod predictive_latching;
 mod pto;
 mod radiation;
 mod reliability;

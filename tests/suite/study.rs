@@ -78,6 +78,9 @@ impl CellEvaluator for Analytic {
                 0.4,
                 None,
             ),
+            Strategy::LatchPredictive { .. } | Strategy::LatchOptimal { .. } => {
+                (3.0 * p_lin_opt, 0.4, None)
+            }
         };
         Ok(CellMetrics {
             mean_power_mech_w: power * k,

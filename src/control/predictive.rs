@@ -1,0 +1,541 @@
+//! Predictive latching (the thesis's first future study, chapter 5): at each latch the
+//! controller forecasts the heave excitation force over a horizon
+//! ([`super::predictor`]) and picks the release time that maximises the energy the
+//! *linear* heave model absorbs over that horizon. The same [`Planner`] with the true future
+//! and a longer, finer horizon is the non-causal bound `latch_optimal`
+//! (`crate::simulation::latch_optimal`).
+//!
+//! # The planning problem
+//! The linear heave model [2.48, 3.12] with state x = [q₃, q̇₃, z] (z the radiation states
+//! driven by q̇₃ alone): (M + A∞) q̈ = F − (C + K) q − B q̇ − c̃ᵀz, ż = Ã z + b̃ q̇; held:
+//! q̇ = 0, ż = Ã z. Both are discretised exactly on a grid of step Δ (zero-order hold of
+//! the force at each step's midpoint). For each candidate hold j Δ the model is held j
+//! steps, released, runs free to its next velocity zero, where it is latched again and
+//! released by one of two continuation policies — the same hold j Δ (the periodic optimum in
+//! regular waves), or a quarter natural period before the forecast force's next peak in the
+//! stroke's direction (velocity in phase with the force) — and so on to the horizon. The
+//! value of a candidate is the better of the two: the damper's work B∫q̇² over the horizon
+//! plus the mechanical energy ½(M+A∞)q̇² + ½(C+K)q² left at its end. The best candidate is refined between grid points by a parabola through it
+//! and its neighbours.
+//!
+//! ```
+//! use nalgebra::{DMatrix, DVector};
+//! use wecstudy::control::predictive::{LinearHeave, Planner, PlannerSettings};
+//! use wecstudy::control::predictor::PredictorKind;
+//! // A buoy without radiation memory: M = 85 t, C = 5e5 N/m, B = 1e5 N·s/m.
+//! let model = LinearHeave { mass: 85e3, stiffness: 5e5, damping: 1e5,
+//!     rad_a: DMatrix::zeros(0, 0), rad_b: DVector::zeros(0), rad_c: DVector::zeros(0), drag: 0.0 };
+//! let s = PlannerSettings::for_period(PredictorKind::Perfect, 8.0, 1.0, 32.0);
+//! let mut p = Planner::new(&model, s).unwrap();
+//! // Latched at the bottom (q = −0.5 m) of a regular wave force F = 1e5 cos(ω t).
+//! let w = std::f64::consts::TAU / 8.0;
+//! let hold = p.plan(0.0, &[-0.5, 0.0], &|t| 1e5 * (w * t).cos());
+//! assert!(hold > 0.0 && hold < 8.0);
+//! ```
+
+use nalgebra::{DMatrix, DVector};
+
+use super::Strategy;
+use super::predictor::{ArModel, PredictorKind};
+use crate::{Error, Result};
+
+/// Planning grid steps per wave period of predictive latching.
+pub const PREDICTIVE_STEPS_PER_PERIOD: f64 = 32.0;
+/// Horizon of predictive latching by default, in wave periods.
+pub const PREDICTIVE_HORIZON_PERIODS: f64 = 1.0;
+/// Planning grid steps per wave period of the bound by default.
+pub const OPTIMAL_STEPS_PER_PERIOD: f64 = 64.0;
+/// Horizon of the bound by default, in wave periods.
+pub const OPTIMAL_HORIZON_PERIODS: f64 = 2.0;
+
+/// The planner settings of a `latch_predictive` or `latch_optimal` strategy in a sea of
+/// (energy) period `t` (defaults filled in; other strategies get the predictive defaults).
+pub fn resolve(strategy: &Strategy, t: f64) -> PlannerSettings {
+    match *strategy {
+        Strategy::LatchPredictive {
+            predictor,
+            horizon_s,
+            order,
+            window_s,
+            ..
+        } => {
+            let mut s = PlannerSettings::for_period(
+                predictor,
+                t,
+                PREDICTIVE_HORIZON_PERIODS,
+                PREDICTIVE_STEPS_PER_PERIOD,
+            );
+            if let Some(h) = horizon_s {
+                s.horizon_s = h;
+            }
+            if let Some(p) = order {
+                s.order = p;
+            }
+            if let Some(w) = window_s {
+                s.window_s = w;
+            }
+            s
+        }
+        Strategy::LatchOptimal {
+            horizon_s,
+            steps_per_period,
+            ..
+        } => {
+            let mut s = PlannerSettings::for_period(
+                PredictorKind::Perfect,
+                t,
+                OPTIMAL_HORIZON_PERIODS,
+                steps_per_period.unwrap_or(OPTIMAL_STEPS_PER_PERIOD),
+            );
+            if let Some(h) = horizon_s {
+                s.horizon_s = h;
+            }
+            s
+        }
+        _ => PlannerSettings::for_period(
+            PredictorKind::Ar,
+            t,
+            PREDICTIVE_HORIZON_PERIODS,
+            PREDICTIVE_STEPS_PER_PERIOD,
+        ),
+    }
+}
+
+/// Checks a planned strategy's own fields (`prefix.horizon_s`, …) and its damping.
+pub fn validate(strategy: &Strategy, prefix: &str) -> Result<()> {
+    let bad = |f: &str, v: f64, what: &str| {
+        Err(Error::invalid(
+            format!("{prefix}.{f}"),
+            format!("{v} {what}"),
+        ))
+    };
+    let pos = |f: &str, v: Option<f64>| match v {
+        Some(v) if !(v.is_finite() && v > 0.0) => bad(f, v, "must be finite and > 0"),
+        _ => Ok(()),
+    };
+    match *strategy {
+        Strategy::LatchPredictive {
+            horizon_s,
+            order,
+            window_s,
+            ..
+        } => {
+            pos("horizon_s", horizon_s)?;
+            pos("window_s", window_s)?;
+            if order == Some(0) || order.is_some_and(|p| p > 200) {
+                return Err(Error::invalid(
+                    format!("{prefix}.order"),
+                    format!("{} must be between 1 and 200", order.unwrap_or(0)),
+                ));
+            }
+        }
+        Strategy::LatchOptimal {
+            horizon_s,
+            steps_per_period,
+            ..
+        } => {
+            pos("horizon_s", horizon_s)?;
+            if let Some(s) = steps_per_period
+                && !(s.is_finite() && (4.0..=4096.0).contains(&s))
+            {
+                return bad("steps_per_period", s, "must be between 4 and 4096");
+            }
+        }
+        _ => {}
+    }
+    match strategy.engaged_damping() {
+        Some(b) if !(b.is_finite() && b >= 0.0) => {
+            bad("damping_n_s_per_m", b, "must be finite and ≥ 0")
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The linear heave model the planner predicts with (built by the simulation from the
+/// device's body and radiation fit; see the module docs for the equations).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearHeave {
+    /// M + A∞,33, kg.
+    pub mass: f64,
+    /// C33 + K_pto, N/m.
+    pub stiffness: f64,
+    /// The damper B while free, N·s/m.
+    pub damping: f64,
+    /// Ã (n_r × n_r).
+    pub rad_a: DMatrix<f64>,
+    /// b̃: ż = Ã z + b̃ q̇₃.
+    pub rad_b: DVector<f64>,
+    /// c̃: the radiation force on heave is −c̃ᵀ z.
+    pub rad_c: DVector<f64>,
+    /// ½ρ C_D S of heave, kg/m [2.46]: the bound's model adds the drag −d|q̇|q̇ (split off
+    /// each step, implicitly); 0 in predictive latching's linear model.
+    pub drag: f64,
+}
+
+/// How the planner forecasts and searches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannerSettings {
+    /// Where the forecast comes from.
+    pub predictor: PredictorKind,
+    /// The planning horizon, s.
+    pub horizon_s: f64,
+    /// The planning grid step Δ, s.
+    pub dt_s: f64,
+    /// The predictor's sample interval, s.
+    pub sample_s: f64,
+    /// The AR order p.
+    pub order: usize,
+    /// The past window the AR model is fitted on, s.
+    pub window_s: f64,
+    /// The Kalman filter's measurement-noise variance, relative to the signal's variance.
+    pub noise: f64,
+}
+
+impl PlannerSettings {
+    /// Settings scaled to a wave period `t`: horizon `horizon_periods` t, grid t /
+    /// `steps_per_period`, AR samples t/12, order 12, a 30 t window, noise 1e-3.
+    pub fn for_period(
+        predictor: PredictorKind,
+        t: f64,
+        horizon_periods: f64,
+        steps_per_period: f64,
+    ) -> PlannerSettings {
+        PlannerSettings {
+            predictor,
+            horizon_s: horizon_periods * t,
+            dt_s: t / steps_per_period,
+            sample_s: t / 12.0,
+            order: 12,
+            window_s: 30.0 * t,
+            noise: 1e-3,
+        }
+    }
+}
+
+/// The release planner of predictive latching and of the bound (module docs).
+#[derive(Debug, Clone)]
+pub struct Planner {
+    settings: PlannerSettings,
+    d: usize,
+    mass: f64,
+    stiffness: f64,
+    damping: f64,
+    /// Δ d / (M + A∞): the drag's step factor.
+    drag_step: f64,
+    /// Free transition Φ_f (row-major d×d) and force input Γ_f.
+    phi_f: Vec<f64>,
+    gam_f: Vec<f64>,
+    /// Held transition of z (row-major n_r × n_r).
+    phi_h: Vec<f64>,
+    steps: usize,
+    /// Work space.
+    forecast: Vec<f64>,
+    held: Vec<f64>,
+    values: Vec<f64>,
+    x: Vec<f64>,
+    xn: Vec<f64>,
+    /// The base policy's release step from each step for an upward (downward) stroke.
+    release_up: Vec<usize>,
+    release_down: Vec<usize>,
+    /// A quarter of the model's natural period, in grid steps.
+    lead: usize,
+    /// Number of releases planned.
+    pub decisions: usize,
+}
+
+/// x ← Φ x (row-major Φ of size n) into `out`.
+#[inline]
+fn matvec(phi: &[f64], x: &[f64], out: &mut [f64]) {
+    let n = x.len();
+    for i in 0..n {
+        let row = &phi[i * n..(i + 1) * n];
+        out[i] = row.iter().zip(x).map(|(a, b)| a * b).sum();
+    }
+}
+
+impl Planner {
+    /// The planner of `model` under `settings`; errors name the setting at fault.
+    pub fn new(model: &LinearHeave, settings: PlannerSettings) -> Result<Planner> {
+        let pos = |v: f64, f: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::invalid(f, format!("{v} must be finite and > 0")))
+            }
+        };
+        pos(settings.horizon_s, "control.horizon_s")?;
+        pos(settings.dt_s, "control planning step")?;
+        pos(settings.sample_s, "control predictor sample interval")?;
+        pos(settings.window_s, "control.window_s")?;
+        pos(model.mass, "linear model mass")?;
+        if settings.order == 0 {
+            return Err(Error::invalid("control.order", "0 must be ≥ 1"));
+        }
+        if settings.window_s < (2 * settings.order + 2) as f64 * settings.sample_s {
+            return Err(Error::invalid(
+                "control.window_s",
+                format!(
+                    "{} s holds fewer than 2 × order + 2 = {} samples {} s apart",
+                    settings.window_s,
+                    2 * settings.order + 2,
+                    settings.sample_s
+                ),
+            ));
+        }
+        let nr = model.rad_a.nrows();
+        let d = 2 + nr;
+        let dt = settings.dt_s;
+        // Augmented [[A, g], [0, 0]] Δ: its exponential holds Φ and Γ (zero-order hold).
+        let mut aug = DMatrix::<f64>::zeros(d + 1, d + 1);
+        aug[(0, 1)] = 1.0;
+        aug[(1, 0)] = -model.stiffness / model.mass;
+        aug[(1, 1)] = -model.damping / model.mass;
+        for i in 0..nr {
+            aug[(1, 2 + i)] = -model.rad_c[i] / model.mass;
+            aug[(2 + i, 1)] = model.rad_b[i];
+            for j in 0..nr {
+                aug[(2 + i, 2 + j)] = model.rad_a[(i, j)];
+            }
+        }
+        aug[(1, d)] = 1.0 / model.mass;
+        let e = (aug * dt).exp();
+        let phi_f: Vec<f64> = (0..d * d).map(|k| e[(k / d, k % d)]).collect();
+        let gam_f: Vec<f64> = (0..d).map(|i| e[(i, d)]).collect();
+        let eh = (&model.rad_a * dt).exp();
+        let phi_h: Vec<f64> = (0..nr * nr).map(|k| eh[(k / nr, k % nr)]).collect();
+        if phi_f.iter().chain(&phi_h).any(|v| !v.is_finite()) {
+            return Err(Error::numerical(
+                "the linear heave model's transition is not finite",
+            ));
+        }
+        let steps = (settings.horizon_s / dt).round().max(2.0) as usize;
+        Ok(Planner {
+            settings,
+            d,
+            mass: model.mass,
+            stiffness: model.stiffness,
+            damping: model.damping,
+            drag_step: settings.dt_s * model.drag.max(0.0) / model.mass,
+            phi_f,
+            gam_f,
+            phi_h,
+            steps,
+            forecast: vec![0.0; steps],
+            held: vec![0.0; (steps + 1) * d],
+            values: vec![0.0; steps],
+            release_up: vec![0; steps],
+            release_down: vec![0; steps],
+            lead: (0.25 * std::f64::consts::TAU * (model.mass / model.stiffness.max(1e-300)).sqrt()
+                / dt)
+                .round() as usize,
+            x: vec![0.0; d],
+            xn: vec![0.0; d],
+            decisions: 0,
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &PlannerSettings {
+        &self.settings
+    }
+
+    /// The state size 2 + n_r the planner expects.
+    pub fn dim(&self) -> usize {
+        self.d
+    }
+
+    /// The hold (s, ≥ 0) that maximises the predicted value at a latch at `t0` with the
+    /// model's state `x0` = [q₃, q̇₃ (0), z] ([`Planner::dim`] long), `force` the heave
+    /// excitation of the record: the predictor reads it at times ≤ t0 only, except
+    /// [`PredictorKind::Perfect`], which reads the future.
+    pub fn plan(&mut self, t0: f64, x0: &[f64], force: &dyn Fn(f64) -> f64) -> f64 {
+        self.decisions += 1;
+        self.fill_forecast(t0, force);
+        self.fill_base_policy();
+        let (d, n) = (self.d, self.steps);
+        // Held states: q, q̇ frozen, z decaying.
+        self.held[..d].copy_from_slice(&x0[..d]);
+        self.held[1] = 0.0;
+        for j in 0..n {
+            let (a, b) = self.held.split_at_mut((j + 1) * d);
+            let prev = &a[j * d..];
+            b[0] = prev[0];
+            b[1] = 0.0;
+            matvec(&self.phi_h, &prev[2..d], &mut b[2..d]);
+        }
+        for j in 0..n {
+            self.values[j] = self.value_of(j as f64);
+        }
+        let (mut best, mut bv) = (0, f64::NEG_INFINITY);
+        for (j, &v) in self.values.iter().enumerate() {
+            if v > bv {
+                (best, bv) = (j, v);
+            }
+        }
+        let mut frac = 0.0;
+        if best > 0 && best + 1 < n {
+            let (a, b, c) = (self.values[best - 1], bv, self.values[best + 1]);
+            let den = a - 2.0 * b + c;
+            if den < 0.0 {
+                frac = (0.5 * (a - c) / den).clamp(-0.5, 0.5);
+            }
+        }
+        ((best as f64 + frac) * self.settings.dt_s).max(0.0)
+    }
+
+    /// The value of holding `j` steps now, with the better of the two continuations
+    /// (module docs).
+    fn value_of(&mut self, j: f64) -> f64 {
+        self.rollout(j, false).max(self.rollout(j, true))
+    }
+
+    /// The value of holding `hold` steps now, each later latch inside the horizon held as
+    /// long (`same`, to ±Δ/2) or released by the base policy ([`Planner::fill_base_policy`]).
+    fn rollout(&mut self, hold: f64, same: bool) -> f64 {
+        let (d, n) = (self.d, self.steps);
+        let dt = self.settings.dt_s;
+        let mut x = std::mem::take(&mut self.x);
+        let mut xn = std::mem::take(&mut self.xn);
+        let j = (hold.floor() as usize).min(n - 1);
+        x.copy_from_slice(&self.held[j * d..(j + 1) * d]);
+        let mut energy = 0.0;
+        let mut dir = 0.0;
+        let mut k = j;
+        while k < n {
+            matvec(&self.phi_f, &x, &mut xn);
+            let f = self.forecast[k];
+            for (v, g) in xn.iter_mut().zip(&self.gam_f) {
+                *v += g * f;
+            }
+            if self.drag_step > 0.0 {
+                xn[1] /= 1.0 + self.drag_step * xn[1].abs();
+            }
+            energy += 0.5 * self.damping * dt * (x[1] * x[1] + xn[1] * xn[1]);
+            k += 1;
+            if dir == 0.0 {
+                dir = xn[1].signum();
+            } else if xn[1] * dir < 0.0 {
+                // The next velocity zero: latch again, released by the continuation. The
+                // zero falls at a fraction θ of the step: the same hold then ends
+                // round(hold − 1 + θ) steps after the step's end (unbiased to ±Δ/2).
+                let theta = x[1] / (x[1] - xn[1]);
+                xn[1] = 0.0;
+                let next = if dir > 0.0 {
+                    &self.release_down
+                } else {
+                    &self.release_up
+                };
+                let until = if same {
+                    k + (hold - 1.0 + theta).round().max(0.0) as usize
+                } else {
+                    next[k.min(n - 1)].max(k)
+                };
+                dir = 0.0;
+                while k < until.min(n) {
+                    matvec(&self.phi_h, &xn[2..d], &mut x[2..d]);
+                    xn[2..d].copy_from_slice(&x[2..d]);
+                    k += 1;
+                }
+            }
+            std::mem::swap(&mut x, &mut xn);
+        }
+        let v = energy + 0.5 * self.mass * x[1] * x[1] + 0.5 * self.stiffness * x[0] * x[0];
+        self.x = x;
+        self.xn = xn;
+        v
+    }
+
+    /// For each step k, where the base policy releases a stroke latched at k: `lead` steps
+    /// before the next peak of the forecast force in the stroke's direction (at once when
+    /// that is already past; at the horizon when no peak is left).
+    fn fill_base_policy(&mut self) {
+        let n = self.steps;
+        let f = &self.forecast;
+        for (sign, out) in [(1.0, &mut self.release_up), (-1.0, &mut self.release_down)] {
+            let mut next = n;
+            for k in (0..n).rev() {
+                let v = sign * f[k];
+                let prev = if k > 0 {
+                    sign * f[k - 1]
+                } else {
+                    f64::NEG_INFINITY
+                };
+                let after = if k + 1 < n {
+                    sign * f[k + 1]
+                } else {
+                    f64::NEG_INFINITY
+                };
+                if v > 0.0 && v >= prev && v >= after {
+                    next = k;
+                }
+                out[k] = next.saturating_sub(self.lead);
+            }
+        }
+    }
+
+    /// The forecast of the force at the grid's midpoints t0 + (k + ½)Δ.
+    fn fill_forecast(&mut self, t0: f64, force: &dyn Fn(f64) -> f64) {
+        let dt = self.settings.dt_s;
+        let s = self.settings;
+        let mid = |k: usize| t0 + (k as f64 + 0.5) * dt;
+        if s.predictor == PredictorKind::Perfect {
+            for k in 0..self.steps {
+                self.forecast[k] = force(mid(k));
+            }
+            return;
+        }
+        // Past samples at t0 − iΔs, i ≥ 0, from t = 0 on, oldest first: causal by construction.
+        let m = ((s.window_s / s.sample_s).floor() as usize)
+            .min((t0 / s.sample_s).floor() as usize + 1);
+        let past: Vec<f64> = (0..m)
+            .map(|i| force(t0 - (m - 1 - i) as f64 * s.sample_s))
+            .collect();
+        let ahead = ((self.steps as f64 * dt) / s.sample_s).ceil() as usize + 3;
+        let fc = match ArModel::fit(&past, s.order) {
+            None => vec![0.0; ahead],
+            Some(ar) => match s.predictor {
+                PredictorKind::Kalman => {
+                    let var = past.iter().map(|v| v * v).sum::<f64>() / m as f64;
+                    let tail = &past[past.len().saturating_sub(4 * s.order)..];
+                    ar.kalman_forecast(tail, s.noise * var, ahead)
+                }
+                _ => ar.forecast(&past, ahead),
+            },
+        };
+        // samples at u = 0 (the last measured, t0), 1, 2, … (forecast); Catmull-Rom between.
+        let last = past.last().copied().unwrap_or(0.0);
+        let before = if m >= 2 { past[m - 2] } else { last };
+        let at = |i: isize| -> f64 {
+            match i {
+                i if i < -1 => before,
+                -1 => before,
+                0 => last,
+                i => fc[((i - 1) as usize).min(fc.len() - 1)],
+            }
+        };
+        for k in 0..self.steps {
+            let u = (mid(k) - t0) / s.sample_s;
+            let i = u.floor() as isize;
+            let f = u - i as f64;
+            let (p0, p1, p2, p3) = (at(i - 1), at(i), at(i + 1), at(i + 2));
+            self.forecast[k] = 0.5
+                * (2.0 * p1
+                    + (-p0 + p2) * f
+                    + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * f * f
+                    + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * f * f * f);
+        }
+    }
+
+    /// The forecast of the last [`Planner::plan`] at t0 + (k + ½)Δ, k = 0, 1, … (for the
+    /// prediction-accuracy figures).
+    pub fn last_forecast(&self) -> &[f64] {
+        &self.forecast
+    }
+
+    /// Forecasts the force at t0 + (k + ½)Δ over the horizon without planning (the
+    /// prediction-accuracy check against horizon).
+    pub fn forecast_at(&mut self, t0: f64, force: &dyn Fn(f64) -> f64) -> &[f64] {
+        self.fill_forecast(t0, force);
+        &self.forecast
+    }
+}
