@@ -3,7 +3,7 @@
 //! ([`super::predictor`]) and picks the release time that maximises the energy the
 //! *linear* heave model absorbs over that horizon. The same [`Planner`] with the true future
 //! and a longer, finer horizon is the non-causal bound `latch_optimal`
-//! (`crate::simulation::latch_optimal`).
+//! (the `latch_optimal` strategy kind).
 //!
 //! # The planning problem
 //! The linear heave model [2.48, 3.12] with state x = [q₃, q̇₃, z] (z the radiation states
