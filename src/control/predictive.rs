@@ -27,10 +27,12 @@
 //!     rad_a: DMatrix::zeros(0, 0), rad_b: DVector::zeros(0), rad_c: DVector::zeros(0), drag: 0.0 };
 //! let s = PlannerSettings::for_period(PredictorKind::Perfect, 8.0, 1.0, 32.0);
 //! let mut p = Planner::new(&model, s).unwrap();
-//! // Latched at the bottom (q = −0.5 m) of a regular wave force F = 1e5 cos(ω t).
+//! // Latched at the bottom (q = −0.5 m) as the force F = −1e5 cos(ω t) (T = 8 s) is at its
+//! // most downward: the release waits for the force to turn up, before its peak at T/2.
 //! let w = std::f64::consts::TAU / 8.0;
-//! let hold = p.plan(0.0, &[-0.5, 0.0], &|t| 1e5 * (w * t).cos());
-//! assert!(hold > 0.0 && hold < 8.0);
+//! let hold = p.plan(0.0, &[-0.5, 0.0], &|t| -1e5 * (w * t).cos());
+//! println!("release after {hold:.2} s");
+//! assert!(hold > 1.0 && hold < 4.0, "{hold}");
 //! ```
 
 use nalgebra::{DMatrix, DVector};

@@ -100,6 +100,17 @@ pub fn study_file(case: &Case, sea: &SeaState, label: &str) -> Result<String> {
             strategy.insert("duration_s".into(), Value::from(*duration_s));
             engaged = *damping_n_s_per_m;
         }
+        Strategy::LatchPredictive { .. } | Strategy::LatchOptimal { .. } => {
+            // Studies do not tune the planned kinds yet (docs/predictive-latching.md).
+            return Err(Error::invalid(
+                "control.kind",
+                format!(
+                    "a `{}` case is not saved as a study file: studies do not run the planned \
+                     latching kinds yet",
+                    case.strategy.name()
+                ),
+            ));
+        }
     }
     if let Some(d) = engaged {
         match device.get_mut("pto").and_then(Value::as_table_mut) {

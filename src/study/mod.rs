@@ -280,6 +280,17 @@ impl Ctx<'_> {
             (StrategyKind::LatchThreshold, None, None, None) => {
                 ParamSpec::Rule(ThresholdRule::Thesis)
             }
+            (k @ (StrategyKind::LatchPredictive | StrategyKind::LatchOptimal), ..) => {
+                return cx.err(
+                    span,
+                    &key("tune"),
+                    format!(
+                        "kind `{}` needs `tune` (over its horizon, s); a fixed horizon is not \
+                         a study key yet",
+                        k.name()
+                    ),
+                );
+            }
             (k, ..) => {
                 let which = if k == StrategyKind::LinearDamping {
                     "damping_n_s_per_m"
