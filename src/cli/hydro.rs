@@ -8,52 +8,31 @@
 
 use std::fmt::Write as _;
 
-use crate::hydro::{Dof, Format, HydroData, LoadOptions, checks};
+use crate::hydro::{Dof, Format, HydroData, checks};
 
 /// Arguments of `wecstudy hydro`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// `builtin`, a WAMIT `.out`, a WAMIT `.1`/`.3`/`.hst` file or stem, a Capytaine `.nc`,
-    /// a NEMOH run folder (or its `Nemoh.cal`), or an AQWA `.AH1`.
+    /// a NEMOH run folder (or its `Nemoh.cal`), an AQWA `.AH1`, or a BEMIO `.h5`.
     pub source: String,
-    /// Water density, kg/m³ (default: the source's; WAMIT's numeric files do not record it: 1025).
-    #[arg(long)]
-    pub rho: Option<f64>,
-    /// Gravity, m/s² (default: the file's, else 9.81).
-    #[arg(long)]
-    pub g: Option<f64>,
-    /// WAMIT length scale ULEN, m (default: the file's, else 1).
-    #[arg(long)]
-    pub ulen: Option<f64>,
-    /// Wave heading of the excitation, degrees.
-    #[arg(long, default_value_t = 0.0)]
-    pub heading: f64,
-    /// Water depth, m, where the files do not give it.
-    #[arg(long)]
-    pub depth: Option<f64>,
+    /// What the files may lack, the heading, the body (as for `wecstudy fit`).
+    #[command(flatten)]
+    pub load: super::fit::LoadArgs,
     /// Structural mass for the heave natural period, kg (default: the displaced mass ρV).
     #[arg(long)]
     pub mass: Option<f64>,
-    /// One body of a multi-body file, by name or 1-based number (the others held fixed).
-    #[arg(long)]
-    pub body: Option<String>,
 }
 
 /// Runs `wecstudy hydro`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let opts = LoadOptions {
-        rho: args.rho,
-        g: args.g,
-        ulen: args.ulen,
-        heading_deg: args.heading,
-        depth: args.depth,
-    };
+    let opts = args.load.options();
     if let Some(m) = args.mass
         && !(m.is_finite() && m > 0.0)
     {
         anyhow::bail!("invalid `--mass`: {m} must be a finite mass > 0 kg");
     }
-    let h = HydroData::load_body(&args.source, &opts, args.body.as_deref())?;
+    let h = HydroData::load_body(&args.source, &opts, args.load.body.as_deref())?;
     print!("{}", summary(&h, args.mass, rho_defaulted(&h))?);
     Ok(())
 }

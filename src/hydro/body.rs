@@ -140,6 +140,16 @@ pub fn dropped_detail(choice: &BodyChoice, b: &BTreeMap<(usize, usize), Vec<f64>
         .name
         .as_ref()
         .map_or(String::new(), |n| format!(" `{n}`"));
+    if choice.count == 1 {
+        return format!("body 1{name} of 1: the file's only body, nothing dropped");
+    }
+    if worst.1 == worst.2 {
+        // No coupling to another body has any damping in the file.
+        return format!(
+            "body {}{name} of {}: the other bodies held fixed, their modes dropped; no damping couples them to this body in the file",
+            choice.number, choice.count
+        );
+    }
     format!(
         "body {}{name} of {}: the other bodies held fixed, their modes and the couplings to them dropped; largest dropped coupling max|B_ij|/√(max B_ii max B_jj) = {:.3} (modes {} and {})",
         choice.number, choice.count, worst.0, worst.1, worst.2

@@ -570,7 +570,8 @@ fn one_body_of_an_uncoupled_two_body_run_is_that_body_alone() {
             .find(|c| c.name == "one body of several")
             .expect("the dropped coupling said");
         assert!(
-            note.detail.contains(&format!("body {b} of 2")) && note.detail.contains("= 0.000"),
+            note.detail.contains(&format!("body {b} of 2"))
+                && note.detail.contains("no damping couples them"),
             "{}",
             note.detail
         );
