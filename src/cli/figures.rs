@@ -62,6 +62,10 @@ pub const FIGURES: &[(&str, &str)] = &[
         "oscillator and scaled flywheel velocities, phase control, thesis PTO",
     ),
     (
+        "4.3L",
+        "fig. 4.3 in a large wave (H 8 m, T 9 s): the flywheels at the speed limit, and the power its brake curtails",
+    ),
+    (
         "4.4",
         "RMS error of the heave velocity and run time against tolerance",
     ),
@@ -105,6 +109,11 @@ fn maker(id: &str) -> Option<Maker> {
         "4.1" => Some(figure!("4.1", reproduce::heave::fig_4_1, thesis::fig_4_1)),
         "4.2" => Some(figure!("4.2", reproduce::heave::fig_4_2, thesis::fig_4_2)),
         "4.3" => Some(figure!("4.3", reproduce::heave::fig_4_3, thesis::fig_4_3)),
+        "4.3L" => Some(figure!(
+            "4.3L",
+            reproduce::heave::fig_4_3_large,
+            thesis::fig_4_3_large
+        )),
         "4.4" => Some(figure!(
             "4.4",
             reproduce::tolerance::fig_4_4,

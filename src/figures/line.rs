@@ -564,14 +564,18 @@ fn draw_panel<DB: DrawingBackend>(
         }
         let mut labelled = s.label.is_empty();
         let lines = matches!(s.style, SeriesStyle::Line | SeriesStyle::Dashed);
+        let mut pieces = Vec::new();
         for run in runs.into_iter().filter(|r| !r.is_empty()) {
-            // thick polylines of many short segments render ragged: thin dense lines to the
-            // extremes of each pixel-wide bucket (the CSV keeps every point)
-            let run = if lines {
-                min_max_decimate(&run, plot_w as usize)
+            if lines {
+                // thick polylines of many short segments render ragged: thin dense lines to
+                // the extremes of each pixel-wide bucket (the CSV keeps every point)
+                let run = min_max_decimate(&run, plot_w as usize);
+                pieces.extend(split_at_sharp_turns(run, |p| chart.backend_coord(p)));
             } else {
-                run
-            };
+                pieces.push(run);
+            }
+        }
+        for run in pieces {
             let anno = match s.style {
                 SeriesStyle::Line => chart
                     .draw_series(LineSeries::new(run, line_style))
@@ -646,6 +650,42 @@ fn draw_panel<DB: DrawingBackend>(
 /// Keeps, of every bucket of consecutive points spanning 1/`width` of the x range, the first,
 /// lowest, highest and last points in order: the drawn line looks the same at `width` pixels
 /// but has at most ~4 points a pixel. Short runs are returned as they are.
+/// Splits a polyline where it turns back by more than 90° on the image (`px`: data to
+/// pixels), so that no join is that sharp: plotters joins a thick line's segments with
+/// miters, and the miter of a near-reversal shoots far past the chart on the bitmap
+/// (plotters issue #549; the SVG is unaffected). The pieces share their end points.
+pub(crate) fn split_at_sharp_turns(
+    run: Vec<(f64, f64)>,
+    px: impl Fn(&(f64, f64)) -> (i32, i32),
+) -> Vec<Vec<(f64, f64)>> {
+    let pix: Vec<(i64, i64)> = run
+        .iter()
+        .map(|p| {
+            let (x, y) = px(p);
+            (i64::from(x), i64::from(y))
+        })
+        .collect();
+    let mut pieces = Vec::new();
+    let mut start = 0;
+    // the last segment of non-zero length on the image, as a pixel vector
+    let mut last: Option<(i64, i64)> = None;
+    for i in 1..run.len() {
+        let d = (pix[i].0 - pix[i - 1].0, pix[i].1 - pix[i - 1].1);
+        if d == (0, 0) {
+            continue;
+        }
+        if let Some(l) = last
+            && l.0 * d.0 + l.1 * d.1 < 0
+        {
+            pieces.push(run[start..i].to_vec());
+            start = i - 1;
+        }
+        last = Some(d);
+    }
+    pieces.push(run[start..].to_vec());
+    pieces
+}
+
 pub(crate) fn min_max_decimate(run: &[(f64, f64)], width: usize) -> Vec<(f64, f64)> {
     let width = width.max(1);
     if run.len() <= 2 * width {
@@ -686,6 +726,38 @@ pub(crate) fn min_max_decimate(run: &[(f64, f64)], width: usize) -> Vec<(f64, f6
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_polyline_is_split_exactly_where_it_turns_back_and_keeps_every_point() {
+        let px = |p: &(f64, f64)| (p.0 as i32, -(p.1 as i32));
+        // a step up then a slow decay (the brake power's shape): one sharp turn at the top
+        let step = vec![
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.0, 100.0),
+            (2.0, 90.0),
+            (3.0, 80.0),
+        ];
+        let pieces = split_at_sharp_turns(step.clone(), px);
+        assert_eq!(pieces, vec![step[..3].to_vec(), step[2..].to_vec()]);
+        // a smooth arch turns by less than 90° at every point: one piece
+        let arch: Vec<(f64, f64)> = (0..=40)
+            .map(|i| {
+                (
+                    10.0 * i as f64,
+                    100.0 * (i as f64 / 40.0 * std::f64::consts::PI).sin(),
+                )
+            })
+            .collect();
+        assert_eq!(split_at_sharp_turns(arch.clone(), px), vec![arch]);
+        // a zigzag: a piece per stroke, consecutive pieces sharing their end point
+        let zig: Vec<(f64, f64)> = (0..6).map(|i| (i as f64, 50.0 * (i % 2) as f64)).collect();
+        let pieces = split_at_sharp_turns(zig.clone(), px);
+        assert_eq!(pieces.len(), 5);
+        for w in pieces.windows(2) {
+            assert_eq!(w[0].last(), w[1].first());
+        }
+    }
 
     #[test]
     fn decimation_keeps_the_extremes_and_the_ends() {

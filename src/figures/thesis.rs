@@ -88,6 +88,26 @@ pub fn fig_4_2(cases: &[HeaveCase], dir: &Path) -> Result<Vec<PathBuf>> {
 
 /// Draws fig. 4.3 as `fig4_3_drivetrain_velocities.*`.
 pub fn fig_4_3(d: &DrivetrainVelocities, dir: &Path) -> Result<Vec<PathBuf>> {
+    drivetrain_figure(d)?.save(dir, "fig4_3_drivetrain_velocities")
+}
+
+/// Draws fig. 4.3 in a large sea as `fig4_3_large_speed_limit.*`: the velocities with the
+/// flywheels' speed limit, and below them the power the limit's brake curtails.
+pub fn fig_4_3_large(d: &DrivetrainVelocities, dir: &Path) -> Result<Vec<PathBuf>> {
+    drivetrain_figure(d)?
+        .panel(
+            Panel::new("time t [s]", "brake power [kW]")
+                .title(format!(
+                    "Curtailed by the speed limit's brake: {:.1} MJ over the window, {:.1} s at the limit",
+                    d.curtailed_energy_j / 1e6,
+                    d.time_at_speed_limit_s
+                ))
+                .series(Series::line("brake (curtailed)", d.t.clone(), d.brake_kw.clone()).colour(3)),
+        )
+        .save(dir, "fig4_3_large_speed_limit")
+}
+
+fn drivetrain_figure(d: &DrivetrainVelocities) -> Result<LineFigure> {
     let mut panel = Panel::new("time t [s]", "velocity [m/s]")
         .title(format!(
             "Phase control, {}; flywheels scaled by {}",
@@ -97,12 +117,22 @@ pub fn fig_4_3(d: &DrivetrainVelocities, dir: &Path) -> Result<Vec<PathBuf>> {
     for (k, (label, v)) in d.flywheels.iter().enumerate() {
         panel = panel.series(Series::dashed(label.clone(), d.t.clone(), v.clone()).colour(1 + k));
     }
-    LineFigure::new(format!(
+    if d.time_at_speed_limit_s > 0.0
+        && let (Some(&t0), Some(&t1)) = (d.t.first(), d.t.last())
+    {
+        for (label, sign) in [
+            ("speed limit +ω_max r/u", 1.0),
+            ("speed limit −ω_max r/u", -1.0),
+        ] {
+            let v = sign * d.speed_limit;
+            panel = panel.series(Series::dashed(label, vec![t0, t1], vec![v, v]).colour(4));
+        }
+    }
+    Ok(LineFigure::new(format!(
         "Oscillator and (scaled) flywheel velocities: {:.0} % of the generator energy drawn while free",
         100.0 * d.freewheel_share
     ))
-    .panel(panel)
-        .save(dir, "fig4_3_drivetrain_velocities")
+    .panel(panel))
 }
 
 /// Draws fig. 4.4 as `fig4_4_tolerance.*` (log–log; run time in ms).

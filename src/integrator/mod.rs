@@ -355,23 +355,27 @@ impl Dopri5 {
             self.dense_coefficients(y, h);
             match self.scan_events(sys, t, h, &mut stats) {
                 None => {
-                    observer(&Step {
+                    let step = Step {
                         t0: t,
                         t1: t + h,
                         h,
                         r: self.step_refs(),
-                    });
+                    };
+                    observer(&step);
+                    sys.observe(&step);
                     t += h;
                     self.accept(sys, y);
                     h = control.accepted(h, err).min(h_max);
                 }
                 Some((k, te)) => {
-                    observer(&Step {
+                    let step = Step {
                         t0: t,
                         t1: te,
                         h,
                         r: self.step_refs(),
-                    });
+                    };
+                    observer(&step);
+                    sys.observe(&step);
                     dense_eval(&self.step_refs(), t, h, te, y);
                     t = te;
                     stats.events += 1;

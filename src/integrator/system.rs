@@ -104,4 +104,11 @@ pub trait HybridSystem {
     /// Switching function `k` fired at `t` with state `y`: change mode, optionally
     /// modify `y` (e.g. an impact), and say whether to go on.
     fn on_event(&mut self, k: usize, t: f64, y: &mut [f64]) -> EventAction;
+    /// Sees each accepted (sub)step, after the integrator's observer and before the event
+    /// that ends it (if any) is handled, so the system is still in the step's mode. For what
+    /// must be taken at the integrator's steps rather than on an output grid (a PTO's
+    /// extremes). `step.t1` is the last point [`HybridSystem::rhs`] was called at unless an
+    /// event cut the step (Dormand–Prince evaluates its last stage at the step's end).
+    /// The default does nothing.
+    fn observe(&mut self, _step: &super::Step) {}
 }

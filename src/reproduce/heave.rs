@@ -1,5 +1,6 @@
 //! Heave records: figs. 4.1 (the buoy alone), 4.2 (latching), 4.6 (with and without phase
-//! control on the thesis PTO) and 4.3 (the thesis PTO's drivetrain velocities).
+//! control on the thesis PTO) and 4.3 (the thesis PTO's drivetrain velocities, in the design
+//! wave and in a large one where the speed limit binds).
 //!
 //! ```no_run
 //! use wecstudy::reproduce::{Context, Options, heave};
@@ -156,8 +157,28 @@ pub fn fig_4_6(opts: &Options, _ctx: &Context) -> Result<Reproduced<ControlCompa
 /// velocity and each flywheel's speed scaled to the oscillator's (ξ̇ r_pin / u), which meet
 /// while that flywheel's clutch is engaged.
 pub fn fig_4_3(opts: &Options, _ctx: &Context) -> Result<Reproduced<DrivetrainVelocities>> {
+    drivetrain_velocities(opts, H_DESIGN, T_DESIGN)
+}
+
+/// Fig. 4.3 in a large regular wave (H 8 m, T 9 s), where both generators reach rated
+/// power and the drivetrain's speed limit binds: the flywheels run along the limit while
+/// the brake curtails what the generators cannot take (issue 30).
+pub fn fig_4_3_large(opts: &Options, _ctx: &Context) -> Result<Reproduced<DrivetrainVelocities>> {
+    drivetrain_velocities(opts, H_LARGE, T_LARGE)
+}
+
+/// The large wave of [`fig_4_3_large`], m and s.
+const H_LARGE: f64 = 8.0;
+const T_LARGE: f64 = 9.0;
+
+fn drivetrain_velocities(
+    opts: &Options,
+    height: f64,
+    period: f64,
+) -> Result<Reproduced<DrivetrainVelocities>> {
     let pto = crate::pto::thesis::ThesisPtoConfig::default();
     let (r, u) = (pto.r_pin_m, pto.gear_ratio);
+    let limit = pto.generator.max_speed();
     let device = DeviceConfig {
         pto: PtoConfig::Thesis(pto),
         ..DeviceConfig::default()
@@ -165,7 +186,7 @@ pub fn fig_4_3(opts: &Options, _ctx: &Context) -> Result<Reproduced<DrivetrainVe
     let model = Model::load(&device)?;
     let d = if opts.quick { 60.0 } else { 200.0 };
     let cfg = run_config(d, d / 2.0, true);
-    let sea = regular(H_DESIGN, T_DESIGN);
+    let sea = regular(height, period);
     let resp = checked(
         model.simulate(&sea, &latching(), &cfg)?,
         "thesis PTO, phase control",
@@ -184,9 +205,10 @@ pub fn fig_4_3(opts: &Options, _ctx: &Context) -> Result<Reproduced<DrivetrainVe
             .map(|w| sign * w * r / u)
             .collect::<Vec<_>>()
     };
+    let s = &resp.summary;
     let record = DrivetrainVelocities {
         sea: format!(
-            "regular wave H = {H_DESIGN} m, T = {T_DESIGN} s, t ≥ {} s",
+            "regular wave H = {height} m, T = {period} s, t ≥ {} s",
             cfg.transient_s
         ),
         t: window(t_all.clone()),
@@ -202,19 +224,32 @@ pub fn fig_4_3(opts: &Options, _ctx: &Context) -> Result<Reproduced<DrivetrainVe
             ),
         ],
         scaling: format!("r_pin/u = {r} m / {u}"),
-        freewheel_share: resp.summary.freewheel_share.unwrap_or(0.0),
+        freewheel_share: s.freewheel_share.unwrap_or(0.0),
+        speed_limit: limit * r / u,
+        brake_kw: window(column(&resp, "p_brake")?)
+            .into_iter()
+            .map(|p| p / 1e3)
+            .collect(),
+        curtailed_energy_j: s.curtailed_energy_j.unwrap_or(0.0),
+        time_at_speed_limit_s: s.time_at_speed_limit_s.unwrap_or(0.0),
     };
-    let s = &resp.summary;
     Ok(Reproduced {
         record,
         headline: format!(
-            "thesis PTO, latching: mean power {:.1} kW mechanical, {:.1} kW electrical, {:.0} % of it drawn from free-spinning flywheels; peak heave velocity {:.2} m/s; latched {:.0} %; slack {:.1} %",
+            "thesis PTO, latching, H {height} m, T {period} s: mean power {:.1} kW mechanical, {:.1} kW electrical, {:.0} % of it drawn from free-spinning flywheels; peak heave velocity {:.2} m/s; latched {:.0} %; slack {:.1} %; at the speed limit {:.1} s, {:.1} MJ curtailed; {}",
             s.mean_power_mech_w / 1e3,
             s.mean_power_elec_w.unwrap_or(f64::NAN) / 1e3,
             100.0 * s.freewheel_share.unwrap_or(0.0),
             s.peak_velocity_m_per_s,
             100.0 * s.latched_fraction,
-            100.0 * s.slack_fraction.unwrap_or(0.0)
+            100.0 * s.slack_fraction.unwrap_or(0.0),
+            s.time_at_speed_limit_s.unwrap_or(0.0),
+            s.curtailed_energy_j.unwrap_or(0.0) / 1e6,
+            match s.settled {
+                Some(true) => "settled",
+                Some(false) => "NOT settled",
+                None => "settling not judged",
+            }
         ),
     })
 }

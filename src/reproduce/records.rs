@@ -58,6 +58,14 @@ pub struct DrivetrainVelocities {
     pub scaling: String,
     /// Share of the generator energy drawn while the clutch was free (section 2.4).
     pub freewheel_share: f64,
+    /// The flywheels' speed limit scaled as they are (ω_max r_pin / u), m/s.
+    pub speed_limit: f64,
+    /// The speed limit's brake power (curtailed, not converted) at each time, kW.
+    pub brake_kw: Vec<f64>,
+    /// Energy curtailed by the brake over the averaging window, J.
+    pub curtailed_energy_j: f64,
+    /// Time over the window with a flywheel held at the limit, s.
+    pub time_at_speed_limit_s: f64,
 }
 
 /// Fig. 4.4: accuracy and cost of the integrator against its tolerance.

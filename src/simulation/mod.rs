@@ -24,6 +24,7 @@ pub mod run;
 pub mod thesis_device;
 pub mod thesis_pto;
 pub mod thesis_response;
+pub mod wetting_clock;
 
 pub use config::{DeviceConfig, IdealPtoConfig, PtoConfig, SimulationConfig};
 pub use model::Model;
@@ -182,6 +183,9 @@ impl run::PtoSystem for IdealSystem {
     }
     fn elevation(&self, t: f64) -> f64 {
         self.buoy().excitation().elevation(t)
+    }
+    fn surface(&self) -> std::sync::Arc<dyn buoy::Excitation> {
+        self.buoy().excitation().clone()
     }
     fn controller(&self) -> &Controller {
         IdealSystem::controller(self)

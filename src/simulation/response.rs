@@ -82,7 +82,8 @@ pub struct Summary {
     pub slack_fraction: Option<f64>,
     /// Retightening impacts of a slack wire in the window (thesis PTO only).
     pub retightenings: Option<usize>,
-    /// Least tension of the taut wire over the window's samples, N (thesis PTO only).
+    /// Least tension of the taut wire over the window, at the integrator's steps and the
+    /// output grid, N (thesis PTO only; 0 where the wire goes slack).
     pub min_taut_tension_n: Option<f64>,
     /// Share of the window's generator energy drawn from free-spinning flywheels (thesis
     /// PTO with its converters, section 2.4).
@@ -300,12 +301,53 @@ impl Recorder {
             self.times.push(step.t1);
             self.states.extend_from_slice(&self.buf);
         }
-        // The extremes at the step's end need heave and its velocity only: interpolate the
-        // leading components up to them (`Step::interpolate` fills `out.len()` of them).
-        if step.t1 >= self.window.0 && step.t1 <= self.window.1 {
-            let k = self.heave.0.max(self.heave.1) + 1;
-            step.interpolate(step.t1, &mut self.buf[..k]);
-            self.extreme(step.t1);
+        self.step_extremes(step);
+    }
+
+    /// Heave's and its velocity's extremes in one step: at its end and its midpoint, and
+    /// where a parabola through the start, the midpoint and the end peaks inside the step,
+    /// so a smooth extremum between step ends is found to the dense output's accuracy
+    /// (step ends alone miss it by ½ |ẍ| (h/2)²). They need heave and its velocity only:
+    /// the leading components up to them are interpolated (`Step::interpolate` fills
+    /// `out.len()` of them).
+    fn step_extremes(&mut self, step: &Step) {
+        let (t0, t1) = (step.t0, step.t1);
+        if t1 < self.window.0 || t0 > self.window.1 || t1 <= t0 {
+            return;
+        }
+        let k = self.heave.0.max(self.heave.1) + 1;
+        let (iq, iv) = self.heave;
+        let at = |buf: &mut [f64], t: f64| {
+            step.interpolate(t, &mut buf[..k]);
+            (buf[iq], buf[iv])
+        };
+        let tm = 0.5 * (t0 + t1);
+        let ends = [
+            at(&mut self.buf, t0),
+            at(&mut self.buf, tm),
+            at(&mut self.buf, t1),
+        ];
+        let mut candidates = [t1, tm, f64::NAN, f64::NAN];
+        for (c, pick) in [|p: (f64, f64)| p.0, |p: (f64, f64)| p.1]
+            .into_iter()
+            .enumerate()
+        {
+            let [a, m, b] = ends.map(pick);
+            if (m - a) * (m - b) > 0.0 {
+                // p(θ) = αθ² + βθ + a through (0, a), (½, m), (1, b), vertex at −β/2α
+                let alpha = 2.0 * (a + b - 2.0 * m);
+                let beta = (b - a) - alpha;
+                let theta = -beta / (2.0 * alpha);
+                if theta > 0.0 && theta < 1.0 {
+                    candidates[2 + c] = t0 + theta * (t1 - t0);
+                }
+            }
+        }
+        for t in candidates {
+            if t.is_finite() {
+                at(&mut self.buf, t);
+                self.extreme(t);
+            }
         }
     }
 

@@ -16,17 +16,20 @@
 //! # Ok(()) }
 //! ```
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use super::ideal::LatchInterval;
 use super::layout::StateLayout;
 use super::response::{EnergyBalance, Recorder, Series, Summary, covered_fraction};
 use super::thesis_response::ThesisDetail;
+use super::wetting_clock::WettingClock;
 use super::{Response, RunInfo, SimulationConfig, averaging_window};
 use crate::Result;
-use crate::body::{Body, Wetting};
+use crate::body::Body;
 use crate::control::Controller;
 use crate::integrator::{Dopri5, HybridSystem, Options, Outcome};
+use crate::simulation::buoy::Excitation;
 
 /// What a PTO's hybrid system tells the run driver [`run`] beside its equations.
 pub trait PtoSystem: HybridSystem {
@@ -36,6 +39,11 @@ pub trait PtoSystem: HybridSystem {
     fn body(&self) -> &Body;
     /// The surface elevation at the buoy, m.
     fn elevation(&self, t: f64) -> f64;
+    /// The incident wave at the buoy, to read its surface beside the integration.
+    fn surface(&self) -> Arc<dyn Excitation>;
+    /// Called once before the integration with the averaging window, s (for what a PTO
+    /// tracks at the integrator's steps over the window: [`HybridSystem::observe`]).
+    fn begin(&mut self, _window: (f64, f64)) {}
     /// The controller the run is under.
     fn controller(&self) -> &Controller;
     /// Every latch so far, in time order.
@@ -97,7 +105,7 @@ pub struct PtoReport {
     pub slack_fraction: Option<f64>,
     /// Retightening impacts in the window.
     pub retightenings: Option<usize>,
-    /// Least taut tension over the window's samples, N.
+    /// Least taut tension over the window, N (at the integrator's steps and the samples).
     pub min_taut_tension_n: Option<f64>,
     /// Share of the generator energy drawn from free-spinning flywheels.
     pub freewheel_share: Option<f64>,
@@ -142,8 +150,15 @@ pub fn run<S: PtoSystem>(
         ..Options::with_tolerances(config.rtol, config.atol)
     };
     let mut solver = Dopri5::new(dim, opts);
+    sys.begin((a, b));
+    let surface = sys.surface();
+    let body = sys.body();
+    let mut wetting = WettingClock::new(body.draft_m, body.freeboard_m, (a, b), h, vh);
     let clock = Instant::now();
-    let outcome = solver.integrate(&mut sys, 0.0, &mut y, config.duration_s, |s| rec.observe(s));
+    let outcome = solver.integrate(&mut sys, 0.0, &mut y, config.duration_s, |s| {
+        rec.observe(s);
+        wetting.observe(s, surface.as_ref());
+    });
     let wall = clock.elapsed().as_secs_f64();
 
     let end_t = outcome.t;
@@ -168,10 +183,6 @@ pub fn run<S: PtoSystem>(
     // Statistics over the samples in the window.
     let latches = sys.latches().to_vec();
     let (mut sum, mut sum2, mut cnt) = (0.0, 0.0, 0usize);
-    let (mut sub, mut emer) = (0.0, 0.0);
-    let mut reentry: Option<f64> = None;
-    let draft = sys.body().draft_m;
-    let mut prev_rel: Option<(f64, f64)> = None;
     for i in 0..rec.len() {
         let t = rec.times[i];
         if t < wa || t > wb {
@@ -181,29 +192,6 @@ pub fn run<S: PtoSystem>(
         sum += q3;
         sum2 += q3 * q3;
         cnt += 1;
-        let dt = if i + 1 < rec.len() {
-            rec.times[i + 1].min(wb) - t
-        } else {
-            0.0
-        };
-        let eta = sys.elevation(t);
-        match sys.body().wetting(q3, eta) {
-            Wetting::Submerged => sub += dt,
-            Wetting::Emerged => emer += dt,
-            Wetting::InWater => {}
-        }
-        // The keel re-enters where q₃ − η falls through the draft: its speed there, from the
-        // two samples around the crossing.
-        let rel = q3 - eta;
-        if let Some((t0, r0)) = prev_rel
-            && r0 > draft
-            && rel <= draft
-            && t > t0
-        {
-            let speed = (r0 - rel) / (t - t0);
-            reentry = Some(reentry.map_or(speed, |v: f64| v.max(speed)));
-        }
-        prev_rel = Some((t, rel));
     }
     let std = if cnt > 1 {
         let m = sum / cnt as f64;
@@ -232,9 +220,9 @@ pub fn run<S: PtoSystem>(
             .iter()
             .filter(|l| l.start >= wa && l.start <= wb)
             .count(),
-        submerged_time_s: sub,
-        emerged_time_s: emer,
-        reentry_speed_m_per_s: reentry,
+        submerged_time_s: wetting.submerged_s(),
+        emerged_time_s: wetting.emerged_s(),
+        reentry_speed_m_per_s: wetting.reentry_speed(),
         hydrostatics: if sys.body().nonlinear.is_some() {
             "nonlinear"
         } else {

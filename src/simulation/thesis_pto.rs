@@ -64,7 +64,7 @@ use std::sync::Arc;
 
 use crate::body::Body;
 use crate::control::{Controller, Crossing, Latch, LatchSide, Strategy};
-use crate::integrator::{Direction, EventAction, HybridSystem};
+use crate::integrator::{Direction, EventAction, HybridSystem, Step};
 use crate::pto::thesis::WireModel;
 use crate::pto::thesis::oscillator::{Accelerations, Mode, PtoState};
 use crate::pto::thesis::wire::{WireKinematics, plastic_impact, quad};
@@ -172,6 +172,20 @@ pub struct ThesisSystem<'a> {
     last_mode: Mode,
     last_y: Vec<f64>,
     last_inputs: SwitchInputs,
+    /// The PTO's extremes at the integrator's step ends ([`HybridSystem::observe`]).
+    steps: StepExtremes,
+    /// Room for a state interpolated at an event.
+    observe_buf: Vec<f64>,
+}
+
+/// The oscillator's largest |x| and the wire's largest tension over the run, and its least
+/// taut tension over the averaging window, at the integrator's step ends.
+#[derive(Debug, Clone, Copy)]
+struct StepExtremes {
+    window: (f64, f64),
+    stroke: f64,
+    tension: f64,
+    least_taut: f64,
 }
 
 /// What the switching functions read of an evaluation.
@@ -259,6 +273,13 @@ impl<'a> ThesisSystem<'a> {
             last_mode: Mode::TAUT_FREE,
             last_y: vec![0.0; layout.error_controlled()],
             last_inputs: SwitchInputs::default(),
+            steps: StepExtremes {
+                window: (0.0, f64::INFINITY),
+                stroke: 0.0,
+                tension: 0.0,
+                least_taut: f64::INFINITY,
+            },
+            observe_buf: vec![0.0; layout.dim()],
         })
     }
 
@@ -577,6 +598,28 @@ impl HybridSystem for ThesisSystem<'_> {
             };
         }
         Direction::Falling
+    }
+
+    /// The wire's tension and the oscillator's position at the step's end, in the step's
+    /// mode: from the last right-hand side where it was the step's end (Dormand–Prince's
+    /// last stage), else (a step an event cut) evaluated there.
+    fn observe(&mut self, step: &Step) {
+        let (t, mode) = (step.t1, self.mode);
+        let at = if t.to_bits() == self.last_t.to_bits() && mode == self.last_mode {
+            self.last_inputs
+        } else {
+            let mut y = std::mem::take(&mut self.observe_buf);
+            step.interpolate(t, &mut y);
+            let e = SwitchInputs::of(&self.eval(t, &y, mode, None));
+            self.observe_buf = y;
+            e
+        };
+        let s = &mut self.steps;
+        s.stroke = s.stroke.max(at.x.abs());
+        s.tension = s.tension.max(at.tension);
+        if mode.taut && t >= s.window.0 && t <= s.window.1 {
+            s.least_taut = s.least_taut.min(at.tension.max(0.0));
+        }
     }
 
     fn on_event(&mut self, k: usize, t: f64, y: &mut [f64]) -> EventAction {

@@ -30,6 +30,14 @@ impl PtoSystem for ThesisSystem<'_> {
         self.buoy.elevation(t)
     }
 
+    fn surface(&self) -> std::sync::Arc<dyn crate::simulation::buoy::Excitation> {
+        self.buoy.excitation().clone()
+    }
+
+    fn begin(&mut self, window: (f64, f64)) {
+        self.steps.window = window;
+    }
+
     fn controller(&self) -> &Controller {
         &self.ctl
     }
@@ -124,10 +132,12 @@ impl PtoSystem for ThesisSystem<'_> {
             ..Default::default()
         };
         // Extremes of the PTO and the series, from the samples with the mode from the log.
+        // ... and at the integrator's steps (ThesisSystem::observe), which the samples miss.
         let (stroke, tension, least, series) = self.sampled(run);
-        report.max_stroke_m = Some(stroke);
-        report.max_wire_tension_n = Some(tension);
-        report.min_taut_tension_n = Some(least);
+        let at_steps = self.steps;
+        report.max_stroke_m = Some(stroke.max(at_steps.stroke));
+        report.max_wire_tension_n = Some(tension.max(at_steps.tension));
+        report.min_taut_tension_n = Some(least.min(at_steps.least_taut));
         report.series = series;
         report.thesis = Some(detail);
         Ok(report)

@@ -197,3 +197,39 @@ fn the_printed_energy_terms_sum_to_the_work_of_the_waves_within_the_residual() {
         assert!((impacts - w_impact).abs() <= 5e-4 * w_impact.abs().max(1.0));
     }
 }
+
+/// Fig. 4.3 in the large wave shows the limit binding: time at the limit and curtailed energy
+/// reported, the scaled flywheel speeds never past the limit line the figure draws, and the
+/// brake's curve positive only where a flywheel sits at the limit.
+#[test]
+fn fig_4_3_in_a_large_wave_shows_the_flywheels_held_at_the_speed_limit() {
+    use wecstudy::reproduce::{Context, Options, heave};
+    let r = heave::fig_4_3_large(&Options { quick: false }, &Context::default()).unwrap();
+    let d = &r.record;
+    eprintln!("{}", r.headline);
+    assert!(d.time_at_speed_limit_s > 1.0, "{}", r.headline);
+    assert!(d.curtailed_energy_j > 1e6, "{}", r.headline);
+    let limit = d.speed_limit;
+    let fw: Vec<&Vec<f64>> = d.flywheels.iter().map(|(_, v)| v).collect();
+    for (k, &p) in d.brake_kw.iter().enumerate() {
+        let top = fw.iter().map(|v| v[k].abs()).fold(0.0, f64::max);
+        assert!(
+            top <= limit * (1.0 + 1e-9),
+            "t {}: {top} m/s past {limit}",
+            d.t[k]
+        );
+        assert!(p >= 0.0, "t {}: the brake gives {p} kW", d.t[k]);
+        if p > 1.0 {
+            assert!(
+                top > limit * (1.0 - 1e-6),
+                "t {}: braking below the limit",
+                d.t[k]
+            );
+        }
+    }
+    assert!(
+        r.headline.contains("settled") && !r.headline.contains("NOT"),
+        "{}",
+        r.headline
+    );
+}

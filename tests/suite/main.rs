@@ -35,3 +35,4 @@ mod thesis_wec;
 mod wamit_numeric;
 mod waves;
 mod web_app;
+mod wetting_time;
