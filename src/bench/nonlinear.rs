@@ -2,7 +2,9 @@
 //! JONSWAP γ 3.3, Hs 2.26 m, Te 8 s, seed 1, threshold latching, ideal PTO, default
 //! tolerances) and on a large sea (Hs 5 m, Te 9 s): integration time and record build time,
 //! best of 10 runs each, the two hydrostatics alternating so that both see the same load.
-//! Target: the fast path's integration ≤ 1.5× the linear run's (issue 24).
+//! Target: the fast path's integration ≤ 1.5× the linear run's (issue 24). The integration is
+//! also timed in the thread's CPU time (Linux: /proc/thread-self/schedstat), which a loaded
+//! machine's waits for a core do not inflate.
 //!
 //! ```no_run
 //! wecstudy::bench::nonlinear::run().unwrap();
@@ -44,14 +46,19 @@ pub fn run() -> anyhow::Result<()> {
         let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), hs, te);
         let comps = lin.components(&sea, &cfg)?;
         let (h, t) = (hs, te);
-        let mut best = [[f64::INFINITY; 2]; 2]; // [model][integration, record build]
+        // [model][integration, record build, integration CPU]
+        let mut best = [[f64::INFINITY; 3]; 2];
         let mut last = [None, None];
         for _ in 0..10 {
             for (k, m) in [&lin, &nl].into_iter().enumerate() {
                 let b = Instant::now();
                 let exc = Arc::new(m.excitation(&comps.components, &cfg)?);
                 let build = b.elapsed().as_secs_f64();
+                let c0 = thread_cpu_s();
                 let r = m.simulate_excitation(&exc, h, t, None, &Strategy::default(), &cfg)?;
+                if let (Some(a), Some(b)) = (c0, thread_cpu_s()) {
+                    best[k][2] = best[k][2].min(b - a);
+                }
                 best[k][0] = best[k][0].min(r.summary.wall_time_s);
                 best[k][1] = best[k][1].min(build);
                 last[k] = Some(r.summary);
@@ -60,8 +67,9 @@ pub fn run() -> anyhow::Result<()> {
         for (k, name) in ["linear", "nonlinear"].into_iter().enumerate() {
             let Some(s) = &last[k] else { continue };
             println!(
-                "nonlinear: Hs {hs} m Te {te} s, {name:>9}: integration best {:.2} ms, record build best {:.2} ms; {} steps, {} events, {:.1} kW, submerged {:.1} s, out {:.1} s, residual {:.1e}",
+                "nonlinear: Hs {hs} m Te {te} s, {name:>9}: integration best {:.2} ms ({:.2} ms CPU), record build best {:.2} ms; {} steps, {} events, {:.1} kW, submerged {:.1} s, out {:.1} s, residual {:.1e}",
                 best[k][0] * 1e3,
+                best[k][2] * 1e3,
                 best[k][1] * 1e3,
                 s.steps,
                 s.events,
@@ -72,10 +80,18 @@ pub fn run() -> anyhow::Result<()> {
             );
         }
         println!(
-            "nonlinear: Hs {hs} m Te {te} s: integration ratio {:.2} (target ≤ 1.5), record build ratio {:.2}",
+            "nonlinear: Hs {hs} m Te {te} s: integration ratio {:.2} (target ≤ 1.5; {:.2} in CPU time), record build ratio {:.2}",
             best[1][0] / best[0][0],
+            best[1][2] / best[0][2],
             best[1][1] / best[0][1]
         );
     }
     Ok(())
+}
+
+/// The calling thread's CPU time so far, s (None where the kernel does not say).
+fn thread_cpu_s() -> Option<f64> {
+    let t = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = t.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
 }

@@ -72,6 +72,7 @@ impl Segment {
     }
 
     /// r(z) on the segment (z clamped to it); a disc's outer radius.
+    #[inline]
     pub fn radius_at(&self, z: f64) -> f64 {
         match *self {
             Segment::Line { r0, z0, r1, z1 } => {
@@ -90,6 +91,7 @@ impl Segment {
     }
 
     /// ∫_{z0}^{z} π r² dz for z0 ≤ z ≤ z1, m³ (0 for a disc).
+    #[inline]
     fn volume_to(&self, z: f64) -> f64 {
         match *self {
             Segment::Line { r0, z0, r1, z1 } => {
@@ -348,6 +350,7 @@ impl HullProfile {
     }
 
     /// V(s) = ∫_{keel}^{s} A(z) dz, the volume below height s, m³ (the whole volume above the top).
+    #[inline(always)]
     pub fn volume_below(&self, s: f64) -> f64 {
         if s <= self.z_bottom() {
             return 0.0;
@@ -359,7 +362,7 @@ impl HullProfile {
     }
 
     /// (V(s), A(s)) with one segment search.
-    #[inline]
+    #[inline(always)]
     pub fn volume_and_area(&self, s: f64) -> (f64, f64) {
         if s <= self.z_bottom() {
             return (0.0, 0.0);
@@ -375,6 +378,7 @@ impl HullProfile {
     }
 
     /// The hull's whole volume, m³.
+    #[inline]
     pub fn total_volume(&self) -> f64 {
         let i = self.segments.len() - 1;
         let s = &self.segments[i];

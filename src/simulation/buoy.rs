@@ -169,6 +169,9 @@ pub struct Buoy {
     total: Vec<f64>,
     /// The hull's wetting levels with nonlinear hydrostatics (empty otherwise), m.
     wetting: Vec<f64>,
+    /// (t, η(t)) of the last right-hand side on the grid: the wetting switches at the end of
+    /// a step are taken at the time of its last stage, and reuse it.
+    last_eta: (f64, f64),
 }
 
 impl std::fmt::Debug for Buoy {
@@ -276,6 +279,7 @@ impl Buoy {
             parts,
             total: z,
             wetting,
+            last_eta: (f64::NAN, 0.0),
         })
     }
 
@@ -322,7 +326,12 @@ impl Buoy {
         if self.wetting.is_empty() {
             return;
         }
-        let s = self.elevation(t) - y[self.body.heave];
+        let eta = if t == self.last_eta.0 {
+            self.last_eta.1
+        } else {
+            self.elevation(t)
+        };
+        let s = eta - y[self.body.heave];
         for (g, z) in g.iter_mut().zip(&self.wetting) {
             *g = s - z;
         }
@@ -460,7 +469,9 @@ impl Buoy {
         let p = &mut self.parts;
         let (eta, fk) = match (&self.grid, &self.body.nonlinear) {
             (Some(w), Some(_)) => {
-                w.eval_with_froude_krylov(t, q[self.body.heave], &mut p.excitation[..n])
+                let r = w.eval_with_froude_krylov(t, q[self.body.heave], &mut p.excitation[..n]);
+                self.last_eta = (t, r.0);
+                r
             }
             (Some(w), None) => (w.eval(t, &mut p.excitation[..n]), 0.0),
             (None, _) => (self.excitation.eval(t, &mut p.excitation), 0.0),

@@ -27,7 +27,7 @@
 
 use num_complex::Complex64;
 
-use super::synthesis::{FFT_TOL, synthesise};
+use super::synthesis::{FFT_TOL, synthesise, synthesise_pairs};
 use super::{Ramp, WaveComponents};
 use crate::hydro::HydroData;
 use crate::{Error, Result};
@@ -94,12 +94,15 @@ pub trait FroudeKrylovTransfer {
 /// and the same with dG/ds (unramped), on the excitation's grid.
 #[derive(Debug, Clone)]
 struct FkSignals {
-    /// The node heights, m.
-    heights: Vec<f64>,
+    /// The node heights, m, and their bucket table.
+    heights: HeightIndex,
     /// Node-major: per node m, per grid point j, [G, G', Gs, Gs'] (' = d/dt) at
     /// 4 (m n_points + j), so that a run, whose surface height moves slowly, reads each node's
-    /// signals in time order.
-    data: Vec<f64>,
+    /// signals in time order. Stored in f32, which halves the memory a run streams through:
+    /// each value is rounded by ≤ 2⁻²⁴ of itself, so the force errs by ≤ 6·10⁻⁸ of ρ g Σₙ aₙ
+    /// max|G(ωₙ, ·)| more, a sixteenth of the record's 10⁻⁶ interpolation bound and far below
+    /// the (k L)⁴/384 of the interpolation in s (geometry::froude_krylov).
+    data: Vec<f32>,
     n_points: usize,
     /// The DOF whose excitation is the diffraction part only.
     heave: usize,
@@ -240,12 +243,13 @@ impl WaveExcitation {
         let Some(fk) = &self.froude_krylov else {
             return 0.0;
         };
-        let Some((m, u, len)) = locate_height(&fk.heights, s) else {
+        let Some((m, u, len)) = fk.heights.locate(s) else {
             return 0.0;
         };
         let at = |node: usize| {
             let o = 4 * (node * fk.n_points + i);
-            let r = &fk.data[o..o + 8];
+            let r: [f32; 8] = fk.data[o..o + 8].try_into().unwrap_or([0.0; 8]);
+            let r = r.map(f64::from);
             (
                 h[0] * r[0] + h[1] * r[1] + h[2] * r[4] + h[3] * r[5],
                 h[0] * r[2] + h[1] * r[3] + h[2] * r[6] + h[3] * r[7],
@@ -404,6 +408,97 @@ pub fn locate_height(heights: &[f64], s: f64) -> Option<(usize, f64, f64)> {
     Some((m, u, len))
 }
 
+/// Ascending node heights with a table of buckets of equal width over them, so that a run's
+/// right-hand side places the surface height among the nodes in O(1) and without a
+/// data-dependent branch: the same interval as [`locate_height`]'s bisection.
+#[derive(Debug, Clone)]
+struct HeightIndex {
+    /// The node heights with −∞ before and +∞ after (so that a step never leaves the table).
+    padded: Vec<f64>,
+    /// The lowest node height and the inverse bucket width, 1/m.
+    s0: f64,
+    inv_width: f64,
+    /// Per bucket b: how many nodes lie below its lower edge s0 + b/inv_width less a quarter
+    /// of its width (the margin covers the rounding of the edge and of b).
+    first: Vec<u32>,
+    /// Whether every bucket with its margin holds at most one distinct height (then two
+    /// steps, the second for a repeated height, always reach the count).
+    two_steps: bool,
+}
+
+/// The most buckets a [`HeightIndex`] holds (a profile table with very close breakpoints
+/// takes a few more steps per lookup instead).
+const MAX_BUCKETS: usize = 4096;
+
+impl HeightIndex {
+    /// Buckets half the smallest distinct gap between `heights` wide (at most
+    /// [`MAX_BUCKETS`]). `heights` ascending, at least two distinct, none repeated more than
+    /// twice.
+    fn new(heights: &[f64]) -> HeightIndex {
+        let n = heights.len();
+        let (s0, span) = (heights[0], heights[n - 1] - heights[0]);
+        let gap = heights
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .filter(|d| *d > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        let buckets = if span > 0.0 && gap.is_finite() {
+            ((2.0 * span / gap).ceil() as usize).clamp(1, MAX_BUCKETS)
+        } else {
+            1
+        };
+        let width = span.max(f64::MIN_POSITIVE) / buckets as f64;
+        let first = (0..=buckets)
+            .map(|b| {
+                let edge = s0 + b as f64 * width - 0.25 * width;
+                heights.partition_point(|&h| h < edge) as u32
+            })
+            .collect();
+        let triple = heights.windows(3).any(|w| w[0] == w[2]);
+        let mut padded = Vec::with_capacity(n + 2);
+        padded.push(f64::NEG_INFINITY);
+        padded.extend_from_slice(heights);
+        padded.push(f64::INFINITY);
+        HeightIndex {
+            padded,
+            s0,
+            inv_width: 1.0 / width,
+            first,
+            two_steps: 1.25 * width < gap && !triple,
+        }
+    }
+
+    /// [`locate_height`] of `s`, to the bit. From the bucket's count c (≤ the number of nodes
+    /// at or below s), each step adds 1 while the next node is at or below s.
+    #[inline(always)]
+    fn locate(&self, s: f64) -> Option<(usize, f64, f64)> {
+        let p = &self.padded;
+        let n = p.len() - 2;
+        if s.is_nan() || s < p[1] {
+            return None;
+        }
+        // +∞ is placed as the largest finite height (the sentinel after the last node stays
+        // above it); u below still takes s itself.
+        let sc = s.min(f64::MAX);
+        let b = (((sc - self.s0) * self.inv_width) as i64 as usize).min(self.first.len() - 1);
+        // c counts the nodes at or below s; node k is p[k + 1].
+        let mut c = self.first[b] as usize;
+        c += usize::from(p[c + 1] <= sc);
+        c += usize::from(p[c + 1] <= sc);
+        if !self.two_steps {
+            while p[c + 1] <= sc {
+                c += 1;
+            }
+        }
+        // Node c − 1 ≤ s < node c (c = n: at or above the last node).
+        let m = if c >= n { n - 2 } else { c - 1 };
+        let (lo, hi) = (p[m + 1], p[m + 2]);
+        let len = hi - lo;
+        let u = ((s - lo) / len).min(1.0);
+        Some((m, u, len))
+    }
+}
+
 /// The FK node signals of `components` on the grid (Δt `dt`, `n_points`).
 fn fk_signals(
     components: &WaveComponents,
@@ -427,21 +522,70 @@ fn fk_signals(
         let c = Complex64::from_polar(components.amplitude[n], components.phase[n]);
         coef.extend(row.iter().map(|g| c * *g));
     }
-    let mut grid = vec![0.0; n_points * 2 * n_sig];
-    synthesise(&components.omega, &coef, n_sig, dt, n_points, &mut grid);
-    // Point-major from the synthesis to node-major.
-    let n_nodes = heights.len();
-    let mut data = vec![0.0; grid.len()];
-    for j in 0..n_points {
-        for m in 0..n_nodes {
-            let (src, dst) = (j * 2 * n_sig + 4 * m, 4 * (m * n_points + j));
-            data[dst..dst + 4].copy_from_slice(&grid[src..src + 4]);
-        }
-    }
+    // Node m's two signals (G and dG/ds) are a pair: the synthesis writes them node-major.
+    let mut data = vec![0.0f32; n_points * 2 * n_sig];
+    // Rounding to the nearest f32 (FkSignals::data).
+    synthesise_pairs(
+        &components.omega,
+        &coef,
+        n_sig,
+        dt,
+        n_points,
+        &mut data,
+        |x| x as f32,
+    );
     Ok(FkSignals {
-        heights,
+        heights: HeightIndex::new(&heights),
         data,
         n_points,
         heave,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bucket_table_places_every_height_in_the_bisection_s_interval() {
+        // The built-in hull's nodes (a corner and the top repeated) and an uneven table.
+        let builtin = vec![
+            -6.0,
+            -14.0 / 3.0,
+            -10.0 / 3.0,
+            -2.0,
+            -2.0,
+            -1.0,
+            0.0,
+            1.5,
+            3.0,
+            3.0,
+            4.5,
+            6.5,
+            10.0,
+            16.0,
+            28.0,
+        ];
+        let uneven = vec![-3.0, -2.999, -1.0, 0.0, 0.0, 0.3, 7.0];
+        for h in [builtin, uneven] {
+            let index = HeightIndex::new(&h);
+            let (lo, hi) = (h[0] - 2.0, h[h.len() - 1] + 2.0);
+            let mut probes: Vec<f64> = (0..=20_000)
+                .map(|i| lo + (hi - lo) * i as f64 / 20_000.0)
+                .collect();
+            // The nodes themselves and their neighbours in f64.
+            for &z in &h {
+                probes.extend([z, z.next_down(), z.next_up()]);
+            }
+            probes.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
+            for s in probes {
+                let (a, b) = (index.locate(s), locate_height(&h, s));
+                assert_eq!(
+                    a.map(|x| (x.0, x.1.to_bits(), x.2.to_bits())),
+                    b.map(|x| (x.0, x.1.to_bits(), x.2.to_bits())),
+                    "s {s}"
+                );
+            }
+        }
+    }
 }

@@ -61,53 +61,156 @@ pub fn synthesise(
     grid: &mut [f64],
 ) -> f64 {
     assert_eq!(
-        coef.len(),
-        omega.len() * n_signals,
-        "coef per component and signal"
-    );
-    assert_eq!(
         grid.len(),
         2 * n_signals * n_points,
         "grid per point and signal"
     );
-    let w_max = omega.iter().cloned().fold(0.0, f64::max);
-    assert!(
-        w_max > 0.0 && w_max * h <= 0.5 * PI,
-        "ω_max h = {}",
-        w_max * h
-    );
-    let k = Kernel::new(h, n_points);
-    // Spreading weights per component: the bins of +ω and of −ω, shared by all signals.
-    let spread: Vec<Spread> = omega.iter().map(|&w| k.spread(w)).collect();
-    let plan = inverse_plan(k.m);
+    let s = Setup::new(omega, coef, n_signals, h, n_points);
     let transformed: Vec<Vec<Complex64>> = (0..n_signals)
         .into_par_iter()
         .map(|sig| {
-            let mut buf = vec![Complex64::new(0.0, 0.0); k.m];
-            for (n, s) in spread.iter().enumerate() {
-                let c = coef[n * n_signals + sig] * s.shift;
-                let r = omega[n] / w_max;
-                k.add(&mut buf, s.k_plus, &s.g_plus, 0.5 * (1.0 - r) * c);
-                k.add(&mut buf, s.k_minus, &s.g_minus, 0.5 * (1.0 + r) * c.conj());
-            }
-            let mut scratch = vec![Complex64::new(0.0, 0.0); plan.get_inplace_scratch_len()];
-            plan.process_with_scratch(&mut buf, &mut scratch);
+            let mut buf = vec![Complex64::new(0.0, 0.0); s.k.m];
+            let mut scratch = s.scratch();
+            s.transform(coef, sig, &mut buf, &mut scratch);
             buf
         })
         .collect();
     let stride = 2 * n_signals;
     for (j, row) in grid.chunks_exact_mut(stride).enumerate() {
-        let s = j as f64 - k.centre as f64;
-        let inv_main = k.delta_over_root * (k.tau * h * h * s * s).exp();
-        // Output index of time tⱼ: s = (j − centre) h, taken modulo M.
-        let idx = (j + k.m - k.centre) % k.m;
+        let (idx, inv_main) = s.output(j);
         for (sig, z) in transformed.iter().enumerate() {
             let v = z[idx] * inv_main;
             row[2 * sig] = v.re;
-            row[2 * sig + 1] = v.im * w_max;
+            row[2 * sig + 1] = v.im * s.w_max;
         }
     }
-    k.bound
+    s.k.bound
+}
+
+/// [`synthesise`] with the signals taken in pairs (signals 2p and 2p + 1; `n_signals` even)
+/// and laid out pair by pair: pair p's value and derivative of both signals at tⱼ are
+/// `grid[4(p n_points + j)..][..4]` = [x₂ₚ, x₂ₚ', x₂ₚ₊₁, x₂ₚ₊₁'], each passed through
+/// `store` (`|x| x`: the same numbers as [`synthesise`]'s to the bit). For a record read one
+/// pair at a time in time order (the Froude–Krylov node signals of
+/// [`super::WaveExcitation`]): each pair's block is written by one thread, with no
+/// intermediate point-major copy.
+pub fn synthesise_pairs<T: Copy + Send>(
+    omega: &[f64],
+    coef: &[Complex64],
+    n_signals: usize,
+    h: f64,
+    n_points: usize,
+    grid: &mut [T],
+    store: impl Fn(f64) -> T + Sync,
+) -> f64 {
+    assert!(n_signals.is_multiple_of(2), "signals in pairs");
+    assert_eq!(
+        grid.len(),
+        2 * n_signals * n_points,
+        "grid per point and signal"
+    );
+    let s = Setup::new(omega, coef, n_signals, h, n_points);
+    let outputs: Vec<(usize, f64)> = (0..n_points).map(|j| s.output(j)).collect();
+    let zero = Complex64::new(0.0, 0.0);
+    grid.par_chunks_mut(4 * n_points).enumerate().for_each_init(
+        || (vec![zero; s.k.m], vec![zero; s.k.m], s.scratch()),
+        |(a, b, scratch), (p, block)| {
+            a.fill(zero);
+            b.fill(zero);
+            s.transform(coef, 2 * p, a, scratch);
+            s.transform(coef, 2 * p + 1, b, scratch);
+            for (out, &(idx, inv_main)) in block.chunks_exact_mut(4).zip(&outputs) {
+                let (va, vb) = (a[idx] * inv_main, b[idx] * inv_main);
+                out.copy_from_slice(&[
+                    store(va.re),
+                    store(va.im * s.w_max),
+                    store(vb.re),
+                    store(vb.im * s.w_max),
+                ]);
+            }
+        },
+    );
+    s.k.bound
+}
+
+/// What every signal of one synthesis shares: the kernel, the components' spreading weights
+/// and the FFT plan.
+struct Setup<'a> {
+    omega: &'a [f64],
+    n_signals: usize,
+    h: f64,
+    w_max: f64,
+    k: Kernel,
+    spread: Vec<Spread>,
+    plan: Arc<dyn Fft<f64>>,
+}
+
+impl<'a> Setup<'a> {
+    fn new(
+        omega: &'a [f64],
+        coef: &[Complex64],
+        n_signals: usize,
+        h: f64,
+        n_points: usize,
+    ) -> Setup<'a> {
+        assert_eq!(
+            coef.len(),
+            omega.len() * n_signals,
+            "coef per component and signal"
+        );
+        let w_max = omega.iter().cloned().fold(0.0, f64::max);
+        assert!(
+            w_max > 0.0 && w_max * h <= 0.5 * PI,
+            "ω_max h = {}",
+            w_max * h
+        );
+        let k = Kernel::new(h, n_points);
+        // Spreading weights per component: the bins of +ω and of −ω, shared by all signals.
+        let spread: Vec<Spread> = omega.iter().map(|&w| k.spread(w)).collect();
+        let plan = inverse_plan(k.m);
+        Setup {
+            omega,
+            n_signals,
+            h,
+            w_max,
+            k,
+            spread,
+            plan,
+        }
+    }
+
+    fn scratch(&self) -> Vec<Complex64> {
+        vec![Complex64::new(0.0, 0.0); self.plan.get_inplace_scratch_len()]
+    }
+
+    /// Signal `sig`'s spread coefficients, transformed, into the zeroed `buf` (length M).
+    fn transform(
+        &self,
+        coef: &[Complex64],
+        sig: usize,
+        buf: &mut [Complex64],
+        scratch: &mut [Complex64],
+    ) {
+        for (n, s) in self.spread.iter().enumerate() {
+            let c = coef[n * self.n_signals + sig] * s.shift;
+            let r = self.omega[n] / self.w_max;
+            self.k.add(buf, s.k_plus, &s.g_plus, 0.5 * (1.0 - r) * c);
+            self.k
+                .add(buf, s.k_minus, &s.g_minus, 0.5 * (1.0 + r) * c.conj());
+        }
+        self.plan.process_with_scratch(buf, scratch);
+    }
+
+    /// Where grid point j's value sits in a transformed buffer, and the factor that divides
+    /// the kernel's Gaussian out there.
+    #[inline]
+    fn output(&self, j: usize) -> (usize, f64) {
+        let k = &self.k;
+        let s = j as f64 - k.centre as f64;
+        let inv_main = k.delta_over_root * (k.tau * self.h * self.h * s * s).exp();
+        // Output index of time tⱼ: s = (j − centre) h, taken modulo M.
+        ((j + k.m - k.centre) % k.m, inv_main)
+    }
 }
 
 /// The Gaussian kernel's parameters for one grid, and its error bound.
@@ -267,6 +370,31 @@ fn inverse_plan(m: usize) -> Arc<dyn Fft<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_pairwise_layout_holds_the_point_major_synthesis_to_the_bit() {
+        let omega = [0.31, 0.7, 1.3, 2.9];
+        let n_sig = 6;
+        let coef: Vec<Complex64> = (0..omega.len() * n_sig)
+            .map(|i| Complex64::from_polar(1.0 + 0.1 * i as f64, 0.37 * i as f64))
+            .collect();
+        let (h, n) = (0.05, 1001);
+        let mut point_major = vec![0.0; 2 * n_sig * n];
+        let mut pairs = vec![0.0; 2 * n_sig * n];
+        let e1 = synthesise(&omega, &coef, n_sig, h, n, &mut point_major);
+        let e2 = synthesise_pairs(&omega, &coef, n_sig, h, n, &mut pairs, |x| x);
+        assert_eq!(e1, e2);
+        for j in 0..n {
+            for sig in 0..n_sig {
+                let (p, q) = (sig / 2, sig % 2);
+                for d in 0..2 {
+                    let a = point_major[j * 2 * n_sig + 2 * sig + d];
+                    let b = pairs[4 * (p * n + j) + 2 * q + d];
+                    assert_eq!(a.to_bits(), b.to_bits(), "point {j} signal {sig}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn good_sizes_have_only_factors_2_3_5() {
