@@ -77,7 +77,7 @@ impl WettingClock {
     /// Takes one accepted step of the run, with the incident surface at the body.
     pub fn observe(&mut self, step: &Step, surface: &dyn Excitation) {
         let (t0, t1) = (step.t0, step.t1);
-        if !(t1 > t0) {
+        if t1 <= t0 || t1.is_nan() || t0.is_nan() {
             return;
         }
         let r0 = match self.prev {
