@@ -18,10 +18,12 @@
 //! ```
 
 pub mod hydrostatics;
+pub mod panel_hydrostatics;
 
 use nalgebra::DMatrix;
 
 use self::hydrostatics::NonlinearHydrostatics;
+use self::panel_hydrostatics::PanelHydrostatics;
 use crate::hydro::Dof;
 use crate::{Error, Result};
 
@@ -61,6 +63,8 @@ pub struct Body {
     /// Heave's hydrostatics on the instantaneous wetted surface instead of −C q
     /// (`device.hydrostatics = "nonlinear"`; heave-only bodies).
     pub nonlinear: Option<NonlinearHydrostatics>,
+    /// The same by the panel evaluation of a mesh (`device.hull.evaluation = "panel"`).
+    pub panel: Option<PanelHydrostatics>,
 }
 
 impl Body {
@@ -124,6 +128,7 @@ impl Body {
             draft_m,
             freeboard_m,
             nonlinear: None,
+            panel: None,
         })
     }
 
@@ -146,17 +151,48 @@ impl Body {
         Ok(self)
     }
 
+    /// The same body with heave's hydrostatics on its instantaneous wetted surface by the
+    /// panel evaluation ([`panel_hydrostatics`]), heave alone for now; the hull's draft and
+    /// freeboard become the mesh's.
+    pub fn with_panel_hydrostatics(mut self, ph: PanelHydrostatics) -> Result<Body> {
+        if self.dofs != [Dof::Heave] {
+            return Err(Error::invalid(
+                "device.hydrostatics",
+                format!(
+                    "the panel evaluation of nonlinear hydrostatics runs heave alone; the device models {:?}",
+                    self.dofs.iter().map(|d| d.name()).collect::<Vec<_>>()
+                ),
+            ));
+        }
+        let (lo, hi) = ph.extent();
+        if !(lo < 0.0 && hi > 0.0) {
+            return Err(Error::invalid(
+                "device.hull.mesh",
+                format!("the mesh spans z = {lo} … {hi} m: it must cross the waterline z = 0"),
+            ));
+        }
+        self.draft_m = -lo;
+        self.freeboard_m = hi;
+        self.panel = Some(ph);
+        Ok(self)
+    }
+
     /// Number of modelled DOFs.
     pub fn n_dofs(&self) -> usize {
         self.dofs.len()
     }
 
     /// τhyst = −C q [2.45] into `f` (overwrites); with nonlinear hydrostatics the still-water
-    /// force ρ g [V(−q₃) − V₀] ([`NonlinearHydrostatics::still_water_force`]).
+    /// force ρ g [V(−q₃) − V₀] ([`NonlinearHydrostatics::still_water_force`],
+    /// [`PanelHydrostatics::still_water_force`]).
     #[inline]
     pub fn hydrostatic_force(&self, q: &[f64], f: &mut [f64]) {
         if let Some(nl) = &self.nonlinear {
             f[self.heave] = nl.still_water_force(q[self.heave]);
+            return;
+        }
+        if let Some(ph) = &self.panel {
+            f[self.heave] = ph.still_water_force(q[self.heave]);
             return;
         }
         let n = self.dofs.len();
@@ -190,11 +226,12 @@ impl Body {
     }
 
     /// Hydrostatic potential energy ½ qᵀ C q, J (with nonlinear hydrostatics the still-water
-    /// potential [`NonlinearHydrostatics::potential`]).
+    /// potential [`NonlinearHydrostatics::potential`] or [`PanelHydrostatics::potential`]).
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
-        match &self.nonlinear {
-            Some(nl) => nl.potential(q[self.heave]),
-            None => quadratic_form(&self.stiffness, q),
+        match (&self.nonlinear, &self.panel) {
+            (Some(nl), _) => nl.potential(q[self.heave]),
+            (None, Some(ph)) => ph.potential(q[self.heave]),
+            (None, None) => quadratic_form(&self.stiffness, q),
         }
     }
 

@@ -132,6 +132,12 @@ pub fn prepare(args: &Args, text: &str) -> anyhow::Result<(Case, SeaState)> {
     // The same resolution as `sweep`: relative to the study file's folder.
     case.device.hydro = crate::study::resolve_hydro_source(&case.device.hydro, &file)
         .map_err(|e| anyhow::anyhow!("{file}: `device.hydro`: {e}"))?;
+    if let Some(m) = &case.device.hull.mesh {
+        case.device.hull.mesh = Some(
+            crate::simulation::hull::resolve_mesh_path(m, &file)
+                .map_err(|e| anyhow::anyhow!("{file}: `device.hull.mesh`: {e}"))?,
+        );
+    }
     let sea = match (args.hs, args.te, args.height, args.period) {
         (Some(hs), Some(te), _, _) => {
             SeaState::irregular(SpectrumShape::jonswap(args.gamma), hs, te)
@@ -282,8 +288,10 @@ pub fn report(
     if s.hydrostatics == "nonlinear" {
         let _ = writeln!(
             o,
-            "wetting     nonlinear hydrostatics: fully submerged {:.2} s, out of the water {:.2} s{reentry}",
-            s.submerged_time_s, s.emerged_time_s
+            "wetting     nonlinear hydrostatics ({} evaluation): fully submerged {:.2} s, out of the water {:.2} s{reentry}",
+            s.hydrostatics_evaluation.unwrap_or("fast"),
+            s.submerged_time_s,
+            s.emerged_time_s
         );
     } else {
         let _ = writeln!(

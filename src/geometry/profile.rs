@@ -327,6 +327,60 @@ impl HullProfile {
         z
     }
 
+    /// The hull as a closed panel mesh ([`crate::geometry::mesh::Mesh::revolve`]) of
+    /// `n_theta` sectors, each piece of the generator cut into panels at most as long as the
+    /// widest ring's are wide (2π r_max / n_theta; spherical zones by equal angles). The
+    /// polygon is inscribed: its volume falls short by O((2π/n_theta)²) (a test in
+    /// tests/suite/geometry.rs gives the rate).
+    pub fn mesh(&self, n_theta: usize) -> Result<crate::geometry::mesh::Mesh> {
+        let r_max = self
+            .segments
+            .iter()
+            .map(|s| s.end_radii().0.max(s.end_radii().1))
+            .chain(self.segments.iter().map(|s| match *s {
+                Segment::Sphere { radius, .. } => radius,
+                Segment::Line { .. } => 0.0,
+            }))
+            .fold(0.0, f64::max);
+        let h = std::f64::consts::TAU * r_max / n_theta.max(3) as f64;
+        let r0 = self.segments[0].end_radii().0;
+        let mut pts: Vec<(f64, f64)> = vec![(r0, self.z_bottom())];
+        for s in &self.segments {
+            let (z0, z1) = s.heights();
+            let (ra, rb) = s.end_radii();
+            let inner: Vec<(f64, f64)> = match *s {
+                Segment::Line { .. } => {
+                    let len = (z1 - z0).hypot(rb - ra);
+                    let n = (len / h).ceil().max(1.0) as usize;
+                    (1..n)
+                        .map(|i| {
+                            let u = i as f64 / n as f64;
+                            (ra + u * (rb - ra), z0 + u * (z1 - z0))
+                        })
+                        .collect()
+                }
+                Segment::Sphere { zc, radius, .. } => {
+                    let th = |z: f64| ((z - zc) / radius).clamp(-1.0, 1.0).acos();
+                    let (t0, t1) = (th(z0), th(z1));
+                    let n = ((t0 - t1).abs() * radius / h).ceil().max(1.0) as usize;
+                    (1..n)
+                        .map(|i| {
+                            let t = t0 + (t1 - t0) * i as f64 / n as f64;
+                            (radius * t.sin(), zc + radius * t.cos())
+                        })
+                        .collect()
+                }
+            };
+            // The ends as the profile gives them: exactly 0 on the axis.
+            for p in inner.into_iter().chain(std::iter::once((rb, z1))) {
+                if pts.last() != Some(&p) {
+                    pts.push(p);
+                }
+            }
+        }
+        crate::geometry::mesh::Mesh::revolve(&pts, n_theta)
+    }
+
     /// The segment holding height z with z0 ≤ z < z1 (a disc never: it has no height).
     #[inline]
     fn segment_at(&self, z: f64) -> Option<usize> {

@@ -79,6 +79,19 @@ pub fn study_metadata(
             "wecstudy.hydrostatics".into(),
             study.device.hydrostatics.name().into(),
         ),
+        (
+            "wecstudy.hydrostatics_evaluation".into(),
+            match study.device.hydrostatics {
+                crate::simulation::hull::Hydrostatics::Linear => "none".into(),
+                crate::simulation::hull::Hydrostatics::Nonlinear => study
+                    .device
+                    .hull
+                    .evaluation()
+                    .map(|e| e.name())
+                    .unwrap_or("invalid")
+                    .into(),
+            },
+        ),
         ("wecstudy.rtol".into(), study.simulation.rtol.to_string()),
         ("wecstudy.atol".into(), study.simulation.atol.to_string()),
         ("wecstudy.seeds".into(), seeds.join(",")),

@@ -56,7 +56,11 @@ pub fn summary_markdown(study: &Study, records: &[CellRecord], m: &Matrices) -> 
         failed,
         on_bound,
         evals,
-        study.device.hydrostatics.name(),
+        match (study.device.hydrostatics, study.device.hull.evaluation()) {
+            (crate::simulation::hull::Hydrostatics::Nonlinear, Ok(e)) =>
+                format!("nonlinear ({} evaluation)", e.name()),
+            (h, _) => h.name().to_string(),
+        },
         study.objective.name(),
         study.spectrum.describe(),
         study.te_over_tp,

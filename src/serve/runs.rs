@@ -340,6 +340,30 @@ pub fn check_hydro(hydro: &str, file: &str, served: &[std::path::PathBuf]) -> Re
     }
 }
 
+/// A hull mesh a page's run may read: a file inside one of the `served` folders (resolved
+/// against the study file's folder first), as [`check_hydro`].
+fn check_mesh(mesh: &str, file: &str, served: &[std::path::PathBuf]) -> Result<String> {
+    let resolved = crate::simulation::hull::resolve_mesh_path(mesh, file)
+        .map_err(|e| Error::invalid("device.hull.mesh", e))?;
+    let p = std::path::Path::new(&resolved).canonicalize().ok();
+    let inside = p.as_ref().is_some_and(|p| {
+        served
+            .iter()
+            .filter_map(|d| d.canonicalize().ok())
+            .any(|d| p.starts_with(d))
+    });
+    if inside {
+        Ok(resolved)
+    } else {
+        Err(Error::invalid(
+            "device.hull.mesh",
+            format!(
+                "`{mesh}` is not a file inside the served folders (the studies and results folders)"
+            ),
+        ))
+    }
+}
+
 /// The case of a form, checked as the page runs it: read ([`case_from_fields`]), its sea
 /// valid, within [`limits`], its hydrodynamic data inside the `served` folders.
 pub fn checked_case(
@@ -357,6 +381,9 @@ pub fn checked_case(
     case.simulation.validate().map_err(invalid)?;
     check_limits(&case).map_err(invalid)?;
     case.device.hydro = check_hydro(&case.device.hydro, file, served).map_err(invalid)?;
+    if let Some(m) = &case.device.hull.mesh {
+        case.device.hull.mesh = Some(check_mesh(m, file, served).map_err(invalid)?);
+    }
     Ok((case, sea))
 }
 

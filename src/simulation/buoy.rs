@@ -169,6 +169,8 @@ pub struct Buoy {
     total: Vec<f64>,
     /// The hull's wetting levels with nonlinear hydrostatics (empty otherwise), m.
     wetting: Vec<f64>,
+    /// The body's panel evaluation, with its own scratch (the right-hand side's).
+    panel: Option<crate::body::panel_hydrostatics::PanelHydrostatics>,
 }
 
 impl std::fmt::Debug for Buoy {
@@ -233,6 +235,14 @@ impl Buoy {
         let calm = any.clone().downcast::<super::Calm>().is_ok();
         let grid = any.downcast::<WaveExcitation>().ok();
         let with_fk = grid.as_ref().is_some_and(|g| g.has_froude_krylov());
+        let with_field = grid.as_ref().is_some_and(|g| g.incident_wave().is_some());
+        if body.panel.is_some() != with_field && !calm {
+            return Err(Error::invalid(
+                "device.hull.evaluation",
+                "the panel evaluation and a record with the incident field attached go together \
+                 (Model::excitation builds it)",
+            ));
+        }
         match (&body.nonlinear, with_fk) {
             (Some(_), false) if !calm => {
                 return Err(Error::invalid(
@@ -263,7 +273,9 @@ impl Buoy {
             .as_ref()
             .map(|nl| nl.wetting_levels())
             .unwrap_or_default();
+        let panel = body.panel.clone();
         Ok(Buoy {
+            panel,
             body,
             radiation,
             excitation,
@@ -473,6 +485,20 @@ impl Buoy {
             let (still, surface) = nl.forces(q3, eta);
             p.hydrostatic[h] = still;
             p.excitation[h] += surface + fk;
+        } else if let Some(ph) = &mut self.panel {
+            // The same split by the panel evaluation (body::panel_hydrostatics); in calm
+            // water (free decay) the still water's pressure.
+            let h = self.body.heave;
+            let field = self.grid.as_ref().and_then(|g| g.incident_wave());
+            let (still, wave) = match field {
+                Some(f) => ph.heave_forces(t, q[h], f),
+                None => {
+                    let water = ph.still_water();
+                    ph.heave_forces(t, q[h], &water)
+                }
+            };
+            p.hydrostatic[h] = still;
+            p.excitation[h] += wave;
         } else {
             self.body.hydrostatic_force(q, &mut p.hydrostatic[..n]);
         }

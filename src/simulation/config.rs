@@ -173,7 +173,7 @@ impl DeviceConfig {
         )?;
         match device.hydrostatics {
             Hydrostatics::Linear => Ok(body),
-            Hydrostatics::Nonlinear => device.hull.attach(hydro, body),
+            Hydrostatics::Nonlinear => device.hull.attach(hydro, body, device.reference_depth_m),
         }
     }
 
@@ -257,6 +257,7 @@ impl DeviceConfig {
                 format!("must be finite and ≥ 0, got {}", self.reference_depth_m),
             ));
         }
+        self.hull.evaluation()?;
         self.drag.validate(&dofs)?;
         self.radiation.validate()?;
         self.pto.validate()

@@ -139,6 +139,11 @@ pub struct Model {
     /// The hull's Froude–Krylov transfer when `device.hydrostatics = "nonlinear"`: every record
     /// of the device is built with it ([`Model::excitation`]).
     pub froude_krylov: Option<Arc<HullTransfer>>,
+    /// With the panel evaluation (`device.hull.evaluation = "panel"`), the data whose
+    /// excitation is the diffraction force alone
+    /// ([`crate::body::panel_hydrostatics::diffraction_data`]): every record of the device is
+    /// built on it, with the incident field attached ([`Model::excitation`]).
+    pub panel_diffraction: Option<Arc<HydroData>>,
 }
 
 impl Model {
@@ -213,6 +218,14 @@ impl Model {
             )?)),
             None => None,
         };
+        let panel_diffraction = match &body.panel {
+            Some(ph) => Some(Arc::new(crate::body::panel_hydrostatics::diffraction_data(
+                &hydro,
+                ph.mesh(),
+                ph.reference_height(),
+            )?)),
+            None => None,
+        };
         Ok(Model {
             device: device.clone(),
             hydro,
@@ -224,6 +237,7 @@ impl Model {
             natural_period,
             thesis,
             froude_krylov,
+            panel_diffraction,
         })
     }
 
@@ -297,6 +311,20 @@ impl Model {
         let ramp = Ramp {
             duration: config.ramp_s,
         };
+        if let Some(diffraction) = &self.panel_diffraction {
+            let incident = crate::waves::field::IncidentWave::new(
+                components,
+                self.hydro.heading_deg.to_radians(),
+                self.hydro.depth,
+                self.hydro.rho,
+                self.hydro.g,
+                ramp,
+            )?;
+            return Ok(
+                WaveExcitation::new(components, diffraction, config.duration_s, ramp)?
+                    .with_incident_wave(incident),
+            );
+        }
         match &self.froude_krylov {
             Some(t) => WaveExcitation::with_froude_krylov(
                 components,

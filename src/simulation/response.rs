@@ -48,6 +48,9 @@ pub struct Summary {
     pub reentry_speed_m_per_s: Option<f64>,
     /// Which hydrostatics the run used: `linear` or `nonlinear`.
     pub hydrostatics: &'static str,
+    /// Which evaluation ran nonlinear hydrostatics: `fast` (axisymmetric, tabulated) or
+    /// `panel` (the mesh's panels); `None` with linear ones.
+    pub hydrostatics_evaluation: Option<&'static str>,
     /// |W_exc − ΔE_stored − W_rad − W_drag − W_pto| / W_pto over the whole run (see [`EnergyBalance`]).
     pub energy_residual: f64,
     /// The run's energy terms.

@@ -235,10 +235,15 @@ pub fn run<S: PtoSystem>(
         submerged_time_s: sub,
         emerged_time_s: emer,
         reentry_speed_m_per_s: reentry,
-        hydrostatics: if sys.body().nonlinear.is_some() {
+        hydrostatics: if sys.body().nonlinear.is_some() || sys.body().panel.is_some() {
             "nonlinear"
         } else {
             "linear"
+        },
+        hydrostatics_evaluation: match (&sys.body().nonlinear, &sys.body().panel) {
+            (Some(_), _) => Some("fast"),
+            (None, Some(_)) => Some("panel"),
+            (None, None) => None,
         },
         energy_residual: report.energy.relative_residual(),
         energy: report.energy,

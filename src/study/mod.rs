@@ -881,6 +881,9 @@ impl Study {
         for f in provenance::hydro_files(&device.hydro) {
             inputs.push(provenance::Input::of_file(&f)?);
         }
+        if let Some(m) = &device.hull.mesh {
+            inputs.push(provenance::Input::of_file(Path::new(m))?);
+        }
         Ok(Study {
             file: file.to_string(),
             text: text.to_string(),
@@ -948,6 +951,19 @@ fn resolve_hydro(
         .unwrap_or(device_line);
     device.hydro = resolve_hydro_source(&device.hydro, file)
         .map_err(|e| Error::parse(file, line, format!("`device.hydro`: {e}")))?;
+    if let Some(m) = &device.hull.mesh {
+        let line = text
+            .lines()
+            .enumerate()
+            .skip(device_line.saturating_sub(1))
+            .find(|(_, l)| l.trim_start().starts_with("mesh") && l.contains('='))
+            .map(|(i, _)| i + 1)
+            .unwrap_or(device_line);
+        device.hull.mesh = Some(
+            crate::simulation::hull::resolve_mesh_path(m, file)
+                .map_err(|e| Error::parse(file, line, format!("`device.hull.mesh`: {e}")))?,
+        );
+    }
     Ok(device)
 }
 

@@ -73,6 +73,8 @@ pub struct WaveExcitation {
     /// The nonlinear Froude–Krylov heave signals, when built with a hull (see
     /// [`WaveExcitation::with_froude_krylov`]).
     froude_krylov: Option<FkSignals>,
+    /// The same components' field in space, for the panel evaluation of nonlinear hydrostatics.
+    incident: Option<std::sync::Arc<super::field::IncidentWave>>,
 }
 
 /// A hull's Froude–Krylov heave transfer per frequency and surface height (implemented by
@@ -203,7 +205,20 @@ impl WaveExcitation {
             data,
             rel_bound,
             froude_krylov,
+            incident: None,
         })
+    }
+
+    /// The record with `wave`, the incident field of the same components, attached (the
+    /// panel evaluation's pressure, [`WaveExcitation::incident_wave`]).
+    pub fn with_incident_wave(mut self, wave: super::field::IncidentWave) -> WaveExcitation {
+        self.incident = Some(std::sync::Arc::new(wave));
+        self
+    }
+
+    /// The incident field attached by [`WaveExcitation::with_incident_wave`].
+    pub fn incident_wave(&self) -> Option<&super::field::IncidentWave> {
+        self.incident.as_deref()
     }
 
     /// Whether the record carries the nonlinear Froude–Krylov signals of a hull.

@@ -22,6 +22,7 @@ mod integrator;
 mod layers;
 mod nemoh_aqwa;
 mod nonlinear_hydrostatics;
+mod nonlinear_panel;
 mod predictive_latching;
 mod pto;
 mod radiation;
