@@ -104,8 +104,8 @@ fn fast_and_panel_evaluations_agree_on_the_builtin_hull_in_the_design_wave_and_i
     // wave); the panel one with the local surface but on an inscribed polygon, short of the
     // hull's volume and waterplane by O((2π/n)²). The difference falls with the mesh to what
     // the axis approximation leaves (measured, 48 → 96 sectors: in the design wave the force
-    // difference 0.093 → 0.032 % of the range and the power +0.205 → +0.054 %, second order;
-    // in 6 m 0.362 → 0.328 %, at that floor). 48 sectors (1440 panels) is the coarsest mesh the
+    // difference 0.092 → 0.031 % of the range and the power +0.205 → +0.054 %, second order;
+    // in 6 m 0.367 → 0.334 %, near that floor). 48 sectors (1440 panels) is the coarsest mesh the
     // 1 % check against the BEM data accepts; it is held to the 1 % of the force range
     // and 0.5 % of mean power, and the finer mesh must be closer.
     let fast = Model::load(&device(HullConfig::default())).unwrap();
