@@ -14,13 +14,15 @@
 //! the results folder only), `/api/defaults`, `POST /api/run`, `/api/runs` (the queue),
 //! `/api/runs/{id}/series.csv`
 //! and `.parquet`, `POST /api/study-file` (the form's case as a study file),
-//! `/api/studies/{name}/cell`, `POST /api/sweep`, `/api/sweep/events` (SSE),
+//! `/api/studies/{name}/cell`, `/api/studies/{name}/case` (a cell as the run form's fields),
+//! `POST /api/sweep`, `/api/sweep/events` (SSE),
 //! `POST /api/sweep/cancel`. Runs execute in worker processes ([`runner::Runner`]), never on
 //! the request threads, and end when their request goes away; a full queue answers 503.
 //! Every request is checked for its Host and, when it changes anything, its Origin
 //! ([`guard`]); study files are taken only from the studies folder or the `--study` given
 //! ([`sweep`]).
 
+pub mod cell_case;
 pub mod decimate;
 pub mod guard;
 pub mod pages;
@@ -185,6 +187,7 @@ fn router(app: Shared) -> Router {
         .route("/api/runs", get(runs_queue))
         .route("/api/runs/{id}/{file}", get(series_file))
         .route("/api/studies/{name}/cell", get(cell))
+        .route("/api/studies/{name}/case", get(cell_as_case))
         .route("/api/sweep", post(sweep_start))
         .route("/api/sweep/events", get(sweep_events))
         .route("/api/sweep/cancel", post(sweep_cancel))
@@ -427,6 +430,37 @@ async fn cell(
     match res {
         Ok(Ok(v)) => Json(v).into_response(),
         Ok(Err(e)) => json_error(StatusCode::NOT_FOUND, None, e.to_string()),
+        Err(e) => json_error(StatusCode::INTERNAL_SERVER_ERROR, None, e.to_string()),
+    }
+}
+
+#[derive(Debug, Deserialize)]
+struct CaseQuery {
+    grid: String,
+    strategy: String,
+    i: usize,
+    j: usize,
+    #[serde(default)]
+    seed: Option<u64>,
+}
+
+/// A cell of a study as the run form's fields ([`cell_case`]).
+async fn cell_as_case(
+    State(app): State<Shared>,
+    Path(name): Path<String>,
+    Query(q): Query<CaseQuery>,
+) -> Response {
+    let root = app.results.clone();
+    let res = tokio::task::spawn_blocking(move || {
+        studies::load(&root, &name)
+            .and_then(|r| cell_case::cell_fields(&r, &q.grid, &q.strategy, q.i, q.j, q.seed))
+    })
+    .await;
+    match res {
+        Ok(Ok((fields, label))) => {
+            Json(json!({"ok": true, "fields": fields, "label": label})).into_response()
+        }
+        Ok(Err(e)) => json_error(StatusCode::UNPROCESSABLE_ENTITY, None, e.to_string()),
         Err(e) => json_error(StatusCode::INTERNAL_SERVER_ERROR, None, e.to_string()),
     }
 }

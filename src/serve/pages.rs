@@ -1,5 +1,6 @@
 //! The web app's pages (HTML around the report's style sheet) and its vendored assets:
-//! uPlot 1.6.32 (MIT, `assets/LICENSE-uPlot.txt`) and the page script `assets/app.js`,
+//! uPlot 1.6.32 (MIT, `assets/LICENSE-uPlot.txt`), the page script `assets/app.js` and the
+//! run form's settings `assets/form.js`, the plots' PNG and SVG export `assets/export.js`,
 //! compiled into the binary so that the pages request nothing off the machine.
 //!
 //! ```
@@ -17,6 +18,8 @@ const UPLOT_JS: &str = include_str!("assets/uPlot.iife.min.js");
 const UPLOT_CSS: &str = include_str!("assets/uPlot.min.css");
 const UPLOT_LICENSE: &str = include_str!("assets/LICENSE-uPlot.txt");
 const APP_JS: &str = include_str!("assets/app.js");
+const FORM_JS: &str = include_str!("assets/form.js");
+const EXPORT_JS: &str = include_str!("assets/export.js");
 const APP_CSS: &str = include_str!("assets/app.css");
 const RUN_FORM: &str = include_str!("assets/run.html");
 
@@ -27,6 +30,8 @@ pub fn asset(name: &str) -> Option<&'static str> {
         "uPlot.min.css" => Some(UPLOT_CSS),
         "LICENSE-uPlot.txt" => Some(UPLOT_LICENSE),
         "app.js" => Some(APP_JS),
+        "form.js" => Some(FORM_JS),
+        "export.js" => Some(EXPORT_JS),
         "app.css" => Some(APP_CSS),
         "style.css" => Some(CSS),
         _ => None,
@@ -42,7 +47,7 @@ fn shell(title: &str, body: &str, page: &str) -> String {
 <link rel=\"icon\" href=\"data:,\"></head>\
 <body data-page=\"{page}\"><nav><a href=\"/\">Run a case</a><a href=\"/studies\">Studies</a>\
 <span class=\"addr\">wecstudy {v}</span></nav><main>{body}</main>\
-<script src=\"/assets/uPlot.iife.min.js\"></script><script src=\"/assets/app.js\"></script></body></html>\n",
+<script src=\"/assets/uPlot.iife.min.js\"></script><script src=\"/assets/form.js\"></script><script src=\"/assets/export.js\"></script><script src=\"/assets/app.js\"></script></body></html>\n",
         t = esc_html(title),
         v = env!("CARGO_PKG_VERSION"),
     )

@@ -418,7 +418,12 @@ fn work(w: &WorkerInput) -> std::result::Result<serde_json::Value, RunError> {
             .map_err(|e| RunError::Failed(e.to_string()))?;
     }
     let settings = reported_settings(&case, &sea, &j.fields);
-    Ok(run_json(w.id, &j.label, &resp, &warnings, &settings))
+    let mut v = run_json(w.id, &j.label, &resp, &warnings, &settings);
+    // The speed limit the summary's "time at the speed limit" is at (as `simulate` prints it).
+    if let crate::simulation::PtoConfig::Thesis(p) = &case.device.pto {
+        v["summary"]["speed_limit_rad_s"] = serde_json::json!(p.generator.max_speed());
+    }
+    Ok(v)
 }
 
 /// A kept run's series as CSV (header of column names, one row per sample, shortest

@@ -52,7 +52,8 @@ pub fn case_from_fields(
     let doc: toml::Table = toml::from_str(text).unwrap_or_default();
     let mut settings = Vec::new();
     for (key, value) in fields {
-        if let Some(prefix) = key.strip_suffix(".kind") {
+        // (A spectrum's `shape` tags its table as `kind` does: its σ, γ belong to JONSWAP.)
+        if let Some(prefix) = key.strip_suffix(".kind").or(key.strip_suffix(".shape")) {
             let mut t = &doc;
             let mut old = None;
             let parts: Vec<&str> = prefix.split('.').collect();
@@ -60,7 +61,12 @@ pub fn case_from_fields(
                 match t.get(*p) {
                     Some(toml::Value::Table(next)) if n + 1 < parts.len() => t = next,
                     Some(toml::Value::Table(last)) => {
-                        old = last.get("kind").and_then(|k| k.as_str())
+                        let tag = if key.ends_with(".shape") {
+                            "shape"
+                        } else {
+                            "kind"
+                        };
+                        old = last.get(tag).and_then(|k| k.as_str())
                     }
                     _ => break,
                 }
@@ -204,6 +210,14 @@ pub fn warnings(model_warnings: &[String], rtol: f64, r: &Response) -> Vec<Strin
             s.emerged_time_s
         ));
     }
+    // `simulate` prints "NOT settled" on its settling line: a run that did not settle is
+    // flagged here, its mean power a transient's.
+    if s.settled == Some(false) {
+        out.push(format!(
+            "the run did NOT settle (its window's halves or its stored energy apart by more than {:.0} %): the mean power is a transient's; run longer or check the drivetrain's limits",
+            100.0 * crate::simulation::run::SETTLE_TOLERANCE
+        ));
+    }
     if let Some(slack) = s.slack_fraction.filter(|&f| f > 0.0) {
         out.push(format!(
             "the wire goes slack {:.1} % of the window ({} retightening impacts; least taut tension {:.1} kN)",
@@ -250,7 +264,9 @@ pub fn run_json(
             .map(|(a, b)| json!([a, b]))
             .collect();
     let e = &s.energy;
-    json!({
+    // As `simulate` divides it: over the averaging window.
+    let window = (s.window_end_s - s.window_start_s).max(f64::MIN_POSITIVE);
+    let mut v = json!({
         "ok": true,
         "id": id,
         "label": label,
@@ -294,7 +310,23 @@ pub fn run_json(
         },
         "series": series,
         "latched_intervals": latches,
-    })
+    });
+    // Issue 30's fields (the thesis PTO's speed limit and the settling), as `simulate` prints.
+    for (k, x) in [
+        ("curtailed_energy_j", json!(s.curtailed_energy_j)),
+        (
+            "curtailed_power_w",
+            json!(s.curtailed_energy_j.map(|c| c / window)),
+        ),
+        ("time_at_speed_limit_s", json!(s.time_at_speed_limit_s)),
+        ("settled", json!(s.settled)),
+        ("power_halves_w", json!(s.power_halves_w)),
+        ("absorbed_halves_w", json!(s.absorbed_halves_w)),
+        ("stored_drift", json!(s.stored_drift)),
+    ] {
+        v["summary"][k] = x;
+    }
+    v
 }
 
 /// Why a run did not give a result.

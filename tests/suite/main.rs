@@ -35,3 +35,6 @@ mod thesis_wec;
 mod wamit_numeric;
 mod waves;
 mod web_app;
+mod web_access;
+mod web_form;
+mod web_study;

@@ -62,12 +62,20 @@ function addExtraField(form, name, value) {
 
 // A number as a study file writes it: digits, one point, an exponent. "2,26" is refused
 // (not read as 226 or 2), and so is "abc", at the field.
-const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
+const NUMBER = /^[+-]?((\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|inf)$/;
 
 function numberError(v) {
   if (NUMBER.test(v)) return null;
   if (/^[+-]?\d*,\d+$/.test(v)) return `${v} is not a number: use a point for decimals (${v.replace(",", ".")})`;
   return `${v} is not a number`;
+}
+
+// Whether a field is shown: no group around it (of a kind not chosen) is hidden.
+function shown(el) {
+  for (let w = el.closest("[data-when]"); w; w = w.parentElement && w.parentElement.closest("[data-when]")) {
+    if (w.hidden) return false;
+  }
+  return true;
 }
 
 // The form's fields (visible, non-empty) and the errors of those that are not numbers.
@@ -76,7 +84,7 @@ function readForm(form) {
   const errors = [];
   for (const el of $$("input, select", form)) {
     if (!el.name || el.name === "label") continue;
-    if (el.closest("[data-when]") && el.closest("[data-when]").hidden) continue;
+    if (!shown(el)) continue;
     const v = el.value.trim();
     if (v === "") continue;
     if (el.dataset.number !== undefined) {
@@ -99,8 +107,9 @@ function clearErrors(form) {
 
 function showFieldError(form, field, message) {
   const span = field && $(`.err[data-err-for="${CSS.escape(field)}"]`, form);
-  if (span && !span.closest("[data-when]")?.hidden) {
+  if (span && shown(span)) {
     span.textContent = message;
+    span.closest("details")?.setAttribute("open", "");
     span.previousElementSibling?.classList.add("field-error");
     return true;
   }
@@ -120,6 +129,12 @@ const SUMMARY = [
   ["max_wire_tension_n", "max wire tension", "kN", 1e-3],
   ["min_taut_tension_n", "least taut wire tension", "kN", 1e-3],
   ["freewheel_share", "generator energy drawn while the clutch is free", "%", 100],
+  ["speed_limit_rad_s", "drivetrain speed limit", "rad/s", 1],
+  ["time_at_speed_limit_s", "time at the speed limit (a flywheel held there)", "s", 1],
+  ["curtailed_energy_j", "energy curtailed by the speed limit's brake", "MJ", 1e-6],
+  ["curtailed_power_w", "curtailed power (not converted)", "kW", 1e-3],
+  ["settled", "settled (the window's halves agree)", "", 1],
+  ["power_halves_w", "mean mechanical power, first / second half", "kW", 1e-3],
   ["hydrostatics", "hydrostatics", "", 1],
   ["submerged_time_s", "time fully submerged", "s", 1],
   ["emerged_time_s", "time out of the water", "s", 1],
@@ -150,10 +165,17 @@ function renderSummary() {
     html += `<tr><th>${label}${unit ? " (" + unit + ")" : ""}</th>`;
     runs.forEach((r, k) => {
       const v = r.summary[key];
-      const shown = typeof v === "number" ? fmt(v * f, 5) : fmt(v);
+      let shown = typeof v === "number" ? fmt(v * f, 5) : fmt(v);
+      if (Array.isArray(v)) shown = v.map((x) => fmt(x * f, 5)).join(" / ");
+      let cls = "";
+      // A run that did not settle is flagged, not averaged silently.
+      if (key === "settled" && typeof v === "boolean") {
+        shown = v ? "yes" : "NO: the mean power is a transient's";
+        if (!v) cls = ' class="flag"';
+      }
       const id = k === 0 ? ` id="sum-${key}"` : "";
-      const raw = typeof v === "number" ? ` data-value="${v}"` : "";
-      html += `<td${id}${raw}>${escapeHtml(shown)}</td>`;
+      const raw = typeof v === "number" || typeof v === "boolean" ? ` data-value="${v}"` : "";
+      html += `<td${id}${raw}${cls}>${escapeHtml(shown)}</td>`;
     });
     html += "</tr>";
   }
@@ -271,6 +293,7 @@ function renderPlots() {
   add("PTO force and power", [["f_pto_heave", "PTO force", "kN", 1e-3], ["p_pto", "PTO power (mechanical)", "kW", 1e-3], ["p_elec", "electrical power", "kW", 1e-3]]);
   add("Thesis PTO: oscillator and flywheel velocities", [["v_osc", "oscillator velocity", "m/s"], ["flywheel_up_rad_s", "flywheel up", "rad/s"], ["flywheel_down_rad_s", "flywheel down", "rad/s"]]);
   add("Thesis PTO: wire tension", [["wire_tension", "wire tension", "kN", 1e-3]]);
+  addPlotExports();
 }
 
 function renderWarnings(body) {
@@ -410,6 +433,7 @@ function followQueue() {
 async function initRunPage() {
   followQueue();
   const form = $("#case-form");
+  buildForm(form);
   const res = await fetch("/api/defaults");
   const d = await res.json();
   const defaults = d.fields || {};
@@ -439,6 +463,19 @@ async function initRunPage() {
     renderSettings();
     renderPlots();
   });
+  // A link ?case=<fields> (a study's cell opened as a case) fills the form, to be run.
+  const opened = new URLSearchParams(location.search).get("case");
+  if (opened !== null) {
+    const p = new URLSearchParams(opened);
+    const fields = {};
+    for (const [key, v] of p) if (key !== "label") fields[key] = v;
+    clearExtraFields(form);
+    fillForm(form, fields);
+    for (const [key, v] of Object.entries(fields)) if (!form.elements[key]) addExtraField(form, key, v);
+    form.elements.label.value = p.get("label") || "";
+    $("#status").textContent = `Opened ${p.get("label") || "a case"}: press Run.`;
+    document.body.dataset.state = "opened";
+  }
   const cases = new URLSearchParams(location.search).getAll("run");
   for (let k = 0; k < cases.length; k++) {
     fillForm(form, defaults);
@@ -475,19 +512,49 @@ function initStudyPage() {
     const res = await fetch(`/api/studies/${encodeURIComponent(study)}/cell?${q}`);
     const body = await res.json();
     const recs = body.records || [];
-    let html = `<b>${escapeHtml(strategy)}</b>, grid ${escapeHtml(body.grid)}: ${recs.length} seed(s) <button type="button" id="cell-close">close</button>`;
-    html += "<table><tr><th>H/Hs (m)</th><th>T/Te (s)</th><th>Tp (s)</th><th>seed</th><th>status</th><th>evaluations</th><th>on bound</th><th>damping (N·s/m)</th><th>threshold (m)</th><th>duration (s)</th><th>P mech (kW)</th><th>P elec (kW)</th><th>latched</th><th>Falnes limit (kW)</th><th>stroke bound (kW)</th><th>energy residual</th><th>message</th></tr>";
+    let html = `<b>${escapeHtml(strategy)}</b>, grid ${escapeHtml(body.grid)}: ${recs.length} seed(s) <button type="button" id="cell-close">close</button> <span id="case-error" class="err"></span>`;
+    html += "<table><tr><th>H/Hs (m)</th><th>T/Te (s)</th><th>Tp (s)</th><th>seed</th><th>status</th><th>evaluations</th><th>on bound</th><th>damping (N·s/m)</th><th>threshold (m)</th><th>duration (s)</th><th>P mech (kW)</th><th>P elec (kW)</th><th>latched</th><th>Falnes limit (kW)</th><th>stroke bound (kW)</th><th>energy residual</th><th>message</th><th>run</th></tr>";
     for (const r of recs) {
-      html += `<tr class="${r.status}"><td>${r.hs_m}</td><td>${r.te_s}</td><td>${fmt(r.tp_s)}</td><td>${r.seed ?? "–"}</td><td>${r.status}</td><td>${r.evaluations}</td><td>${r.on_bound ?? "–"}</td><td>${fmt(r.damping_n_s_per_m)}</td><td>${fmt(r.latch_threshold_m)}</td><td>${fmt(r.latch_duration_s)}</td><td>${r.mean_power_mech_w === null ? "–" : fmt(r.mean_power_mech_w / 1e3)}</td><td>${r.mean_power_elec_w === null ? "–" : fmt(r.mean_power_elec_w / 1e3)}</td><td>${r.latched_fraction === null ? "–" : fmt(100 * r.latched_fraction) + " %"}</td><td class="falnes">${r.radiation_limit_w == null ? "–" : fmt(r.radiation_limit_w / 1e3)}</td><td class="stroke">${r.stroke_limit_w == null ? "–" : fmt(r.stroke_limit_w / 1e3)}</td><td>${fmt(r.energy_residual)}</td><td>${escapeHtml(r.message)}</td></tr>`;
+      const seed = r.seed === null || r.seed === undefined ? "" : String(r.seed);
+      html += `<tr class="${r.status}"><td>${r.hs_m}</td><td>${r.te_s}</td><td>${fmt(r.tp_s)}</td><td>${r.seed ?? "–"}</td><td>${r.status}</td><td>${r.evaluations}</td><td>${r.on_bound ?? "–"}</td><td>${fmt(r.damping_n_s_per_m)}</td><td>${fmt(r.latch_threshold_m)}</td><td>${fmt(r.latch_duration_s)}</td><td>${r.mean_power_mech_w === null ? "–" : fmt(r.mean_power_mech_w / 1e3)}</td><td>${r.mean_power_elec_w === null ? "–" : fmt(r.mean_power_elec_w / 1e3)}</td><td>${r.latched_fraction === null ? "–" : fmt(100 * r.latched_fraction) + " %"}</td><td class="falnes">${r.radiation_limit_w == null ? "–" : fmt(r.radiation_limit_w / 1e3)}</td><td class="stroke">${r.stroke_limit_w == null ? "–" : fmt(r.stroke_limit_w / 1e3)}</td><td>${fmt(r.energy_residual)}</td><td>${escapeHtml(r.message)}</td><td><button type="button" class="open-case" data-seed="${seed}">open as a case</button></td></tr>`;
     }
     html += "</table>";
     detail.innerHTML = html;
     detail.hidden = false;
+    // "Open this cell as a case": the cell's sea state, seed and strategy settings fill the
+    // run form (the study's device and numerics with them), to be run there.
+    for (const b of $$(".open-case", detail)) {
+      b.addEventListener("click", async () => {
+        const q2 = new URLSearchParams({ grid: svg.dataset.grid, strategy, i: cell.dataset.i, j: cell.dataset.j });
+        if (b.dataset.seed) q2.set("seed", b.dataset.seed);
+        const r2 = await fetch(`/api/studies/${encodeURIComponent(study)}/case?${q2}`);
+        const c = await r2.json();
+        if (!c.ok) { $("#case-error", detail).textContent = c.error; return; }
+        const p = new URLSearchParams(c.fields);
+        p.set("label", c.label);
+        location.href = "/?" + new URLSearchParams({ case: p.toString() });
+      });
+    }
+    if (ev.detail === 0 && detail.querySelector(".open-case")) detail.querySelector(".open-case").focus();
     $("#cell-close").addEventListener("click", () => {
       detail.hidden = true;
+      cell.focus();
       history.replaceState(null, "", location.pathname + location.search);
     });
   });
+  addMapExports(root);
+  // The cells by keyboard: Tab reaches each, Enter or Space opens its records.
+  for (const c of $$("svg.heatmap .cell", root)) {
+    c.setAttribute("tabindex", "0");
+    c.setAttribute("role", "button");
+    const t = c.querySelector("title");
+    if (t) c.setAttribute("aria-label", t.textContent);
+    c.addEventListener("keydown", (ev) => {
+      if (ev.key !== "Enter" && ev.key !== " ") return;
+      ev.preventDefault();
+      c.dispatchEvent(new MouseEvent("click", { bubbles: true, detail: 0 }));
+    });
+  }
   // A shared link (#cell=quantity/grid/strategy/i/j) opens its cell as a click on it would.
   const m = /^#cell=([^/]+)\/([^/]+)\/([^/]+)\/(\d+)\/(\d+)$/.exec(location.hash);
   if (m) {
