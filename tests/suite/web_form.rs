@@ -404,7 +404,7 @@ fn a_study_cell_opened_as_a_case_runs_to_the_cells_power() {
     );
     tab.eval("document.querySelector('#cell-detail .open-case').click(); true");
     tab.wait(
-        "document.body.dataset.page === 'run' && document.body.dataset.state === 'opened'",
+        "!!document.body && document.body.dataset.page === 'run' && document.body.dataset.state === 'opened'",
         30,
         "the case did not open on the run page",
         status_js(),
