@@ -36,4 +36,7 @@ mod thesis_wec;
 mod wamit_numeric;
 mod waves;
 mod web_app;
+mod web_access;
+mod web_form;
+mod web_study;
 mod wetting_time;
