@@ -9,19 +9,19 @@
 //! # Ok(()) }
 //! ```
 //!
-//! The file: `*` comment lines; a header `NB NH NF`, the NH wave headings
-//! (degrees) and the NF frequencies (rad/s); then keyword sections, each
-//! followed by its rows:
+//! The file: `*` comment lines; a header per body b, `b NH NF`, the NH wave headings
+//! (degrees) and the NF frequencies (rad/s) (AQWA 2020 repeats it for each body of a
+//! multi-body run); then keyword sections, each followed by its rows:
 //!
-//! | section | rows (per body / body pair / frequency / heading) | read as |
+//! | section | rows (per body b / body pair b c / frequency k / heading h) | read as |
 //! | --- | --- | --- |
-//! | `GENERAL` | `1 depth ρ g …` (AQWA ≥ 18.2, whose header mentions LHFR; before: `depth ρ g …`) | m, kg/m³, m/s² |
-//! | `COG` | `1 x y z` | the reference point of the rotations, m |
-//! | `DISPLACEMENT` | `1 V` | displaced volume, m³ |
-//! | `MASS`, `HYDSTIFFNESS` | `1` then a 6×6 matrix, six values a row | kg (kg·m²), N/m (N·m/rad) |
-//! | `ADDEDMASS`, `DAMPING` | `1 1 k` then the 6×6 matrix at frequency k | kg …, kg/s … |
-//! | `ADDEDMASS_LF`, `ADDEDMASS_HF` | `1 1` then a 6×6 matrix | A(0.001 rad/s) as A(0), A(100 rad/s) as A∞ |
-//! | `FORCERAO` | `1 h k` and six moduli, then a row of six phases | N/m (N·m/m), degrees |
+//! | `GENERAL` | `b depth ρ g …` (AQWA ≥ 18.2, whose header mentions LHFR; before: `depth ρ g …`) | m, kg/m³, m/s² |
+//! | `COG` | `b x y z` | the reference point of the rotations, m |
+//! | `DISPLACEMENT` | `b V` | displaced volume, m³ |
+//! | `MASS`, `HYDSTIFFNESS` | `b` then a 6×6 matrix, six values a row | kg (kg·m²), N/m (N·m/rad) |
+//! | `ADDEDMASS`, `DAMPING` | `b c k` then the 6×6 matrix at frequency k (force on b, motion of c) | kg …, kg/s … |
+//! | `ADDEDMASS_LF`, `ADDEDMASS_HF` | `b c` then a 6×6 matrix | A(0.001 rad/s) as A(0), A(100 rad/s) as A∞ |
+//! | `FORCERAO` | `b h k` and six moduli, then a row of six phases | N/m (N·m/m), degrees |
 //!
 //! Other sections (`DRAFT`, `COB`, `DAMPING_LF`, `FIDD`, `FARFIELD`, …) are not
 //! needed and are skipped. AQWA's values are dimensional with the ρ and g of
@@ -32,7 +32,8 @@
 //! |F| e^{−iφ}; a COG off the z axis (where the wave at the COG is not the wave
 //! at the origin) is refused rather than shifted. Headings are as WAMIT's (0°:
 //! waves travelling along +x). Everything needed is in the `.AH1`: the `.LIS`
-//! listing is not read. Only single-body databases are read.
+//! listing is not read. Of a multi-body database one body is read, chosen by name (`body<b>`:
+//! the `.AH1` names none) or number, the others held fixed ([`read_body`], [`super::body`]).
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -141,47 +142,93 @@ fn matrix6(sec: &Section, k0: usize, prefix: usize, file: &str) -> Result<DMatri
     Ok(m)
 }
 
-/// Errors unless a section's body index (the first `n` values of row `k`) is body 1.
-fn body_one(sec: &Section, k: usize, n: usize, file: &str) -> Result<()> {
+/// The body numbers (the first `n` values of row `k` of a section, e.g. `b c k` of
+/// `ADDEDMASS`), each an integer from 1 to `nb`.
+fn bodies_of(sec: &Section, k: usize, n: usize, nb: usize, file: &str) -> Result<Vec<usize>> {
     let (line, v) = &sec.rows[k];
-    if v.iter().take(n).any(|&b| b != 1.0) {
-        return Err(Error::parse(
-            file,
-            *line,
-            format!(
-                "body {:?} in `{}`: only single-body databases are read",
-                &v[..n.min(v.len())],
-                sec.name
-            ),
-        ));
-    }
-    Ok(())
+    v.iter()
+        .take(n)
+        .map(|&b| {
+            if b >= 1.0 && b <= nb as f64 && b.fract() == 0.0 {
+                Ok(b as usize)
+            } else {
+                Err(Error::parse(
+                    file,
+                    *line,
+                    format!(
+                        "body {b} in `{}`: the header lists {nb} bod{}",
+                        sec.name,
+                        if nb == 1 { "y" } else { "ies" }
+                    ),
+                ))
+            }
+        })
+        .collect()
 }
 
-/// One 6×6 matrix per frequency from `ADDEDMASS` or `DAMPING` (`1 1 k` rows).
-fn per_frequency(secs: &[Section], name: &str, nf: usize, file: &str) -> Result<Vec<DMatrix<f64>>> {
-    let sec = section(secs, name, file)?;
-    if sec.rows.len() != 6 * nf {
+/// The 6×6 matrices of a section, one after `b` (`MASS`) or `b c` (`ADDEDMASS_LF`) per body
+/// or body pair, placed into one 6nb×6nb matrix (the off-diagonal blocks zero where absent).
+fn matrices(sec: &Section, prefix: usize, nb: usize, file: &str) -> Result<DMatrix<f64>> {
+    let mut m = DMatrix::zeros(6 * nb, 6 * nb);
+    let mut own = vec![false; nb];
+    for k0 in (0..sec.rows.len().max(1)).step_by(6) {
+        let block = matrix6(sec, k0, prefix, file)?;
+        let b = bodies_of(sec, k0, prefix, nb, file)?;
+        let (r, c) = (b[0] - 1, b.get(1).copied().unwrap_or(b[0]) - 1);
+        own[r] |= r == c;
+        m.view_mut((6 * r, 6 * c), (6, 6)).copy_from(&block);
+    }
+    if let Some(b) = own.iter().position(|&seen| !seen) {
         return Err(Error::parse(
             file,
             sec.line,
             format!(
-                "`{name}` has {} rows, expected 6 for each of the {nf} frequencies (truncated, or a missing DOF?)",
-                sec.rows.len()
+                "`{}` has no matrix of body {} (truncated file?)",
+                sec.name,
+                b + 1
             ),
         ));
     }
-    let mut out = vec![None; nf];
-    for f in 0..nf {
-        let k0 = 6 * f;
+    Ok(m)
+}
+
+/// One 6nb×6nb matrix per frequency from `ADDEDMASS` or `DAMPING` (`b c k` rows).
+fn per_frequency(
+    secs: &[Section],
+    name: &str,
+    nf: usize,
+    nb: usize,
+    file: &str,
+) -> Result<Vec<DMatrix<f64>>> {
+    let sec = section(secs, name, file)?;
+    let blocks = nf * nb * nb;
+    if sec.rows.len() != 6 * blocks {
+        return Err(Error::parse(
+            file,
+            sec.line,
+            format!(
+                "`{name}` has {} rows, expected 6 for each of the {nf} frequencies{} (truncated, or a missing DOF?)",
+                sec.rows.len(),
+                if nb == 1 {
+                    String::new()
+                } else {
+                    format!(" and {} body pairs", nb * nb)
+                }
+            ),
+        ));
+    }
+    let mut out = vec![DMatrix::zeros(6 * nb, 6 * nb); nf];
+    let mut seen = vec![false; blocks];
+    for p in 0..blocks {
+        let k0 = 6 * p;
         let first = row(
             sec,
             k0,
             9,
-            "`1 1 k` and the first row of a 6×6 matrix",
+            "`b c k` and the first row of a 6×6 matrix",
             file,
         )?;
-        body_one(sec, k0, 2, file)?;
+        let b = bodies_of(sec, k0, 2, nb, file)?;
         let k = first[2];
         let line = sec.rows[k0].0;
         if !(k >= 1.0 && k <= nf as f64 && k.fract() == 0.0) {
@@ -191,65 +238,112 @@ fn per_frequency(secs: &[Section], name: &str, nf: usize, file: &str) -> Result<
                 format!("frequency number {k}: expected 1…{nf}"),
             ));
         }
-        let slot = &mut out[k as usize - 1];
-        if slot.is_some() {
+        let k = k as usize - 1;
+        if std::mem::replace(&mut seen[(k * nb + b[0] - 1) * nb + b[1] - 1], true) {
             return Err(Error::parse(
                 file,
                 line,
-                format!("frequency {k} is given twice in `{name}`"),
+                format!(
+                    "frequency {} of bodies {} {} is given twice in `{name}`",
+                    k + 1,
+                    b[0],
+                    b[1]
+                ),
             ));
         }
-        *slot = Some(matrix6(sec, k0, 3, file)?);
+        out[k]
+            .view_mut((6 * (b[0] - 1), 6 * (b[1] - 1)), (6, 6))
+            .copy_from(&matrix6(sec, k0, 3, file)?);
     }
-    Ok(out.into_iter().flatten().collect())
+    Ok(out)
 }
 
 /// Reads an AQWA `.AH1` database (see the module docs). `opts.rho` and `opts.g`,
 /// when given, must agree with the file's, as must `opts.depth`.
 pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
-    let (name, text) = super::read_named(path)?;
-    parse(&name, path, &text, opts)
+    read_body(path, opts, None)
 }
 
-/// The header `NB NH NF headings frequencies`: the headings (°) and the frequencies
-/// (rad/s, increasing), of a single body.
-fn parse_header(file: &str, header: &Rows) -> Result<(Vec<f64>, Vec<f64>)> {
+/// [`read`] of one body (`body<b>` or the number b) of a multi-body database, the others
+/// held fixed and the couplings to them dropped (said in a check); `None` for a single body.
+pub fn read_body(path: &str, opts: &LoadOptions, body: Option<&str>) -> Result<HydroData> {
+    let (name, text) = super::read_named(path)?;
+    parse_body(&name, path, &text, opts, body)
+}
+
+/// The header, `b NH NF headings frequencies` for each body b = 1, 2, … (AQWA writes one
+/// per body, all alike): the number of bodies, the headings (°) and the frequencies (rad/s,
+/// increasing).
+fn parse_header(file: &str, header: &Rows) -> Result<(usize, Vec<f64>, Vec<f64>)> {
     let head_line = header.first().map_or(1, |h| h.0);
-    let toks: Vec<f64> = header.iter().flat_map(|(_, v)| v.iter().copied()).collect();
-    let count = |i: usize, what: &str| -> Result<usize> {
-        match toks.get(i) {
-            Some(&v) if v >= 1.0 && v.fract() == 0.0 => Ok(v as usize),
-            _ => Err(Error::parse(
+    let toks: Vec<(usize, f64)> = header
+        .iter()
+        .flat_map(|(l, v)| v.iter().map(move |&x| (*l, x)))
+        .collect();
+    let mut blocks: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+    let mut at = 0;
+    while at < toks.len() {
+        let b = blocks.len() + 1;
+        let line = toks[at].0;
+        let count = |i: usize, what: &str| -> Result<usize> {
+            match toks.get(at + i) {
+                Some(&(_, v)) if v >= 1.0 && v.fract() == 0.0 && v <= MAX_COUNT => Ok(v as usize),
+                _ => Err(Error::parse(
+                    file,
+                    toks.get(at + i).map_or(line, |t| t.0),
+                    format!(
+                        "expected {what} (an integer from 1 to {MAX_COUNT}) in the header `b NH NF headings frequencies` of body {b}"
+                    ),
+                )),
+            }
+        };
+        if toks[at].1 != b as f64 {
+            return Err(Error::parse(
                 file,
-                head_line,
+                line,
                 format!(
-                    "expected {what} (an integer ≥ 1) in the header `NB NH NF headings frequencies`"
+                    "the header of body {b} starts with {}: AQWA numbers the bodies' headers 1, 2, … in order",
+                    toks[at].1
                 ),
-            )),
+            ));
         }
+        let nh = count(1, "the number of headings NH")?;
+        let nf = count(2, "the number of frequencies NF")?;
+        let end = at + 3 + nh + nf;
+        if end > toks.len() {
+            return Err(Error::parse(
+                file,
+                line,
+                format!(
+                    "the header of body {b} has {} numbers, expected 3 + {nh} headings + {nf} frequencies (truncated?)",
+                    toks.len() - at
+                ),
+            ));
+        }
+        let v: Vec<f64> = toks[at + 3..end].iter().map(|t| t.1).collect();
+        let (headings, omega) = (v[..nh].to_vec(), v[nh..].to_vec());
+        if let Some((h0, w0)) = blocks.first()
+            && (h0 != &headings || w0 != &omega)
+        {
+            return Err(Error::parse(
+                file,
+                line,
+                format!(
+                    "the header of body {b} lists other headings or frequencies than body 1's: not one AQWA run"
+                ),
+            ));
+        }
+        blocks.push((headings, omega));
+        at = end;
+    }
+    let nb = blocks.len();
+    let Some((headings, omega)) = blocks.into_iter().next() else {
+        return Err(Error::parse(
+            file,
+            head_line,
+            "no header `1 NH NF headings frequencies` before the first section",
+        ));
     };
-    let nb = count(0, "the number of bodies NB")?;
-    if nb != 1 {
-        return Err(Error::parse(
-            file,
-            head_line,
-            format!("{nb} bodies: only single-body AQWA databases are read"),
-        ));
-    }
-    let nh = count(1, "the number of headings NH")?;
-    let nf = count(2, "the number of frequencies NF")?;
-    if toks.len() != 3 + nh + nf {
-        return Err(Error::parse(
-            file,
-            head_line,
-            format!(
-                "the header has {} numbers, expected 3 + {nh} headings + {nf} frequencies (truncated?)",
-                toks.len()
-            ),
-        ));
-    }
-    let headings = toks[3..3 + nh].to_vec();
-    let omega = toks[3 + nh..].to_vec();
     if let Some(w) = omega
         .windows(2)
         .find(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
@@ -270,12 +364,18 @@ fn parse_header(file: &str, header: &Rows) -> Result<(Vec<f64>, Vec<f64>)> {
             format!("a frequency of {} rad/s must be > 0", omega[0]),
         ));
     }
-    Ok((headings, omega))
+    Ok((nb, headings, omega))
 }
 
-/// The excitation at heading number `hi` (0-based) from `FORCERAO`, one vector per frequency.
+/// The largest count of headings or frequencies a header may declare (a typo of 1e9 must
+/// not size an allocation).
+const MAX_COUNT: f64 = 100_000.0;
+
+/// The excitation of body `body` (of `nb`) at heading number `hi` (0-based) from
+/// `FORCERAO`, one vector per frequency.
 fn excitation_at(
     secs: &[Section],
+    (body, nb): (usize, usize),
     hi: usize,
     headings: &[f64],
     nf: usize,
@@ -284,9 +384,8 @@ fn excitation_at(
     let force = section(secs, "FORCERAO", file)?;
     let mut excitation = vec![None; nf];
     for p in 0..force.rows.len() / 2 {
-        let first = row(force, 2 * p, 9, "`1 h k` and six moduli", file)?;
-        body_one(force, 2 * p, 1, file)?;
-        if first[1] != (hi + 1) as f64 {
+        let first = row(force, 2 * p, 9, "`b h k` and six moduli", file)?;
+        if bodies_of(force, 2 * p, 1, nb, file)?[0] != body || first[1] != (hi + 1) as f64 {
             continue;
         }
         let k = first[2];
@@ -320,7 +419,7 @@ fn excitation_at(
             file,
             force.line,
             format!(
-                "`FORCERAO` lacks heading {} ({}°) at frequency number(s) {:?} (truncated file?)",
+                "`FORCERAO` lacks heading {} ({}°) of body {body} at frequency number(s) {:?} (truncated file?)",
                 hi + 1,
                 headings[hi],
                 missing.iter().map(|k| k + 1).collect::<Vec<_>>()
@@ -332,6 +431,37 @@ fn excitation_at(
 
 /// Parses the text of an `.AH1` (see [`read`]); `file` names it in errors.
 pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<HydroData> {
+    parse_body(name, file, text, opts, None)
+}
+
+/// The row of body `b` in a per-body section (`COG`, `DISPLACEMENT`), with `want` values.
+fn body_row<'a>(
+    sec: &'a Section,
+    (b, nb): (usize, usize),
+    want: usize,
+    what: &str,
+    file: &str,
+) -> Result<&'a [f64]> {
+    for k in 0..sec.rows.len() {
+        if bodies_of(sec, k, 1, nb, file)?[0] == b {
+            return row(sec, k, want, what, file);
+        }
+    }
+    Err(Error::parse(
+        file,
+        sec.line,
+        format!("`{}` has no row for body {b} (truncated file?)", sec.name),
+    ))
+}
+
+/// [`parse`] of one body of a multi-body database (see [`read_body`]).
+pub fn parse_body(
+    name: &str,
+    file: &str,
+    text: &str,
+    opts: &LoadOptions,
+    body: Option<&str>,
+) -> Result<HydroData> {
     opts.validate()?;
     if !looks_like_ah1(text) {
         return Err(Error::parse(
@@ -341,8 +471,13 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
         ));
     }
     let (lhfr, header, secs) = split(file, text)?;
-    let (headings, omega) = parse_header(file, &header)?;
+    let (nb, headings, omega) = parse_header(file, &header)?;
     let nf = omega.len();
+    // The `.AH1` names no body: `body1`, `body2`, … as the listing of the choice says.
+    let names: Vec<String> = (1..=nb).map(|b| format!("body{b}")).collect();
+    let choice = super::body::choose(body, nb, &names, file, 6 * nb, true)?;
+    let b = choice.as_ref().map_or(1, |c| c.number);
+    let own = |m: &DMatrix<f64>| m.view((6 * (b - 1), 6 * (b - 1)), (6, 6)).into_owned();
 
     let general = section(&secs, "GENERAL", file)?;
     let skip = usize::from(lhfr);
@@ -373,37 +508,31 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
     check_depth(opts.depth, Some(depth_f), file, g_line)?;
 
     let cog = section(&secs, "COG", file)?;
-    let c = row(cog, 0, 4, "`1 x y z`", file)?;
+    let c = body_row(cog, (b, nb), 4, "`b x y z`", file)?;
     if c[1].abs() > 1e-9 || c[2].abs() > 1e-9 {
         return Err(Error::parse(
             file,
-            cog.rows[0].0,
+            cog.line,
             format!(
-                "the COG is at (x, y) = ({}, {}) m: AQWA's excitation phases are relative to the wave there, and shifting them to the origin is not supported",
+                "the COG of body {b} is at (x, y) = ({}, {}) m: AQWA's excitation phases are relative to the wave there, and shifting them to the origin is not supported",
                 c[1], c[2]
             ),
         ));
     }
     let disp = section(&secs, "DISPLACEMENT", file)?;
-    let volume = row(disp, 0, 2, "`1 V`", file)?[1];
-    let mass = {
-        let s = section(&secs, "MASS", file)?;
-        body_one(s, 0, 1, file)?;
-        matrix6(s, 0, 1, file)?
-    };
-    let stiffness = {
-        let s = section(&secs, "HYDSTIFFNESS", file)?;
-        body_one(s, 0, 1, file)?;
-        matrix6(s, 0, 1, file)?
-    };
-    let added = per_frequency(&secs, "ADDEDMASS", nf, file)?;
-    let damping = per_frequency(&secs, "DAMPING", nf, file)?;
+    let volume = body_row(disp, (b, nb), 2, "`b V`", file)?[1];
+    let mass = own(&matrices(section(&secs, "MASS", file)?, 1, nb, file)?);
+    let stiffness = own(&matrices(
+        section(&secs, "HYDSTIFFNESS", file)?,
+        1,
+        nb,
+        file,
+    )?);
+    let added_all = per_frequency(&secs, "ADDEDMASS", nf, nb, file)?;
+    let damping_all = per_frequency(&secs, "DAMPING", nf, nb, file)?;
     let limit = |name: &str| -> Result<Option<DMatrix<f64>>> {
         match secs.iter().find(|s| s.name == name) {
-            Some(s) => {
-                body_one(s, 0, 2, file)?;
-                Ok(Some(matrix6(s, 0, 2, file)?))
-            }
+            Some(s) => Ok(Some(own(&matrices(s, 2, nb, file)?))),
             None => Ok(None),
         }
     };
@@ -411,9 +540,11 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
     let a_hf = limit("ADDEDMASS_HF")?;
 
     let hi = find_heading(&headings, opts.heading_deg, file)?;
-    let excitation = excitation_at(&secs, hi, &headings, nf, file)?;
+    let excitation = excitation_at(&secs, (b, nb), hi, &headings, nf, file)?;
 
     let mut notes = Vec::new();
+    let added: Vec<DMatrix<f64>> = added_all.iter().map(own).collect();
+    let damping: Vec<DMatrix<f64>> = damping_all.iter().map(own).collect();
     let (ainf, estimated) = match a_hf {
         Some(m) => (m, false),
         None => {
@@ -422,6 +553,10 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
             (m, true)
         }
     };
+    if let Some(c) = &choice {
+        let modes: Vec<usize> = (1..=6 * nb).collect();
+        notes.push(super::body::dropped_check(c, &modes, &damping_all));
+    }
     let mut h = HydroData {
         name: name.to_string(),
         source: file.to_string(),

@@ -18,6 +18,9 @@
 
 use std::collections::BTreeMap;
 
+use nalgebra::DMatrix;
+
+use super::{Check, Dof};
 use crate::{Error, Result};
 
 /// The modes of one body: WAMIT's numbers `offset + 1 … offset + 6`.
@@ -112,6 +115,34 @@ pub fn choose(
         count,
         names: names.to_vec(),
     }))
+}
+
+/// The WAMIT mode number of `dof` of body `body` (1-based): 6(body − 1) + 1 … 6 body. The
+/// readers of the other formats number their bodies' modes so, for [`dropped_check`].
+pub fn mode_number(body: usize, dof: Dof) -> usize {
+    6 * (body - 1) + dof.wamit()
+}
+
+/// The check that says what choosing `choice` dropped, from the damping over every body's
+/// modes: `damping[k]` at the k-th frequency, its rows and columns the modes `modes` (WAMIT
+/// numbers, [`mode_number`]).
+pub fn dropped_check(choice: &BodyChoice, modes: &[usize], damping: &[DMatrix<f64>]) -> Check {
+    let mut b: BTreeMap<(usize, usize), Vec<f64>> = BTreeMap::new();
+    for m in damping {
+        for (r, &i) in modes.iter().enumerate() {
+            for (c, &j) in modes.iter().enumerate() {
+                if let Some(&v) = m.get((r, c)) {
+                    b.entry((i, j)).or_default().push(v);
+                }
+            }
+        }
+    }
+    Check {
+        name: "one body of several".into(),
+        passed: true,
+        fatal: false,
+        detail: dropped_detail(choice, &b),
+    }
 }
 
 /// The bodies a set of WAMIT mode numbers spans (6 modes each).

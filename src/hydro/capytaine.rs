@@ -242,88 +242,90 @@ fn open(path: &str) -> Result<Dataset<'_>> {
     Ok(Dataset { nc, file: path })
 }
 
-fn dof_of(name: &str, file: &str) -> Result<Dof> {
-    // Multi-body datasets name DOFs `body__Heave`; a single body is read.
-    let short = name.rsplit("__").next().unwrap_or(name);
-    Dof::parse(short).ok_or_else(|| {
-        Error::file(
-            file,
-            format!("degree of freedom `{name}` is not a rigid-body mode (surge … yaw)"),
-        )
-    })
+/// A DOF name split into its body (`float` of Capytaine's `float__Heave` for a body of
+/// several; empty for a single body's `Heave`) and its rigid-body mode, `None` for any other
+/// name (a generalized mode such as `Flexion`).
+fn split_dof(name: &str) -> (&str, Option<Dof>) {
+    let (body, short) = name.rsplit_once("__").unwrap_or(("", name));
+    (body, Dof::parse(short))
 }
 
-/// The body's DOFs in our order, and their positions on the file's `radiating_dof` and
-/// `influenced_dof` coordinates.
+/// The chosen body's DOFs in our order and their positions on the file's `radiating_dof` and
+/// `influenced_dof` coordinates; the choice, and every body's rigid-body modes (WAMIT numbers,
+/// [`super::body::mode_number`]) with their positions, for the size of the couplings dropped.
 struct DofIndex {
     dofs: Vec<Dof>,
     radiating: Vec<usize>,
     influenced: Vec<usize>,
+    choice: Option<super::body::BodyChoice>,
+    all: Vec<(usize, usize, usize)>,
 }
 
-fn dof_index(ds: &Dataset<'_>) -> Result<DofIndex> {
+fn dof_index(ds: &Dataset<'_>, body: Option<&str>) -> Result<DofIndex> {
     let file = ds.file;
     let radiating = ds.strings("radiating_dof")?;
     let influenced = ds.strings("influenced_dof")?;
-    let rad_dofs: Vec<Dof> = radiating
-        .iter()
-        .map(|s| dof_of(s, file))
-        .collect::<Result<_>>()?;
-    let inf_dofs: Vec<Dof> = influenced
-        .iter()
-        .map(|s| dof_of(s, file))
-        .collect::<Result<_>>()?;
-    let mut dofs = inf_dofs.clone();
-    dofs.sort();
-    dofs.dedup();
-    if dofs.len() != inf_dofs.len() {
-        // Several bodies name their DOFs `body__Heave`: say so, not "repeated".
-        let mut bodies: Vec<&str> = Vec::new();
-        for b in influenced
-            .iter()
-            .filter_map(|s| s.rsplit_once("__").map(|(b, _)| b))
-        {
-            if !bodies.contains(&b) {
-                bodies.push(b);
-            }
+    // The bodies, in the order of their first DOF in `influenced_dof`.
+    let mut bodies: Vec<String> = Vec::new();
+    for s in &influenced {
+        let b = split_dof(s).0;
+        if !bodies.iter().any(|x| x == b) {
+            bodies.push(b.to_string());
         }
-        if bodies.len() > 1 {
+    }
+    let named: Vec<String> = if bodies.len() > 1 {
+        bodies.clone()
+    } else {
+        Vec::new()
+    };
+    let nb = bodies.len().max(1);
+    let choice = super::body::choose(body, nb, &named, file, 6 * nb, true)?;
+    let number = choice.as_ref().map_or(1, |c| c.number);
+    let mut dofs: Vec<Dof> = Vec::new();
+    let mut all = Vec::new();
+    for (k, s) in influenced.iter().enumerate() {
+        let (b, dof) = split_dof(s);
+        let bn = bodies.iter().position(|x| x == b).map_or(1, |p| p + 1);
+        let Some(dof) = dof else {
+            if bn == number {
+                return Err(Error::file(
+                    file,
+                    format!(
+                        "degree of freedom `{s}` of `influenced_dof` is not a rigid-body mode (surge … yaw): a generalized mode, which is not modelled; save the dataset without it"
+                    ),
+                ));
+            }
+            continue;
+        };
+        let Some(r) = radiating.iter().position(|x| x == s) else {
             return Err(Error::file(
                 file,
-                format!(
-                    "{} bodies ({}): a multi-body Capytaine dataset; choosing one body is implemented for WAMIT files only — select it in Capytaine (`dataset.sel(radiating_dof=…, influenced_dof=…)`) and save that",
-                    bodies.len(),
-                    bodies.join(", ")
-                ),
+                format!("`{s}` is in `influenced_dof` but not in `radiating_dof`"),
             ));
+        };
+        if bn == number {
+            if dofs.contains(&dof) {
+                return Err(Error::file(
+                    file,
+                    format!("`{s}` is listed twice in `influenced_dof` {influenced:?}"),
+                ));
+            }
+            dofs.push(dof);
         }
-        return Err(Error::file(
-            file,
-            format!("repeated DOFs in `influenced_dof` {influenced:?}: one body only"),
-        ));
+        all.push((super::body::mode_number(bn, dof), r, k));
     }
-    // Positions of our DOF order in the file's two DOF coordinates.
-    let pos = |list: &[Dof], d: Dof, coord: &str| -> Result<usize> {
-        list.iter().position(|&x| x == d).ok_or_else(|| {
-            Error::file(
-                file,
-                format!("{d} is in `influenced_dof` but not in `{coord}`"),
-            )
-        })
-    };
-    let radiating: Vec<usize> = dofs
-        .iter()
-        .map(|&d| pos(&rad_dofs, d, "radiating_dof"))
-        .collect::<Result<_>>()?;
-    let influenced_at: Vec<usize> = dofs
-        .iter()
-        .map(|&d| pos(&inf_dofs, d, "influenced_dof"))
-        .collect::<Result<_>>()?;
-
+    all.sort_unstable();
+    // The chosen body's modes in our order (all is sorted by mode number: body, then DOF).
+    let lo = super::body::mode_number(number, Dof::Surge);
+    let own: Vec<&(usize, usize, usize)> =
+        all.iter().filter(|m| (lo..lo + 6).contains(&m.0)).collect();
+    dofs.sort();
     Ok(DofIndex {
         dofs,
-        radiating,
-        influenced: influenced_at,
+        radiating: own.iter().map(|m| m.1).collect(),
+        influenced: own.iter().map(|m| m.2).collect(),
+        choice,
+        all,
     })
 }
 
@@ -442,6 +444,13 @@ fn constants(ds: &Dataset<'_>, opts: &LoadOptions) -> Result<(f64, f64, Option<f
 /// `opts.g`, when given, must agree with the file's (the data are dimensional);
 /// `opts.depth` overrides the file's depth only where the file has none.
 pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
+    read_body(path, opts, None)
+}
+
+/// [`read`] of one body of a multi-body dataset (DOFs named `<body>__Heave`, as Capytaine
+/// names a joined body's), by its name or 1-based number, the others held fixed and the
+/// couplings to them dropped (said in a check, [`super::body`]); `None` for a single body.
+pub fn read_body(path: &str, opts: &LoadOptions, body: Option<&str>) -> Result<HydroData> {
     opts.validate()?;
     let file = path;
     let ds = open(path)?;
@@ -451,7 +460,9 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         dofs,
         radiating: ri,
         influenced: ii,
-    } = dof_index(&ds)?;
+        choice,
+        all,
+    } = dof_index(&ds, body)?;
     let n = dofs.len();
     let am = ds.require("added_mass")?;
     let bm = ds.require("radiation_damping")?;
@@ -594,6 +605,23 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     let mass_matrix = mass_var.as_ref().map(c_mat).transpose()?;
 
     let mut notes: Vec<Check> = Vec::new();
+    if let Some(c) = &choice {
+        let na = all.len();
+        let full: Vec<DMatrix<f64>> = rows
+            .iter()
+            .map(|&(_, k)| {
+                DMatrix::from_fn(na, na, |i, j| {
+                    bm.at(&[
+                        ("omega", k),
+                        ("radiating_dof", all[j].1),
+                        ("influenced_dof", all[i].2),
+                    ])
+                })
+            })
+            .collect();
+        let modes: Vec<usize> = all.iter().map(|m| m.0).collect();
+        notes.push(super::body::dropped_check(c, &modes, &full));
+    }
     // What the file does not state is assumed, and said (as for WAMIT's ρ).
     if !ds.has("rho") && opts.rho.is_none() {
         notes.push(Check {

@@ -478,8 +478,8 @@ impl HydroData {
     }
 
     /// [`HydroData::load`] of one body of a multi-body source, by name or 1-based number,
-    /// the others held fixed ([`body`]); `None` as `load`. WAMIT and BEMIO files only: for the other
-    /// readers a choice other than the single body they read is an error.
+    /// the others held fixed ([`body`]); `None` as `load`. Every reader but the built-in buoy's
+    /// (one body: only `1` chooses it) reads multi-body files so.
     pub fn load_body(source: &str, opts: &LoadOptions, body: Option<&str>) -> Result<HydroData> {
         opts.validate()?;
         let format = Format::detect(source)?;
@@ -487,6 +487,9 @@ impl HydroData {
             Format::WamitOut => Some(wamit::read_out_body(source, opts, body)?),
             Format::WamitNumeric => Some(wamit::read_numeric_body(source, opts, body)?),
             Format::Bemio => Some(bemio::read_body(source, opts, body)?),
+            Format::Nemoh => Some(nemoh::read_body(source, opts, body)?),
+            Format::Aqwa => Some(aqwa::read_body(source, opts, body)?),
+            Format::Capytaine => Some(capytaine::read_body(source, opts, body)?),
             _ => None,
         };
         if let Some(h) = body_read {
@@ -498,9 +501,7 @@ impl HydroData {
         {
             return Err(Error::invalid(
                 "device.body",
-                format!(
-                    "`{b}`: choosing one body is implemented for WAMIT files (`.out`, `.1`/`.3`/`.hst`) and BEMIO `.h5`; {source} is read as a single body"
-                ),
+                format!("`{b}`: {source} is one body (give `1` or no `device.body`)"),
             ));
         }
         let h = match format {

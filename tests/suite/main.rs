@@ -20,6 +20,7 @@ mod h5_writer;
 mod hydro;
 mod integrator;
 mod layers;
+mod multi_body;
 mod nemoh_aqwa;
 mod nonlinear_hydrostatics;
 mod predictive_latching;

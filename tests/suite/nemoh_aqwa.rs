@@ -307,9 +307,10 @@ fn malformed_nemoh_runs_give_errors_naming_the_file_and_line() {
         ),
     )
     .unwrap();
+    // Two bodies announced, one described: where body 2's section should start.
     let e = error_of(&dir);
-    assert_at(&e, &cal, 7);
-    assert!(e.contains("multi-body"), "{e}");
+    assert_at(&e, &cal, 26);
+    assert!(e.contains("--- Body 2"), "{e}");
 
     // KH.dat with a row cut short.
     std::fs::write(&cal, &original).unwrap();
@@ -355,11 +356,11 @@ fn malformed_aqwa_databases_give_errors_naming_the_file_and_line() {
     assert_at(&e, &p, 43);
     assert!(e.contains("missing DOF"), "{e}");
 
-    // A second body.
+    // A header numbered 2 first (AQWA 2020 writes one per body, numbered from 1).
     std::fs::write(&p, original.replacen("  1  3  50", "  2  3  50", 1)).unwrap();
     let e = error_of(&p);
     assert_at(&e, &p, 6);
-    assert!(e.contains("single-body"), "{e}");
+    assert!(e.contains("header of body 1 starts with 2"), "{e}");
 
     // Not an AQWA header at all: refused as an unknown kind, saying what is expected.
     std::fs::write(&p, lines[5..].join("\n")).unwrap();

@@ -10,6 +10,16 @@ pub(super) struct CalDof {
     pub(super) line: usize,
 }
 
+/// One body of `Nemoh.cal`: its name (the mesh file's stem) and degrees of freedom.
+#[derive(Debug)]
+pub(super) struct CalBody {
+    pub(super) name: String,
+    pub(super) dofs: Vec<CalDof>,
+}
+
+/// The most bodies a `Nemoh.cal` may list (as for WAMIT: 20 bodies of 6 modes).
+const MAX_BODIES: usize = 20;
+
 /// What is read from `Nemoh.cal`.
 #[derive(Debug)]
 pub(super) struct Cal {
@@ -18,7 +28,8 @@ pub(super) struct Cal {
     /// `None` for deep water (NEMOH's depth 0).
     pub(super) depth: Option<f64>,
     pub(super) depth_line: usize,
-    pub(super) dofs: Vec<CalDof>,
+    /// The bodies in the file's order; the results list their DOFs in this order.
+    pub(super) bodies: Vec<CalBody>,
     /// Number of frequencies and the first and last as ω (rad/s), and the line.
     pub(super) freqs: (usize, f64, f64, usize),
 }
@@ -85,11 +96,18 @@ impl Cursor<'_> {
         Ok((v, line))
     }
 
-    /// Skips a `--- <what>` header line, or errors.
+    /// Skips a `--- <what>` header line (whose text holds `what`'s first word), or errors.
     fn header(&mut self, what: &str) -> Result<()> {
         let line = self.k + 1;
+        let word = what
+            .split_whitespace()
+            .next()
+            .unwrap_or("")
+            .to_ascii_lowercase();
         match self.lines.get(self.k) {
-            Some(s) if s.trim_start().starts_with("---") => {
+            Some(s)
+                if s.trim_start().starts_with("---") && s.to_ascii_lowercase().contains(&word) =>
+            {
                 self.k += 1;
                 Ok(())
             }
@@ -192,50 +210,16 @@ pub(super) fn parse_cal(file: &str, text: &str) -> Result<Cal> {
     cur.next(2, "the wave measurement point XEFF YEFF")?;
     cur.header("Description of floating bodies")?;
     let (v, l) = cur.next(1, "the number of bodies")?;
-    if v[0] != 1.0 {
+    if !((1.0..=MAX_BODIES as f64).contains(&v[0]) && v[0].fract() == 0.0) {
         return Err(Error::parse(
             file,
             l,
-            format!(
-                "{} bodies: only single-body NEMOH runs are read (multi-body runs are not supported)",
-                v[0]
-            ),
+            format!("{} bodies: expected a count from 1 to {MAX_BODIES}", v[0]),
         ));
     }
-    cur.header("Body 1")?;
-    cur.k += 1; // the mesh file's name
-    cur.next(2, "the number of points and panels of the mesh")?;
-    let dofs = cur.dof_list("degrees of freedom")?;
-    let forces = cur.dof_list("generalised forces")?;
-    if forces.len() != dofs.len()
-        || forces
-            .iter()
-            .zip(&dofs)
-            .any(|(f, d)| f.dof != d.dof || (d.dof.is_rotation() && f.point != d.point))
-    {
-        let at = forces.first().map_or(cur.k, |f| f.line);
-        return Err(Error::parse(
-            file,
-            at,
-            format!(
-                "the generalised forces ({:?}) are not the forces of the degrees of freedom ({:?}, same rotation points): only such runs are read",
-                forces.iter().map(|f| f.dof).collect::<Vec<_>>(),
-                dofs.iter().map(|d| d.dof).collect::<Vec<_>>()
-            ),
-        ));
-    }
-    let mut sorted: Vec<Dof> = dofs.iter().map(|d| d.dof).collect();
-    sorted.sort();
-    sorted.dedup();
-    if sorted.len() != dofs.len() {
-        return Err(Error::parse(
-            file,
-            dofs[0].line,
-            "a degree of freedom is listed twice",
-        ));
-    }
-    let (v, _) = cur.next(1, "the number of lines of additional information")?;
-    cur.k += v[0].max(0.0) as usize;
+    let bodies = (1..=v[0] as usize)
+        .map(|k| body(&mut cur, k))
+        .collect::<Result<Vec<_>>>()?;
     cur.header("Load cases to be solved")?;
     let (v, l) = cur.next(
         3,
@@ -271,7 +255,56 @@ pub(super) fn parse_cal(file: &str, text: &str) -> Result<Cal> {
         g,
         depth,
         depth_line,
-        dofs,
+        bodies,
         freqs: (n as usize, w0.min(w1), w0.max(w1), l),
     })
+}
+
+/// Body `k`'s section: `--- Body k ---`, its mesh file, its points and panels, its degrees of
+/// freedom and generalised forces (the same, at the same rotation points), and the lines of
+/// additional information.
+fn body(cur: &mut Cursor<'_>, k: usize) -> Result<CalBody> {
+    let file = cur.file;
+    cur.header(&format!("Body {k}"))?;
+    let mesh = cur.lines.get(cur.k).map_or("", |l| l.trim());
+    let mesh = mesh.split(['!', ' ', '\t']).next().unwrap_or("");
+    // `mesh\sphere.dat` (NEMOH runs on Windows) or `mesh/sphere.dat`: the stem, `sphere`.
+    let base = mesh.rsplit(['/', '\\']).next().unwrap_or(mesh);
+    let name = std::path::Path::new(base)
+        .file_stem()
+        .map_or_else(|| format!("body{k}"), |s| s.to_string_lossy().into_owned());
+    cur.k += 1;
+    cur.next(2, "the number of points and panels of the mesh")?;
+    let dofs = cur.dof_list("degrees of freedom")?;
+    let forces = cur.dof_list("generalised forces")?;
+    if forces.len() != dofs.len()
+        || forces
+            .iter()
+            .zip(&dofs)
+            .any(|(f, d)| f.dof != d.dof || (d.dof.is_rotation() && f.point != d.point))
+    {
+        let at = forces.first().map_or(cur.k, |f| f.line);
+        return Err(Error::parse(
+            file,
+            at,
+            format!(
+                "the generalised forces ({:?}) are not the forces of the degrees of freedom ({:?}, same rotation points): only such runs are read",
+                forces.iter().map(|f| f.dof).collect::<Vec<_>>(),
+                dofs.iter().map(|d| d.dof).collect::<Vec<_>>()
+            ),
+        ));
+    }
+    let mut sorted: Vec<Dof> = dofs.iter().map(|d| d.dof).collect();
+    sorted.sort();
+    sorted.dedup();
+    if sorted.len() != dofs.len() {
+        return Err(Error::parse(
+            file,
+            dofs[0].line,
+            "a degree of freedom is listed twice",
+        ));
+    }
+    let (v, _) = cur.next(1, "the number of lines of additional information")?;
+    cur.k += v[0].max(0.0) as usize;
+    Ok(CalBody { name, dofs })
 }

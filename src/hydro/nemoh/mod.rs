@@ -102,7 +102,17 @@ struct Radiation {
 }
 
 fn read_radiation(results: &Path, cal: &Cal, cal_file: &str) -> Result<Radiation> {
-    let n = cal.dofs.len();
+    // Every body's DOFs in the file's order: body k's start at offsets[k − 1].
+    let offsets: Vec<usize> = cal
+        .bodies
+        .iter()
+        .scan(0, |o, b| {
+            let at = *o;
+            *o += b.dofs.len();
+            Some(at)
+        })
+        .collect();
+    let n: usize = cal.bodies.iter().map(|b| b.dofs.len()).sum();
     let rad_path = results.join("RadiationCoefficients.tec");
     let rad_file = rad_path.display().to_string();
     let rad = parse_tec(&rad_file, &read_text(&rad_path)?)?;
@@ -152,20 +162,28 @@ fn read_radiation(results: &Path, cal: &Cal, cal_file: &str) -> Result<Radiation
     let mut seen = vec![false; n];
     for z in &rad.zones {
         let (body, j) = motion_of(z, &rad_file)?;
-        if body != 1 {
+        let Some(nb) = body.checked_sub(1).and_then(|b| cal.bodies.get(b)) else {
             return Err(Error::parse(
                 &rad_file,
                 z.line,
-                format!("body {body}: multi-body results are not supported"),
+                format!(
+                    "body {body}, but {cal_file} lists {} bod{}: not this run's file",
+                    cal.bodies.len(),
+                    if cal.bodies.len() == 1 { "y" } else { "ies" }
+                ),
             ));
-        }
-        if !(1..=n).contains(&j) || std::mem::replace(&mut seen[j - 1], true) {
+        };
+        let nj = nb.dofs.len();
+        if !(1..=nj).contains(&j) || std::mem::replace(&mut seen[offsets[body - 1] + j - 1], true) {
             return Err(Error::parse(
                 &rad_file,
                 z.line,
-                format!("DoF {j}: expected each of 1…{n} once (the DOFs of {cal_file})"),
+                format!(
+                    "DoF {j} of body {body}: expected each of 1…{nj} once (the DOFs of body {body} in {cal_file})"
+                ),
             ));
         }
+        let j = offsets[body - 1] + j;
         same_frequencies(
             &zone_omega(z, rad.unit, &rad_file)?,
             &omega_file,
@@ -285,6 +303,14 @@ fn read_forces(
 /// `opts.rho` and `opts.g`, when given, must agree with `Nemoh.cal` (the results
 /// are dimensional), as must `opts.depth`.
 pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
+    read_body(path, opts, None)
+}
+
+/// [`read`] of one body (the stem of its mesh file in `Nemoh.cal`, or its 1-based number)
+/// of a multi-body run, the others held fixed and the couplings to them dropped (said in a
+/// check, [`super::body`]); `None` for a single-body run. Body k's hydrostatics are the mesh
+/// folder's `KH_<k−1>.dat` and `Hydrostatics_<k−1>.dat` (NEMOH's names for several bodies).
+pub fn read_body(path: &str, opts: &LoadOptions, body: Option<&str>) -> Result<HydroData> {
     opts.validate()?;
     let dir = run_folder(path);
     let cal_path = if Path::new(path).is_file() {
@@ -300,9 +326,19 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     }
     let cal_file = cal_path.display().to_string();
     let cal = parse_cal(&cal_file, &read_text(&cal_path)?)?;
+    let nb = cal.bodies.len();
+    let names: Vec<String> = cal.bodies.iter().map(|b| b.name.clone()).collect();
+    let choice = super::body::choose(body, nb, &names, &cal_file, 6 * nb, true)?;
     let results = subfolder(&dir, &["Results", "results"], "results")?;
     let mesh = subfolder(&dir, &["Mesh", "mesh"], "mesh")?;
-    let n = cal.dofs.len();
+    // Every body's DOFs, in the order of the results' rows and columns.
+    let all: Vec<(usize, &CalDof)> = cal
+        .bodies
+        .iter()
+        .enumerate()
+        .flat_map(|(k, b)| b.dofs.iter().map(move |d| (k + 1, d)))
+        .collect();
+    let n_all = all.len();
 
     let Radiation {
         file: rad_file,
@@ -317,17 +353,25 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
         let p = results.join(name);
         if p.is_file() {
             let f = p.display().to_string();
-            let blocks = parse_per_frequency(&f, &read_text(&p)?, n)?;
+            let blocks = parse_per_frequency(&f, &read_text(&p)?, n_all)?;
             notes.push(repeat_check(name, what, &blocks, &omega_file, tec, &f)?);
         }
     }
 
-    let (x, heading, fk) = read_excitation(&results, n, &omega_file, &rad_file, &cal_file, opts)?;
-    // Hydrostatics: KH.dat is 6×6 whatever the DOFs.
-    let kh_path = mesh.join("KH.dat");
+    let (x, heading, fk) =
+        read_excitation(&results, n_all, &omega_file, &rad_file, &cal_file, opts)?;
+    // The body read: the only one, or the one chosen.
+    let number = choice.as_ref().map_or(1, |c| c.number);
+    let suffix = if nb == 1 {
+        String::new()
+    } else {
+        format!("_{}", number - 1)
+    };
+    // Hydrostatics: KH.dat (KH_<k−1>.dat of body k of several) is 6×6 whatever the DOFs.
+    let kh_path = mesh.join(format!("KH{suffix}.dat"));
     let kh_file = kh_path.display().to_string();
     let kh = parse_kh(&kh_file, &read_text(&kh_path)?)?;
-    let hs_path = mesh.join("Hydrostatics.dat");
+    let hs_path = mesh.join(format!("Hydrostatics{suffix}.dat"));
     let volume = if hs_path.is_file() {
         Some(parse_displacement(
             &hs_path.display().to_string(),
@@ -341,9 +385,10 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     let g = file_value(opts.g, cal.g.0, "g", &cal_file, cal.g.1)?;
     check_depth(opts.depth, cal.depth, &cal_file, cal.depth_line)?;
 
-    // Sort the DOFs into WAMIT order and the frequencies ascending.
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by_key(|&i| cal.dofs[i].dof);
+    // The body's DOFs in WAMIT order (positions in the results), the frequencies ascending.
+    let mut order: Vec<usize> = (0..n_all).filter(|&i| all[i].0 == number).collect();
+    order.sort_by_key(|&i| all[i].1.dof);
+    let n = order.len();
     let mut rows: Vec<usize> = (0..nw).collect();
     rows.sort_by(|&p, &q| omega_file[p].total_cmp(&omega_file[q]));
     let omega: Vec<f64> = rows.iter().map(|&k| omega_file[k]).collect();
@@ -363,11 +408,19 @@ pub fn read(path: &str, opts: &LoadOptions) -> Result<HydroData> {
     };
     let excitation = sorted(&x);
     let froude_krylov = fk.as_deref().map(sorted);
-    let dofs: Vec<Dof> = order.iter().map(|&i| cal.dofs[i].dof).collect();
+    let dofs: Vec<Dof> = order.iter().map(|&i| all[i].1.dof).collect();
     let hydrostatic = DMatrix::from_fn(n, n, |r, c| kh[(dofs[r].wamit() - 1, dofs[c].wamit() - 1)]);
 
     let (ainf, detail) = checks::estimate_added_mass_inf(&omega, &added)?;
     notes.insert(0, checks::ainf_estimated_check(detail));
+    if let Some(c) = &choice {
+        // Modes numbered as WAMIT's, 6 per body, for the size of the couplings dropped.
+        let modes: Vec<usize> = all
+            .iter()
+            .map(|(k, d)| super::body::mode_number(*k, d.dof))
+            .collect();
+        notes.push(super::body::dropped_check(c, &modes, &b));
+    }
     let name = dir
         .canonicalize()
         .ok()
@@ -411,9 +464,9 @@ mod tests {
         let c = parse_cal("Nemoh.cal", CAL).unwrap();
         assert_eq!(c.rho.0, 1000.0);
         assert_eq!(c.depth, None, "depth 0 is deep water");
-        let d: Vec<Dof> = c.dofs.iter().map(|d| d.dof).collect();
+        let d: Vec<Dof> = c.bodies[0].dofs.iter().map(|d| d.dof).collect();
         assert_eq!(d, vec![Dof::Heave, Dof::Pitch]);
-        assert_eq!(c.dofs[1].point, [0.0, 0.0, -1.0]);
+        assert_eq!(c.bodies[0].dofs[1].point, [0.0, 0.0, -1.0]);
         assert_eq!(c.freqs.0, 2);
     }
 
@@ -426,13 +479,28 @@ mod tests {
     }
 
     #[test]
-    fn a_second_body_is_refused_at_its_line() {
+    fn a_second_body_the_file_does_not_describe_is_an_error_at_the_line_where_it_should_be() {
         let t = CAL.replace("1 ! Number of bodies", "2 ! Number of bodies");
         let e = parse_cal("Nemoh.cal", &t).unwrap_err().to_string();
         assert!(
-            e.starts_with("Nemoh.cal:7:") && e.contains("multi-body"),
+            e.starts_with("Nemoh.cal:18:") && e.contains("--- Body 2"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn two_bodies_are_read_with_their_mesh_names_and_dofs() {
+        let body1 = "--- Body 1 ---\nmesh.dat\n10 5\n2\n1 0. 0. 1. 0. 0. 0.\n2 0. 1. 0. 0. 0. -1.\n2\n1 0. 0. 1. 0. 0. 0.\n2 0. 1. 0. 0. 0. -1.\n0\n";
+        let body2 = "--- Body 2 ---\nspar.dat ! Name of mesh file\n10 5\n1\n1 0. 0. 1. 0. 0. 0.\n1\n1 0. 0. 1. 0. 0. 0.\n0\n";
+        let t = CAL
+            .replace("1 ! Number of bodies", "2 ! Number of bodies")
+            .replace(body1, &format!("{body1}{body2}"));
+        let c = parse_cal("Nemoh.cal", &t).unwrap();
+        let names: Vec<&str> = c.bodies.iter().map(|b| b.name.as_str()).collect();
+        assert_eq!(names, ["mesh", "spar"]);
+        assert_eq!(c.bodies[1].dofs.len(), 1);
+        assert_eq!(c.bodies[1].dofs[0].dof, Dof::Heave);
+        assert_eq!(c.freqs.0, 2);
     }
 
     #[test]

@@ -13,7 +13,12 @@ pub(super) fn parse_per_frequency(
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty());
     let count = match lines.next() {
-        Some((_, l)) if l.to_ascii_lowercase().contains("frequenc") => {
+        // NEMOH 3 writes `Nb de frequency : N`, NEMOH 2 `Nb de periode : N` (of frequencies).
+        Some((_, l))
+            if ["frequenc", "period"]
+                .iter()
+                .any(|w| l.to_ascii_lowercase().contains(w)) =>
+        {
             let t = l.rsplit(':').next().unwrap_or("").trim();
             t.parse::<usize>().map_err(|_| {
                 Error::parse(file, 1, format!("`{t}` is not a number of frequencies"))
@@ -23,11 +28,11 @@ pub(super) fn parse_per_frequency(
             return Err(Error::parse(
                 file,
                 1,
-                "expected `Nb de frequency : N` (not a NEMOH 3 CA.dat/CM.dat?)",
+                "expected `Nb de frequency : N` (not a NEMOH CA.dat/CM.dat?)",
             ));
         }
     };
-    let mut out = Vec::with_capacity(count);
+    let mut out = Vec::with_capacity(count.min(crate::hydro::MAX_FREQUENCIES));
     for _ in 0..count {
         let (k, l) = lines.next().ok_or_else(|| {
             Error::file(
@@ -41,25 +46,28 @@ pub(super) fn parse_per_frequency(
         let w = num(l.trim(), file, k + 1, "a frequency in rad/s")?;
         let mut m = DMatrix::zeros(n, n);
         for r in 0..n {
-            let (k, l) = lines.next().ok_or_else(|| {
-                Error::file(
-                    file,
-                    format!("ends inside the matrix at ω = {w} (truncated?)"),
-                )
-            })?;
-            let v: Vec<f64> = l
-                .split_whitespace()
-                .map(|t| num(t, file, k + 1, "a coefficient"))
-                .collect::<Result<_>>()?;
-            if v.len() != n {
-                return Err(Error::parse(
-                    file,
-                    k + 1,
-                    format!(
-                        "expected {n} values (one per DOF), found {}: a missing DOF?",
-                        v.len()
-                    ),
-                ));
+            // A row of n values, on one line (NEMOH 3) or wrapped six to a line (NEMOH 2).
+            let mut v: Vec<f64> = Vec::with_capacity(n);
+            while v.len() < n {
+                let (k, l) = lines.next().ok_or_else(|| {
+                    Error::file(
+                        file,
+                        format!("ends inside the matrix at ω = {w} (truncated?)"),
+                    )
+                })?;
+                for t in l.split_whitespace() {
+                    v.push(num(t, file, k + 1, "a coefficient")?);
+                }
+                if v.len() > n || (v.len() < n && v.len() % 6 != 0) {
+                    return Err(Error::parse(
+                        file,
+                        k + 1,
+                        format!(
+                            "expected {n} values (one per DOF), found {}: a missing DOF?",
+                            v.len()
+                        ),
+                    ));
+                }
             }
             for (c, x) in v.into_iter().enumerate() {
                 m[(r, c)] = x;

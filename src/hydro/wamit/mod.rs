@@ -214,14 +214,15 @@ fn choose_heading(raw: &Raw, want: f64) -> Result<f64> {
     Ok(heading)
 }
 
-/// Dimensionalises and orders the raw blocks (model.md section 2).
+/// Dimensionalises and orders the raw blocks (model.md section 2); also 6(b − 1) for the body
+/// b read (0 for a single body), which its files' other mode numbers are offset by.
 fn assemble(
     name: &str,
     source: &str,
     raw: Raw,
     opts: &LoadOptions,
     body: Option<&str>,
-) -> Result<HydroData> {
+) -> Result<(HydroData, usize)> {
     let ulen = reconcile(opts.ulen, raw.ulen, 1.0, "ulen", &raw.rad_file)?;
     let g = reconcile(opts.g, raw.g, DEFAULT_G, "g", &raw.rad_file)?;
     let rho = match raw.rho {
@@ -450,5 +451,5 @@ fn assemble(
         opts.rho.is_some(),
     ));
     checks::run(&mut h)?;
-    Ok(h)
+    Ok((h, offset))
 }

@@ -168,10 +168,12 @@ pub fn parse_numeric(
         None,
         None,
     )
+    .map(|(h, _)| h)
 }
 
 /// [`parse_numeric`] with the files' own names, the dataset's `(name, source)`, a HAMS
-/// control file's reading of the first column and the body chosen.
+/// control file's reading of the first column and the body chosen; also the offset of that
+/// body's mode numbers (`assemble`'s).
 pub(super) fn parse_numeric_named(
     (name, source): (&str, &str),
     one: (&str, &str),
@@ -180,7 +182,7 @@ pub(super) fn parse_numeric_named(
     opts: &LoadOptions,
     hams: Option<&crate::hydro::hams::Control>,
     body: Option<&str>,
-) -> Result<HydroData> {
+) -> Result<(HydroData, usize)> {
     opts.validate()?;
     let mut raw = Raw {
         rad_file: one.0.to_string(),
@@ -301,7 +303,7 @@ pub fn read_numeric_body(path: &str, opts: &LoadOptions, body: Option<&str>) -> 
         crate::hydro::check_depth(opts.depth, ctl.depth, &ctl.file, ctl.depth_line)?;
         opts.depth = Some(ctl.depth.unwrap_or(f64::INFINITY));
     }
-    let mut h = parse_numeric_named(
+    let (mut h, offset) = parse_numeric_named(
         (&name, &stem.display().to_string()),
         (&f1, &t1),
         (&f3, &t3),
@@ -310,31 +312,37 @@ pub fn read_numeric_body(path: &str, opts: &LoadOptions, body: Option<&str>) -> 
         hams.as_ref(),
         body,
     )?;
-    // The Froude–Krylov part beside the excitation, for a single body (its modes 1–6).
+    // The Froude–Krylov part beside the excitation: the body's modes (offset + 1 … offset + 6).
     let ffk = file("3fk");
-    if body.is_none() && std::path::Path::new(&ffk).is_file() {
+    if std::path::Path::new(&ffk).is_file() {
         let ulen = opts.ulen.unwrap_or(1.0);
-        h.froude_krylov = Some(froude_krylov(&h, &ffk, &read(&ffk)?, ulen)?);
+        h.froude_krylov = Some(froude_krylov(&h, &ffk, &read(&ffk)?, ulen, offset)?);
     }
     Ok(h)
 }
 
-/// A `.3fk` file (the `.3` layout) at the frequencies and heading of `h`, dimensional.
+/// A `.3fk` file (the `.3` layout) at the frequencies and heading of `h`, dimensional: the
+/// modes of `h` are the file's `offset + 1 …` (`offset` 6(b − 1) for body b of several).
 pub(super) fn froude_krylov(
     h: &HydroData,
     file: &str,
     text: &str,
     ulen: f64,
+    offset: usize,
 ) -> Result<Vec<DVector<Complex64>>> {
     let blocks = parse_three(file, text)?;
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(1.0);
+    // The period printed with 6 digits (RM3's `.3fk` has 314.159 for the `.1` file's 314.1593):
+    // the nearest of the heading's within 1e-5.
+    let near = |p: f64, per: f64| (p - per).abs() <= 1e-5 * per;
     h.omega
         .iter()
         .map(|&w| {
             let per = TAU / w;
             let blk = blocks
                 .iter()
-                .find(|b| close(b.per, per) && close(b.heading, h.heading_deg))
+                .filter(|b| near(b.per, per) && close(b.heading, h.heading_deg))
+                .min_by(|a, b| (a.per - per).abs().total_cmp(&(b.per - per).abs()))
                 .ok_or_else(|| {
                     Error::file(
                         file,
@@ -346,11 +354,11 @@ pub(super) fn froude_krylov(
                 })?;
             let mut v = DVector::from_element(h.n_dofs(), Complex64::new(0.0, 0.0));
             for (r, d) in h.dofs.iter().enumerate() {
-                let i = d.wamit();
+                let i = d.wamit() + offset;
                 let x = blk.x.get(&i).ok_or_else(|| {
                     Error::parse(file, blk.line, format!("missing mode {i} at PER = {per} s"))
                 })?;
-                v[r] = x * (h.rho * h.g * ulen.powi(2 + rot(i)));
+                v[r] = x * (h.rho * h.g * ulen.powi(2 + rot(d.wamit())));
             }
             Ok(v)
         })

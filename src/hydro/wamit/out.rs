@@ -381,5 +381,5 @@ pub fn parse_out_body(
             "no hydrostatic coefficients (`C(3,3),C(3,4),C(3,5):`): truncated or not a WAMIT .out report",
         ));
     }
-    assemble(name, file, raw, opts, body)
+    assemble(name, file, raw, opts, body).map(|(h, _)| h)
 }
