@@ -58,7 +58,7 @@ pub(super) fn parse_per_frequency(
                 for t in l.split_whitespace() {
                     v.push(num(t, file, k + 1, "a coefficient")?);
                 }
-                if v.len() > n || (v.len() < n && v.len() % 6 != 0) {
+                if v.len() > n || (v.len() < n && !v.len().is_multiple_of(6)) {
                     return Err(Error::parse(
                         file,
                         k + 1,
