@@ -11,8 +11,8 @@
 //!
 //! Read, from the folder holding `Nemoh.cal`:
 //! - `Nemoh.cal`: ρ (line 2), g (line 3), the depth (line 4, 0 for deep water),
-//!   the number of bodies (one is read), the body's degrees of freedom and
-//!   generalised forces (`1 nx ny nz x y z` a translation along n, `2 …` a
+//!   the bodies (one is read: the only one, or the one chosen, [`read_body`]), each body's
+//!   degrees of freedom and generalised forces (`1 nx ny nz x y z` a translation along n, `2 …` a
 //!   rotation about the axis n through (x, y, z)), and the frequency line
 //!   (NEMOH 2: `N min max` in rad/s; NEMOH 3: `type N min max`, type 1 rad/s,
 //!   2 Hz, 3 s), used to check the results are of this run.
@@ -23,7 +23,8 @@
 //!   The frequency column's unit is read from the `VARIABLES` header
 //!   (`w (rad/s)`, `f (Hz)` or `T (s)`).
 //! - `Mesh/` (NEMOH 3: `mesh/`): `KH.dat` (the 6×6 hydrostatic stiffness) and,
-//!   when present, `Hydrostatics.dat` (`Displacement = V`, m³).
+//!   when present, `Hydrostatics.dat` (`Displacement = V`, m³); of body k of several,
+//!   `KH_<k−1>.dat` and `Hydrostatics_<k−1>.dat`.
 //!
 //! Conventions (model.md section 2): NEMOH's values are dimensional (kg, kg/s,
 //! N/m, N per metre of wave amplitude, moments in N·m, angles in rad) with the ρ
