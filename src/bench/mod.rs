@@ -6,10 +6,12 @@
 //! wecstudy::bench::nonlinear::run().unwrap(); // the same case with nonlinear hydrostatics
 //! wecstudy::bench::pto::run().unwrap();   // 1200 s with the thesis PTO
 //! wecstudy::bench::sweep::run().unwrap(); // the north-sea study, 1 and 2 threads
+//! wecstudy::bench::predictive::run().unwrap(); // the bound's and predictive latching's cost
 //! ```
 
 pub mod core;
 pub mod nonlinear;
+pub mod predictive;
 pub mod pto;
 pub mod sweep;
 pub mod waves;

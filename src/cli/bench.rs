@@ -3,7 +3,7 @@
 /// Arguments of `wecstudy bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Which benchmark: `waves`, `core`, `nonlinear`, `pto`, `sweep`.
+    /// Which benchmark: `waves`, `core`, `nonlinear`, `pto`, `sweep`, `predictive`.
     pub name: String,
 }
 
@@ -15,8 +15,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "nonlinear" => crate::bench::nonlinear::run(),
         "pto" => crate::bench::pto::run(),
         "sweep" => crate::bench::sweep::run(),
+        "predictive" => crate::bench::predictive::run(),
         other => anyhow::bail!(
-            "unknown benchmark `{other}` (available: waves, core, nonlinear, pto, sweep)"
+            "unknown benchmark `{other}` (available: waves, core, nonlinear, pto, sweep, predictive)"
         ),
     }
 }

@@ -16,7 +16,10 @@
 //! stroke's direction (velocity in phase with the force) — and so on to the horizon. The
 //! value of a candidate is the better of the two: the damper's work B∫q̇² over the horizon
 //! plus the mechanical energy ½(M+A∞)q̇² + ½(C+K)q² left at its end. The best candidate is refined between grid points by a parabola through it
-//! and its neighbours.
+//! and its neighbours. A horizon that reaches the end of the run's averaging window
+//! ([`Planner::with_end`]) is cut there and values no energy left at its end: no work after
+//! the window counts, and beyond the record the excitation is not defined (held at its last
+//! value, a stored ½(C+K)q² would otherwise make holding to the end look best).
 //!
 //! ```
 //! use nalgebra::{DMatrix, DVector};
@@ -191,11 +194,16 @@ pub struct PlannerSettings {
     pub window_s: f64,
     /// The Kalman filter's measurement-noise variance, relative to the signal's variance.
     pub noise: f64,
+    /// The AR model is refitted on the past window when it is this old, s (0: at every
+    /// latch); between refits each forecast runs the last fit on the newest samples.
+    pub refit_s: f64,
 }
 
 impl PlannerSettings {
     /// Settings scaled to a wave period `t`: horizon `horizon_periods` t, grid t /
-    /// `steps_per_period`, AR samples t/12, order 12, a 30 t window, noise 1e-3.
+    /// `steps_per_period`, AR samples t/12, order 12, a 30 t window refitted once a period
+    /// for AR (about every other latch; tested: the forecast's goodness of fit moves < 0.005)
+    /// and at every latch for Kalman (once a period costs it 0.007 of goodness of fit), noise 1e-3.
     pub fn for_period(
         predictor: PredictorKind,
         t: f64,
@@ -210,6 +218,48 @@ impl PlannerSettings {
             order: 12,
             window_s: 30.0 * t,
             noise: 1e-3,
+            refit_s: if predictor == PredictorKind::Kalman {
+                0.0
+            } else {
+                t
+            },
+        }
+    }
+}
+
+/// A recorded latching schedule (latch times and holds), replayed with every hold shifted
+/// by `offset`: a latch within `tol` of a recorded one is held as long plus the offset, any
+/// other is declined (the buoy stays free). The bound's polish pass runs these on the
+/// simulated system itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Replay {
+    /// Latch times, s, ascending.
+    pub starts: Vec<f64>,
+    /// Their holds, s.
+    pub holds: Vec<f64>,
+    /// Added to every hold, s.
+    pub offset: f64,
+    /// Largest distance from a recorded latch that still matches it, s.
+    pub tol: f64,
+}
+
+impl Replay {
+    /// The hold for a latch at `t`, s (0: decline).
+    pub fn hold_at(&self, t: f64) -> f64 {
+        let i = self.starts.partition_point(|&s| s < t);
+        let near = [i.checked_sub(1), (i < self.starts.len()).then_some(i)]
+            .into_iter()
+            .flatten()
+            .min_by(|&a, &b| {
+                (self.starts[a] - t)
+                    .abs()
+                    .total_cmp(&(self.starts[b] - t).abs())
+            });
+        match near {
+            Some(k) if (self.starts[k] - t).abs() <= self.tol => {
+                (self.holds[k] + self.offset).max(0.0)
+            }
+            _ => 0.0,
         }
     }
 }
@@ -241,6 +291,13 @@ pub struct Planner {
     release_down: Vec<usize>,
     /// A quarter of the model's natural period, in grid steps.
     lead: usize,
+    /// The end of the run's averaging window, s: no work after it counts, so a horizon that
+    /// reaches it is cut there and values no energy left at its end (`INFINITY`: no end).
+    end_s: f64,
+    /// The last AR fit and the time it was made at.
+    fit: Option<(ArModel, f64)>,
+    /// A recorded schedule to replay instead of planning (the bound's polish pass).
+    replay: Option<Replay>,
     /// Number of releases planned.
     pub decisions: usize,
 }
@@ -332,8 +389,24 @@ impl Planner {
                 .round() as usize,
             x: vec![0.0; d],
             xn: vec![0.0; d],
+            end_s: f64::INFINITY,
+            fit: None,
+            replay: None,
             decisions: 0,
         })
+    }
+
+    /// The same planner, told that the run's averaging window ends at `end_s` (module docs:
+    /// the end of the record).
+    pub fn with_end(mut self, end_s: f64) -> Planner {
+        self.end_s = end_s;
+        self
+    }
+
+    /// The same planner replaying `replay` instead of planning.
+    pub fn with_replay(mut self, replay: Replay) -> Planner {
+        self.replay = Some(replay);
+        self
     }
 
     /// The settings.
@@ -352,9 +425,15 @@ impl Planner {
     /// [`PredictorKind::Perfect`], which reads the future.
     pub fn plan(&mut self, t0: f64, x0: &[f64], force: &dyn Fn(f64) -> f64) -> f64 {
         self.decisions += 1;
+        if let Some(r) = &self.replay {
+            return r.hold_at(t0);
+        }
         self.fill_forecast(t0, force);
-        self.fill_base_policy();
-        let (d, n) = (self.d, self.steps);
+        let (d, n) = (self.d, self.horizon_steps(t0));
+        if n < 2 {
+            return 0.0;
+        }
+        self.fill_base_policy(n);
         // Held states: q, q̇ frozen, z decaying.
         self.held[..d].copy_from_slice(&x0[..d]);
         self.held[1] = 0.0;
@@ -365,11 +444,12 @@ impl Planner {
             b[1] = 0.0;
             matvec(&self.phi_h, &prev[2..d], &mut b[2..d]);
         }
+        let terminal = n == self.steps;
         for j in 0..n {
-            self.values[j] = self.value_of(j as f64);
+            self.values[j] = self.value_of(j as f64, n, terminal);
         }
         let (mut best, mut bv) = (0, f64::NEG_INFINITY);
-        for (j, &v) in self.values.iter().enumerate() {
+        for (j, &v) in self.values[..n].iter().enumerate() {
             if v > bv {
                 (best, bv) = (j, v);
             }
@@ -385,16 +465,27 @@ impl Planner {
         ((best as f64 + frac) * self.settings.dt_s).max(0.0)
     }
 
-    /// The value of holding `j` steps now, with the better of the two continuations
-    /// (module docs).
-    fn value_of(&mut self, j: f64) -> f64 {
-        self.rollout(j, false).max(self.rollout(j, true))
+    /// The planning steps from `t0`: the horizon, cut at the window's end.
+    fn horizon_steps(&self, t0: f64) -> usize {
+        let left = ((self.end_s - t0) / self.settings.dt_s).floor();
+        if left < self.steps as f64 {
+            left.max(0.0) as usize
+        } else {
+            self.steps
+        }
     }
 
-    /// The value of holding `hold` steps now, each later latch inside the horizon held as
+    /// The value of holding `j` steps now over `n` steps, with the better of the two
+    /// continuations (module docs); the energy left at the end counts when `terminal`.
+    fn value_of(&mut self, j: f64, n: usize, terminal: bool) -> f64 {
+        self.rollout(j, false, n, terminal)
+            .max(self.rollout(j, true, n, terminal))
+    }
+
+    /// The value of holding `hold` steps now, each later latch inside the `n` steps held as
     /// long (`same`, to ±Δ/2) or released by the base policy ([`Planner::fill_base_policy`]).
-    fn rollout(&mut self, hold: f64, same: bool) -> f64 {
-        let (d, n) = (self.d, self.steps);
+    fn rollout(&mut self, hold: f64, same: bool, n: usize, terminal: bool) -> f64 {
+        let d = self.d;
         let dt = self.settings.dt_s;
         let mut x = std::mem::take(&mut self.x);
         let mut xn = std::mem::take(&mut self.xn);
@@ -441,7 +532,8 @@ impl Planner {
             }
             std::mem::swap(&mut x, &mut xn);
         }
-        let v = energy + 0.5 * self.mass * x[1] * x[1] + 0.5 * self.stiffness * x[0] * x[0];
+        let left = 0.5 * self.mass * x[1] * x[1] + 0.5 * self.stiffness * x[0] * x[0];
+        let v = energy + if terminal { left } else { 0.0 };
         self.x = x;
         self.xn = xn;
         v
@@ -450,9 +542,8 @@ impl Planner {
     /// For each step k, where the base policy releases a stroke latched at k: `lead` steps
     /// before the next peak of the forecast force in the stroke's direction (at once when
     /// that is already past; at the horizon when no peak is left).
-    fn fill_base_policy(&mut self) {
-        let n = self.steps;
-        let f = &self.forecast;
+    fn fill_base_policy(&mut self, n: usize) {
+        let f = &self.forecast[..n];
         for (sign, out) in [(1.0, &mut self.release_up), (-1.0, &mut self.release_down)] {
             let mut next = n;
             for k in (0..n).rev() {
@@ -487,18 +578,35 @@ impl Planner {
             return;
         }
         // Past samples at t0 − iΔs, i ≥ 0, from t = 0 on, oldest first: causal by construction.
-        let m = ((s.window_s / s.sample_s).floor() as usize)
-            .min((t0 / s.sample_s).floor() as usize + 1);
+        // The whole window when the fit is refreshed, else only the newest the forecast reads.
+        let available = (t0 / s.sample_s).floor() as usize + 1;
+        let window = ((s.window_s / s.sample_s).floor() as usize).min(available);
+        let stale = match &self.fit {
+            Some((_, at)) => t0 - at >= s.refit_s || t0 < *at,
+            None => true,
+        };
+        let tail = match s.predictor {
+            PredictorKind::Kalman => 4 * s.order,
+            _ => s.order,
+        };
+        let m = if stale {
+            window
+        } else {
+            window.min(tail.max(2))
+        };
         let past: Vec<f64> = (0..m)
             .map(|i| force(t0 - (m - 1 - i) as f64 * s.sample_s))
             .collect();
+        if stale {
+            self.fit = ArModel::fit(&past, s.order).map(|ar| (ar, t0));
+        }
         let ahead = ((self.steps as f64 * dt) / s.sample_s).ceil() as usize + 3;
-        let fc = match ArModel::fit(&past, s.order) {
+        let fc = match &self.fit {
             None => vec![0.0; ahead],
-            Some(ar) => match s.predictor {
+            Some((ar, _)) => match s.predictor {
                 PredictorKind::Kalman => {
-                    let var = past.iter().map(|v| v * v).sum::<f64>() / m as f64;
-                    let tail = &past[past.len().saturating_sub(4 * s.order)..];
+                    let var = past.iter().map(|v| v * v).sum::<f64>() / m.max(1) as f64;
+                    let tail = &past[past.len().saturating_sub(tail)..];
                     ar.kalman_forecast(tail, s.noise * var, ahead)
                 }
                 _ => ar.forecast(&past, ahead),

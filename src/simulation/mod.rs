@@ -9,6 +9,7 @@
 //! assert!(dev.validate().is_ok() && sim.validate().is_ok());
 //! ```
 
+pub mod bound;
 pub mod buoy;
 pub mod case;
 pub mod config;

@@ -352,6 +352,23 @@ impl Model {
             return super::thesis_pto::run(dev, exc, ctl, config, info);
         }
         let exc: Arc<dyn Excitation> = exc.clone();
+        if matches!(strategy, Strategy::LatchOptimal { .. }) {
+            let dt = crate::control::predictive::resolve(strategy, t).dt_s;
+            return super::bound::polish(
+                &mut |replay| {
+                    self.run_with(
+                        exc.clone(),
+                        (h, t),
+                        regular_period,
+                        strategy,
+                        config,
+                        None,
+                        replay,
+                    )
+                },
+                dt,
+            );
+        }
         self.run(exc, h, t, regular_period, strategy, config, None)
     }
 
@@ -390,6 +407,21 @@ impl Model {
         config: &SimulationConfig,
         q0: Option<Vec<f64>>,
     ) -> Result<Response> {
+        self.run_with(exc, (h, t), regular_period, strategy, config, q0, None)
+    }
+
+    /// [`Model::run`] with the planner replaying `replay` (the bound's polish pass).
+    #[allow(clippy::too_many_arguments)]
+    fn run_with(
+        &self,
+        exc: Arc<dyn Excitation>,
+        (h, t): (f64, f64),
+        regular_period: Option<f64>,
+        strategy: &Strategy,
+        config: &SimulationConfig,
+        q0: Option<Vec<f64>>,
+        replay: Option<crate::control::predictive::Replay>,
+    ) -> Result<Response> {
         let PtoConfig::Ideal(pto) = &self.device.pto else {
             return Err(Error::invalid(
                 "device.pto.kind",
@@ -427,7 +459,13 @@ impl Model {
                     controller.damping(),
                     matches!(strategy, Strategy::LatchOptimal { .. }),
                 )?;
-                Some(Planner::new(&lin, s)?)
+                // No work after the averaging window counts: the planner's horizon ends there.
+                let end = super::averaging_window(config, regular_period)?.1;
+                let p = Planner::new(&lin, s)?.with_end(end);
+                Some(match replay {
+                    Some(r) => p.with_replay(r),
+                    None => p,
+                })
             }
             None => None,
         };

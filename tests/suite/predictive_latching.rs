@@ -87,6 +87,24 @@ fn best_duration(f: &mut dyn FnMut(f64) -> f64, t: f64) -> (f64, f64) {
     if y >= ys[i] { (x, y) } else { (xs[i], ys[i]) }
 }
 
+/// Mean PTO power of a run over [a, b], W, from its `p_pto` series (trapezoids).
+fn mean_series_power(r: &wecstudy::simulation::Response, a: f64, b: f64) -> f64 {
+    let s = r.series.as_ref().unwrap();
+    let (t, p) = (s.column("t").unwrap(), s.column("p_pto").unwrap());
+    let mut e = 0.0;
+    for k in 1..t.len() {
+        if t[k - 1] >= a - 1e-9 && t[k] <= b + 1e-9 {
+            e += 0.5 * (p[k - 1] + p[k]) * (t[k] - t[k - 1]);
+        }
+    }
+    e / (b - a)
+}
+
+/// In regular waves (several H and T), over the whole averaging window the bound is no more
+/// than 0.2 % below the best fixed-duration latch (it may be above: it knows the window
+/// ends and uses its last strokes); in the periodic steady state (whole periods from the end
+/// of the transient to two horizons before the end) the two are equal within 0.2 %; perfect
+/// prediction is within 1 % of the bound.
 fn regular_cases(cases: &[(f64, f64)]) {
     let m = model();
     let cfg = SimulationConfig {
@@ -94,6 +112,11 @@ fn regular_cases(cases: &[(f64, f64)]) {
         rtol: 1e-6,
         atol: 1e-8,
         ..SimulationConfig::default()
+    };
+    let series = SimulationConfig {
+        keep_series: true,
+        output_dt_s: 0.005,
+        ..cfg.clone()
     };
     for &(h, t) in cases {
         let sea = SeaState::Regular {
@@ -106,17 +129,30 @@ fn regular_cases(cases: &[(f64, f64)]) {
         let (d, best) = best_duration(&mut |d| power(&m, &exc, at, &duration(d), &cfg), t);
         let bound = power(&m, &exc, at, &optimal(None, None), &cfg);
         let perfect = power(&m, &exc, at, &predictive(PredictorKind::Perfect), &cfg);
+        let run = |s: &Strategy| {
+            m.simulate_excitation(&exc, h, t, Some(t), s, &series)
+                .unwrap()
+        };
+        let a = cfg.transient_s;
+        let b = a + ((cfg.duration_s - 4.0 * t - a) / t).floor() * t;
+        let steady_best = mean_series_power(&run(&duration(d)), a, b);
+        let steady_bound = mean_series_power(&run(&optimal(None, None)), a, b);
         println!(
-            "H {h} T {t}: best duration {d:.3} s {:.3} kW, bound {:.3} kW ({:+.3} %), perfect {:.3} kW ({:+.3} %)",
+            "H {h} T {t}: best duration {d:.3} s {:.3} kW, bound {:.3} kW ({:+.3} %), perfect {:.3} kW ({:+.3} %); steady state [{a}, {b}] s: bound {:+.3} % of the best duration",
             best / 1e3,
             bound / 1e3,
             100.0 * (bound / best - 1.0),
             perfect / 1e3,
-            100.0 * (perfect / best - 1.0)
+            100.0 * (perfect / best - 1.0),
+            100.0 * (steady_bound / steady_best - 1.0)
         );
         assert!(
-            (bound / best - 1.0).abs() < 2e-3,
-            "H {h} T {t}: bound {bound} vs {best}"
+            bound >= best * (1.0 - 2e-3),
+            "H {h} T {t}: bound {bound} below the best duration {best}"
+        );
+        assert!(
+            (steady_bound / steady_best - 1.0).abs() < 2e-3,
+            "H {h} T {t}: steady state bound {steady_bound} vs {steady_best}"
         );
         assert!(
             (perfect / bound - 1.0).abs() < 1e-2,
@@ -131,9 +167,8 @@ fn in_regular_waves_the_bound_is_the_best_fixed_duration_latch_and_perfect_predi
 }
 
 #[test]
-#[ignore = "open (issue 28): at 2 m, 10 s the bound is 1.3 % below the best fixed duration (135.05 against 136.85 kW)"]
 fn in_long_regular_waves_the_bound_is_the_best_fixed_duration_latch() {
-    regular_cases(&[(2.0, 10.0), (3.0, 12.0)]);
+    regular_cases(&[(2.0, 10.0), (3.0, 12.0), (1.5, 11.0)]);
 }
 
 fn jonswap(gamma: f64) -> SpectrumShape {
@@ -376,5 +411,49 @@ fn the_ar_and_kalman_planners_never_read_the_future_and_perfect_does() {
         let a = p.plan(t0, &x0, &truth);
         let b = p.plan(t0, &x0, &altered);
         assert_eq!(a == b, same, "{kind:?}: holds {a} and {b}");
+    }
+}
+
+#[test]
+fn refitting_the_ar_model_once_a_period_forecasts_as_well_as_refitting_at_every_latch() {
+    let m = model();
+    let cfg = irregular_config(6);
+    let te = 8.0;
+    let lin = wecstudy::simulation::planned::linear_heave(&m.body, &m.radiation, 0.0, 2e5, false)
+        .unwrap();
+    for gamma in [1.0, 3.3] {
+        let exc = irregular(&m, 2.0, te, gamma, &cfg);
+        let truth = |t: f64| heave_force(&exc, t);
+        let mut gof = Vec::new();
+        for (kind, refit_s) in [(PredictorKind::Ar, 0.0), (PredictorKind::Ar, te)] {
+            let s = PlannerSettings {
+                refit_s,
+                ..PlannerSettings::for_period(kind, te, 1.0, 32.0)
+            };
+            assert_eq!(PlannerSettings::for_period(kind, te, 1.0, 32.0).refit_s, te);
+            assert_eq!(
+                PlannerSettings::for_period(PredictorKind::Kalman, te, 1.0, 32.0).refit_s,
+                0.0
+            );
+            let mut p = Planner::new(&lin, s).unwrap();
+            let (mut fc, mut tr) = (Vec::new(), Vec::new());
+            // Origins 3.7 s apart, as latches come in this sea.
+            let mut t0 = 300.0;
+            while t0 + te < 890.0 {
+                let f = p.forecast_at(t0, &truth).to_vec();
+                for (k, v) in f.iter().enumerate() {
+                    fc.push(*v);
+                    tr.push(truth(t0 + (k as f64 + 0.5) * s.dt_s));
+                }
+                t0 += 3.7;
+            }
+            gof.push(goodness_of_fit(&fc, &tr));
+        }
+        println!(
+            "γ {gamma}: goodness of fit over one Te, AR refitted at every latch {:.4}, once a Te {:.4}",
+            gof[0], gof[1]
+        );
+        assert!(gof[0] > 0.3, "{gof:?}");
+        assert!((gof[1] - gof[0]).abs() < 5e-3, "AR: {gof:?}");
     }
 }
