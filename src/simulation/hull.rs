@@ -37,8 +37,9 @@ use crate::{Error, Result};
 pub const GEOMETRY_TOLERANCE: f64 = 0.01;
 
 /// Sectors around the axis of the panel mesh made from a profile, unless
-/// `device.hull.sectors` says otherwise (docs/nonlinear-hydrostatics.md: the built-in hull's
-/// fast and panel evaluations agree to 0.1 % of the force range with it).
+/// `device.hull.sectors` says otherwise (docs/nonlinear-hydrostatics.md: measured on the
+/// built-in hull, fast and panel agree to 0.092 % / 0.031 % of the force range at 48 / 96
+/// sectors in the design wave, 0.37 % / 0.33 % in H 6 m; 64 lies between).
 pub const DEFAULT_SECTORS: usize = 64;
 
 /// Heave's hydrostatic and Froude–Krylov forces.
