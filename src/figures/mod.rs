@@ -27,6 +27,7 @@ pub mod heatmap;
 pub mod large_motions;
 pub mod line;
 pub mod matrix;
+mod polyline;
 pub mod thesis;
 
 pub use heatmap::HeatMap;
