@@ -38,6 +38,21 @@ pub enum Wetting {
     Emerged,
 }
 
+impl Wetting {
+    /// The hull's state at relative heave `rel` = q₃ − η, for a hull of `draft_m` below
+    /// and `freeboard_m` above its still waterline: the one rule [`Body::wetting`] and the
+    /// run's wetting clock (`simulation::wetting_clock`) both apply.
+    pub fn at(rel: f64, draft_m: f64, freeboard_m: f64) -> Wetting {
+        if rel < -freeboard_m {
+            Wetting::Submerged
+        } else if rel > draft_m {
+            Wetting::Emerged
+        } else {
+            Wetting::InWater
+        }
+    }
+}
+
 /// The buoy's rigid-body data in the model's DOF order (see `docs/architecture.md`).
 #[derive(Debug, Clone)]
 pub struct Body {
@@ -238,14 +253,7 @@ impl Body {
     /// Whether the hull is in the linear model's domain, from the heave `q3` and the
     /// elevation `eta` at the body (a vertical-wall hull: relative motion only).
     pub fn wetting(&self, q3: f64, eta: f64) -> Wetting {
-        let rel = q3 - eta;
-        if rel < -self.freeboard_m {
-            Wetting::Submerged
-        } else if rel > self.draft_m {
-            Wetting::Emerged
-        } else {
-            Wetting::InWater
-        }
+        Wetting::at(q3 - eta, self.draft_m, self.freeboard_m)
     }
 }
 

@@ -16,6 +16,7 @@
 //! the integrator's far finer steps); the located crossing is accurate to the dense
 //! output's 4th order. The re-entry speed is −ṙ = η̇ − q̇₃ where r falls through the draft.
 
+use crate::body::Wetting;
 use crate::integrator::Step;
 use crate::simulation::buoy::Excitation;
 
@@ -112,10 +113,10 @@ impl WettingClock {
                 continue;
             }
             let r = 0.5 * (w[0].1 + w[1].1);
-            if r < self.levels[0] {
-                self.submerged += b - a;
-            } else if r > self.levels[1] {
-                self.emerged += b - a;
+            match Wetting::at(r, self.levels[1], -self.levels[0]) {
+                Wetting::Submerged => self.submerged += b - a,
+                Wetting::Emerged => self.emerged += b - a,
+                Wetting::InWater => {}
             }
         }
     }
