@@ -13,6 +13,7 @@ pub mod bound;
 pub mod buoy;
 pub mod case;
 pub mod config;
+pub mod drag;
 pub mod fit_check;
 pub mod frequency_domain;
 pub mod hull;
