@@ -82,6 +82,14 @@ pub const FIGURES: &[(&str, &str)] = &[
         "mean power against T (H = 2 m) and H (T = 8 s): optimal linear damping vs phase control",
     ),
     (
+        "4.6P",
+        "fig. 4.6's design wave with the predictive controller (ideal PTO): heave without control, by [2.60] and by AR prediction, with the bound",
+    ),
+    (
+        "pred",
+        "latching with wave prediction: the AR forecast's goodness of fit against lead time (γ 1, 3.3, 7), and the mean power against the planning horizon",
+    ),
+    (
         "nl",
         "linear against nonlinear hydrostatics: mean power against H at T = 8 s, and the heave of a 6 m wave",
     ),
@@ -126,6 +134,16 @@ fn maker(id: &str) -> Option<Maker> {
         )),
         "4.6" => Some(figure!("4.6", reproduce::heave::fig_4_6, thesis::fig_4_6)),
         "4.7" => Some(figure!("4.7", reproduce::power::fig_4_7, thesis::fig_4_7)),
+        "4.6P" => Some(figure!(
+            "4.6P",
+            reproduce::prediction::fig_4_6_predictive,
+            crate::figures::prediction::fig_4_6_predictive
+        )),
+        "pred" => Some(figure!(
+            "pred",
+            reproduce::prediction::horizon,
+            crate::figures::prediction::horizon
+        )),
         "nl" => Some(figure!(
             "nl",
             reproduce::large_motions::hydrostatics,

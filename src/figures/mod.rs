@@ -21,12 +21,14 @@
 //! - [`heatmap`]: matrices (Hs rows × Te columns) with the value printed in each cell and a
 //!   colour bar, the way IEC TS 62600-100 power matrices are shown.
 //! - [`thesis`]: the figures of the thesis's chapters 2 and 4, built from data computed by the
-//!   library.
+//!   library; [`large_motions`]: linear against nonlinear hydrostatics; [`prediction`]: latching
+//!   with wave prediction against its horizon.
 
 pub mod heatmap;
 pub mod large_motions;
 pub mod line;
 pub mod matrix;
+pub mod prediction;
 mod polyline;
 pub mod thesis;
 

@@ -12,11 +12,14 @@
 //! ```
 //!
 //! [`waves`]: fig. 2.6; [`heave`]: figs. 4.1, 4.2, 4.3, 4.6; [`tolerance`]: fig. 4.4 (on the convergence study of [`tolerance_study`]);
-//! [`radiation`]: fig. 4.5; [`power`]: fig. 4.7.
+//! [`radiation`]: fig. 4.5; [`power`]: fig. 4.7; [`large_motions`]: linear against nonlinear
+//! hydrostatics; [`prediction`]: latching with wave prediction against its horizon, and fig. 4.6's
+//! case with the predictive controller.
 
 pub mod heave;
 pub mod large_motions;
 pub mod power;
+pub mod prediction;
 pub mod radiation;
 pub mod records;
 pub mod tolerance;

@@ -173,3 +173,42 @@ pub struct HydrostaticsComparison {
     /// Heave with latching by [2.60]: linear and nonlinear, m.
     pub heave: [Vec<f64>; 2],
 }
+
+/// Predictive latching against its horizon (issue 28): the AR forecast's goodness of fit
+/// against the lead time for each γ, and the mean power against the planning horizon.
+#[derive(Debug, Clone)]
+pub struct PredictionHorizon {
+    /// Significant wave height Hs (m) of the seas.
+    pub hs: f64,
+    /// Energy period Te (s) of the seas.
+    pub te: f64,
+    /// Lead times of the forecast, in Te.
+    pub lead_periods: Vec<f64>,
+    /// (γ, goodness of fit at each lead time) per JONSWAP sea.
+    pub accuracy: Vec<(f64, Vec<f64>)>,
+    /// Planning horizons, in Te.
+    pub horizon_periods: Vec<f64>,
+    /// Mean power of predictive latching (AR) at each horizon (W).
+    pub power_ar: Vec<f64>,
+    /// Mean power with perfect prediction at each horizon (W).
+    pub power_perfect: Vec<f64>,
+    /// Mean power of the threshold rule [2.60] on the same record (W).
+    pub power_threshold: f64,
+    /// The non-causal bound of latching on the same record (W).
+    pub power_bound: f64,
+}
+
+/// The fig. 4.6 case with the predictive controller: heave records per strategy.
+#[derive(Debug, Clone)]
+pub struct PredictiveHeave {
+    /// The sea state, for the title.
+    pub sea: String,
+    /// Times (s).
+    pub t: Vec<f64>,
+    /// Surface elevation η at the buoy (m).
+    pub eta: Vec<f64>,
+    /// (strategy, mean mechanical power W, heave q₃ m) per run.
+    pub cases: Vec<(String, f64, Vec<f64>)>,
+    /// The non-causal bound of latching in the same wave (W).
+    pub power_bound: f64,
+}
