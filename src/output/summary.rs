@@ -74,6 +74,7 @@ pub fn summary_markdown(study: &Study, records: &[CellRecord], m: &Matrices) -> 
             .fold(0.0, f64::max)
     ));
     s.push_str(&bounds_line(records));
+    s.push_str(&fit_line(study, records));
     for p in &m.power {
         s.push_str(&format!(
             "## Power matrix `{}` — grid `{}` (kW)\n\n",
@@ -122,6 +123,41 @@ pub fn summary_markdown(study: &Study, records: &[CellRecord], m: &Matrices) -> 
         }
     }
     s
+}
+
+/// The summary's line on the radiation fit per cell: how many cells it misses by more than
+/// the tolerance in their own band ([`CellMetrics::fit_flagged`]) and the worst of them, by
+/// name, error and frequency; empty when no cell was checked.
+pub fn fit_line(study: &Study, records: &[CellRecord]) -> String {
+    let checked: Vec<(&CellRecord, f64, f64, bool)> = records
+        .iter()
+        .filter_map(|r| {
+            let m = r.metrics?;
+            Some((
+                r,
+                m.fit_power_error?,
+                m.fit_error_omega_rad_s?,
+                m.fit_flagged?,
+            ))
+        })
+        .collect();
+    let Some(worst) = checked
+        .iter()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+    else {
+        return String::new();
+    };
+    let flagged = checked.iter().filter(|c| c.3).count();
+    format!(
+        "Radiation fit per cell: {flagged} of {} checked cells flagged (the fit's optimal-damper \
+         power error over the cell's band above {:.2} %: their power is off by about as much; \
+         column `fit_power_error`); worst {:+.2} % at ω = {:.4} rad/s in {}.\n\n",
+        checked.len(),
+        100.0 * study.device.radiation.power_tolerance,
+        100.0 * worst.1,
+        worst.2,
+        worst.0.describe()
+    )
 }
 
 /// The summary's line on the physical bounds: how many cells exceed the Falnes or the

@@ -104,6 +104,21 @@ impl FitCheck {
         s
     }
 
+    /// The flag of a study's cell whose band this check failed, for its record's message;
+    /// `None` when it passed.
+    pub fn cell_note(&self) -> Option<String> {
+        (!self.passed()).then(|| {
+            format!(
+                "FIT OFF IN THIS CELL'S BAND: the radiation fit's optimal-damper power error is {:+.2} % at ω = {:.4} rad/s (over {:.4}–{:.4} rad/s; tolerance {:.2} %): the cell's power is off by about as much",
+                100.0 * self.worst.power_error,
+                self.worst.omega,
+                self.band.0,
+                self.band.1,
+                100.0 * self.tolerance
+            )
+        })
+    }
+
     /// The warning a run prints when the check failed, `None` when it passed.
     pub fn warning(&self) -> Option<String> {
         (!self.passed()).then(|| {
@@ -255,6 +270,25 @@ pub fn check(
         states: rf.pairs.iter().map(|p| p.order).sum(),
         weighted: None,
     })
+}
+
+/// The error of `rf` over the band of `sea` ([`sea_band`], clipped to the data): `None` for a
+/// measured sea or a band outside the data of `hydro`, where there is nothing to check.
+pub fn check_sea(
+    body: &Body,
+    hydro: &HydroData,
+    rf: &RadiationFit,
+    sea: &SeaState,
+    k_pto: f64,
+    tolerance: f64,
+) -> Result<Option<FitCheck>> {
+    let (lo, hi) = hydro.omega_range();
+    match sea_band(sea)? {
+        Some(band) if band.1 >= lo && band.0 <= hi => {
+            check(body, hydro, rf, band, k_pto, tolerance).map(Some)
+        }
+        _ => Ok(None),
+    }
 }
 
 /// The band weight on heave's diagonal for `body` on `hydro`: |Z_data| at the data

@@ -53,6 +53,9 @@ pub struct PreparedCell {
     /// The record's Falnes limit and stroke-bound rate (`None` for a device with DOFs
     /// besides heave).
     pub bounds: Option<PowerBounds>,
+    /// The radiation fit's error over the cell's band (`None`: not checked, see
+    /// [`CellMetrics::fit_power_error`]).
+    pub fit: Option<fit_check::FitCheck>,
 }
 
 impl SimulationEvaluator {
@@ -94,6 +97,26 @@ impl SimulationEvaluator {
         sea_of(&self.shape, sea)
     }
 
+    /// The ideal PTO's spring on heave, N/m (0 for the thesis PTO): the impedance the fit's
+    /// check and the tunings' estimates use.
+    fn k_pto(&self) -> f64 {
+        match &self.model.device.pto {
+            crate::simulation::PtoConfig::Ideal(p) => p.stiffness_n_per_m,
+            crate::simulation::PtoConfig::Thesis(_) => 0.0,
+        }
+    }
+
+    /// The radiation fit's error over the band of `sea` ([`fit_check::check_sea`]); `None`
+    /// where the runs do not use the fit (direct convolution) or there is no band to check.
+    pub fn fit_check_of(&self, sea: &SeaStateSpec) -> Result<Option<fit_check::FitCheck>> {
+        let m = &self.model;
+        if m.convolution.is_some() {
+            return Ok(None);
+        }
+        let tol = m.fit_check.tolerance;
+        fit_check::check_sea(&m.body, &m.hydro, &m.fit, &self.sea(sea), self.k_pto(), tol)
+    }
+
     /// One run of `strategy` on the cell's shared excitation (built once per sea state and
     /// seed in [`CellEvaluator::prepare`]): `Model::simulate_excitation`, for any PTO.
     pub fn simulate(&self, p: &PreparedCell, strategy: &Strategy) -> Result<Response> {
@@ -127,10 +150,6 @@ impl CellEvaluator for SimulationEvaluator {
             _ => c.describe(),
         };
         // Each sea state's own band (they differ by period only): the cells it flags.
-        let k_pto = match &m.device.pto {
-            crate::simulation::PtoConfig::Ideal(p) => p.stiffness_n_per_m,
-            crate::simulation::PtoConfig::Thesis(_) => 0.0,
-        };
         let mut seen: Vec<(usize, u64)> = Vec::new();
         let mut flagged = Vec::new();
         for cell in study.cells() {
@@ -139,11 +158,7 @@ impl CellEvaluator for SimulationEvaluator {
                 continue;
             }
             seen.push(key);
-            let Ok(Some(band)) = fit_check::sea_band(&self.sea(&cell.sea)) else {
-                continue;
-            };
-            let Ok(cc) = fit_check::check(&m.body, &m.hydro, &m.fit, band, k_pto, c.tolerance)
-            else {
+            let Ok(Some(cc)) = self.fit_check_of(&cell.sea) else {
                 continue;
             };
             if !cc.passed() {
@@ -182,7 +197,9 @@ impl CellEvaluator for SimulationEvaluator {
             matches!(cell.sea, SeaStateSpec::Regular { .. }).then_some(cell.sea.period());
         let bounds =
             PowerBounds::of_record(&self.model.hydro, &d.components, regular_period.is_some())?;
+        let fit = self.fit_check_of(&cell.sea)?;
         Ok(PreparedCell {
+            fit,
             components: d.components,
             excitation: Arc::new(excitation),
             height: cell.sea.height(),
@@ -233,13 +250,24 @@ impl CellEvaluator for SimulationEvaluator {
             energy_residual: s.energy_residual,
             radiation_limit_w: p.bounds.as_ref().and_then(|b| b.radiation_limit_w),
             stroke_limit_w: p.bounds.as_ref().map(|b| b.stroke_limit_w(s.max_stroke_m)),
+            fit_power_error: p.fit.as_ref().map(|c| c.worst.power_error),
+            fit_error_omega_rad_s: p.fit.as_ref().map(|c| c.worst.omega),
+            fit_flagged: p.fit.as_ref().map(|c| !c.passed()),
         })
     }
 
     /// What the record's radiation limit left out, or why it has none (B₃₃ ≤ 0 in the BEM
-    /// data at some of its components: [`crate::study::bounds`]).
+    /// data at some of its components: [`crate::study::bounds`]); the radiation fit's error
+    /// when it exceeds the tolerance in the cell's band.
     fn note(&self, p: &PreparedCell) -> Option<String> {
-        p.bounds.as_ref().and_then(|b| b.note.clone())
+        let notes: Vec<String> = [
+            p.bounds.as_ref().and_then(|b| b.note.clone()),
+            p.fit.as_ref().and_then(|c| c.cell_note()),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        (!notes.is_empty()).then(|| notes.join("; "))
     }
 
     /// At the peak period Tp: latching's threshold by the thesis's [2.60] and its duration
@@ -252,10 +280,7 @@ impl CellEvaluator for SimulationEvaluator {
     fn optimum_estimate(&self, kind: StrategyKind, sea: &SeaStateSpec) -> [Option<f64>; 2] {
         let tp = sea.peak_period();
         let tn = self.model.natural_period;
-        let k_pto = match &self.model.device.pto {
-            crate::simulation::PtoConfig::Ideal(p) => p.stiffness_n_per_m,
-            crate::simulation::PtoConfig::Thesis(_) => 0.0,
-        };
+        let k_pto = self.k_pto();
         let z = self
             .fd
             .as_ref()

@@ -9,7 +9,7 @@
 //! # Ok(()) }
 //! ```
 //!
-//! Format: a header `wecstudy-journal 6`, one `input <sha256> <path>` line per input file
+//! Format: a header `wecstudy-journal 7`, one `input <sha256> <path>` line per input file
 //! (the study file and its BEM data, [`crate::study::provenance`]), then one record a line:
 //! tab-separated fields, `END`, and a checksum (the first 16 hex digits of the SHA-256 of the
 //! line before it). Numbers are written with Rust's shortest round-trip formatting, so a
@@ -28,9 +28,9 @@ use crate::study::sweep::{CellMetrics, CellRecord, Status};
 use crate::{Error, Result};
 
 const MAGIC: &str = "wecstudy-journal";
-const VERSION: &str = "6";
+const VERSION: &str = "7";
 /// Fields of a record, `END` included (the checksum follows).
-const FIELDS: usize = 43;
+const FIELDS: usize = 46;
 /// Hex digits of the per-line checksum.
 const CHECK: usize = 16;
 
@@ -126,6 +126,9 @@ fn fields(r: &CellRecord) -> String {
         opt(m.map(|m| m.submerged_fraction)),
         opt(m.map(|m| m.emerged_fraction)),
         opt(m.and_then(|m| m.reentry_speed_m_per_s)),
+        opt(m.and_then(|m| m.fit_power_error)),
+        opt(m.and_then(|m| m.fit_error_omega_rad_s)),
+        opt(m.and_then(|m| m.fit_flagged)),
         "END".into(),
     ];
     debug_assert_eq!(f.len(), FIELDS);
@@ -188,6 +191,9 @@ pub fn decode(line: &str) -> Option<CellRecord> {
             submerged_fraction: x(f[39])?,
             emerged_fraction: x(f[40])?,
             reentry_speed_m_per_s: ox(f[41])?,
+            fit_power_error: ox(f[42])?,
+            fit_error_omega_rad_s: ox(f[43])?,
+            fit_flagged: ob(f[44])?,
         })
     } else {
         None

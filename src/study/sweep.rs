@@ -86,6 +86,16 @@ pub struct CellMetrics {
     /// The stroke-limited (Budal) bound of the mean absorbed power for the largest heave
     /// excursion this run used, W (`None` where not computed) [model.md section 9].
     pub stroke_limit_w: Option<f64>,
+    /// The radiation fit's worst error over the cell's band: P_fit/P_data − 1 of the optimal
+    /// damper's frequency-domain power ([`crate::simulation::fit_check::check_sea`]), about
+    /// the error of the cell's power that comes from the fit (`None`: not checked — direct
+    /// convolution, or a band outside the data).
+    pub fit_power_error: Option<f64>,
+    /// Where in the cell's band that worst error is, rad/s.
+    pub fit_error_omega_rad_s: Option<f64>,
+    /// Whether |`fit_power_error`| exceeds `device.radiation.power_tolerance`: the cell's
+    /// power carries about that error, and its record's message says so.
+    pub fit_flagged: Option<bool>,
 }
 
 impl CellMetrics {

@@ -12,6 +12,7 @@ mod cdp;
 mod consistency;
 mod control;
 mod data_quality;
+mod fit_cells;
 mod drivetrain;
 mod figures;
 mod fuzz;

@@ -62,7 +62,7 @@ impl CellEvaluator for Fake {
             threshold_used_m: None,
             energy_residual: self.residual,
             radiation_limit_w: self.radiation_limit_w,
-            stroke_limit_w: None,
+            ..CellMetrics::default()
         })
     }
 }
@@ -668,8 +668,7 @@ impl CellEvaluator for LeavesTheModel {
             reentry_speed_m_per_s: None,
             threshold_used_m: None,
             energy_residual: 1e-6,
-            radiation_limit_w: None,
-            stroke_limit_w: None,
+            ..CellMetrics::default()
         })
     }
 }

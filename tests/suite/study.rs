@@ -102,8 +102,7 @@ impl CellEvaluator for Analytic {
             threshold_used_m: thr,
             // A stand-in integration error: over the 1e-4 limit where a > 1 m (Hs = 3 m).
             energy_residual: 1e-4 * a,
-            radiation_limit_w: None,
-            stroke_limit_w: None,
+            ..CellMetrics::default()
         })
     }
 }
