@@ -102,6 +102,29 @@ struct Radiation {
     damping: Vec<DMatrix<f64>>,
 }
 
+/// A Tecplot file of `path` with a pair of value columns (`what.0`) per force of the `n` of
+/// `cal_file`, with its name; else an error saying a DOF is missing (then `what.1`).
+fn read_pairs(
+    path: &Path,
+    n: usize,
+    what: (&str, &str),
+    cal_file: &str,
+) -> Result<(String, tec::Tec)> {
+    let file = path.display().to_string();
+    let t = parse_tec(&file, &read_text(path)?)?;
+    if t.columns != 2 * n {
+        return Err(Error::parse(
+            &file,
+            1,
+            format!(
+                "{} value columns, expected {} for each of the {n} forces of {cal_file}: a missing DOF{}",
+                t.columns, what.0, what.1
+            ),
+        ));
+    }
+    Ok((file, t))
+}
+
 fn read_radiation(results: &Path, cal: &Cal, cal_file: &str) -> Result<Radiation> {
     // Every body's DOFs in the file's order: body k's start at offsets[k − 1].
     let offsets: Vec<usize> = cal
@@ -115,18 +138,12 @@ fn read_radiation(results: &Path, cal: &Cal, cal_file: &str) -> Result<Radiation
         .collect();
     let n: usize = cal.bodies.iter().map(|b| b.dofs.len()).sum();
     let rad_path = results.join("RadiationCoefficients.tec");
-    let rad_file = rad_path.display().to_string();
-    let rad = parse_tec(&rad_file, &read_text(&rad_path)?)?;
-    if rad.columns != 2 * n {
-        return Err(Error::parse(
-            &rad_file,
-            1,
-            format!(
-                "{} value columns, expected A and B for each of the {n} forces of {cal_file}: a missing DOF, or not this run's file",
-                rad.columns
-            ),
-        ));
-    }
+    let (rad_file, rad) = read_pairs(
+        &rad_path,
+        n,
+        ("A and B", ", or not this run's file"),
+        cal_file,
+    )?;
     if rad.zones.len() != n {
         let end = rad
             .zones
@@ -268,18 +285,7 @@ fn read_forces(
                 "neither `ExcitationForce.tec` nor `DiffractionForce.tec` + `FKForce.tec`",
             ));
         }
-        let f = p.display().to_string();
-        let tec = parse_tec(&f, &read_text(p)?)?;
-        if tec.columns != 2 * n {
-            return Err(Error::parse(
-                &f,
-                1,
-                format!(
-                    "{} value columns, expected |F| and arg F for each of the {n} forces of {cal_file}: a missing DOF?",
-                    tec.columns
-                ),
-            ));
-        }
+        let (f, tec) = read_pairs(p, n, ("|F| and arg F", "?"), cal_file)?;
         let betas: Vec<f64> = tec
             .zones
             .iter()

@@ -126,6 +126,41 @@ fn mode(tok: &str, file: &str, line: usize) -> Result<usize> {
     Ok(m)
 }
 
+/// The `I J A [B]` values of a radiation row (`.1` and `.out` tables), after a period
+/// column when `with_period`: the modes, A and, at a finite period (`per` > 0), B. A row of
+/// the wrong length is an error at (file, line) naming the columns, then `hint`.
+fn radiation_values(
+    toks: &[&str],
+    with_period: bool,
+    per: f64,
+    (file, line): (&str, usize),
+    hint: &str,
+) -> Result<(usize, usize, f64, Option<f64>)> {
+    let lead = usize::from(with_period);
+    let finite = per > 0.0;
+    let want = lead + if finite { 4 } else { 3 };
+    if toks.len() != want {
+        return Err(Error::parse(
+            file,
+            line,
+            format!(
+                "expected {want} columns ({}I J A{}), found {}{hint}",
+                if with_period { "PER " } else { "" },
+                if finite { " B" } else { "" },
+                toks.len()
+            ),
+        ));
+    }
+    let t = &toks[lead..];
+    let (i, j) = (mode(t[0], file, line)?, mode(t[1], file, line)?);
+    let a = num(t[2], file, line, "added mass A(I,J)")?;
+    let b = match finite {
+        true => Some(num(t[3], file, line, "damping B(I,J)")?),
+        false => None,
+    };
+    Ok((i, j, a, b))
+}
+
 /// The data lines of a numeric file: (1-based line number, tokens), skipping a
 /// non-numeric header on the first line and blank lines.
 fn data_lines(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {

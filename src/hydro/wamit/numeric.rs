@@ -27,20 +27,8 @@ pub(super) fn parse_one(file: &str, text: &str) -> Result<Vec<RadBlock>> {
     let mut index = BTreeMap::new();
     for (line, t) in data_lines(text) {
         let per = num(t[0], file, line, "the period PER")?;
-        let want = if per <= 0.0 { 4 } else { 5 };
-        if t.len() != want {
-            return Err(Error::parse(
-                file,
-                line,
-                format!(
-                    "expected {want} columns (PER I J A{}), found {}: truncated line, or not a WAMIT .1 file",
-                    if want == 5 { " B" } else { "" },
-                    t.len()
-                ),
-            ));
-        }
-        let (i, j) = (mode(t[1], file, line)?, mode(t[2], file, line)?);
-        let a = num(t[3], file, line, "added mass A(I,J)")?;
+        let hint = ": truncated line, or not a WAMIT .1 file";
+        let (i, j, a, b) = radiation_values(&t, true, per, (file, line), hint)?;
         let blk = rad_block(&mut blocks, &mut index, per, line);
         if blk.a.insert((i, j), a).is_some() {
             return Err(Error::parse(
@@ -49,9 +37,8 @@ pub(super) fn parse_one(file: &str, text: &str) -> Result<Vec<RadBlock>> {
                 format!("A({i},{j}) at PER = {per} is given twice"),
             ));
         }
-        if want == 5 {
-            blk.b
-                .insert((i, j), num(t[4], file, line, "damping B(I,J)")?);
+        if let Some(b) = b {
+            blk.b.insert((i, j), b);
         }
     }
     if blocks.is_empty() {

@@ -178,29 +178,16 @@ pub(super) fn radiation_row(
     file: &str,
     line: usize,
 ) -> Result<()> {
-    let p = per.unwrap_or(f64::NAN);
-    let want = if p <= 0.0 { 3 } else { 4 };
-    if toks.len() != want {
-        return Err(Error::parse(
-            file,
-            line,
-            format!(
-                "expected {want} columns (I J A{}), found {}",
-                if want == 4 { " B" } else { "" },
-                toks.len()
-            ),
-        ));
-    }
-    let (i, j) = (mode(toks[0], file, line)?, mode(toks[1], file, line)?);
-    let a = num(toks[2], file, line, "added mass A(I,J)")?;
+    // Outside a period block B is expected, and the block's absence is the error below.
+    let p = per.unwrap_or(f64::INFINITY);
+    let (i, j, a, b) = radiation_values(toks, false, p, (file, line), "")?;
     let blk = raw
         .rad
         .last_mut()
         .ok_or_else(|| Error::parse(file, line, "a table row outside a period block"))?;
     blk.a.insert((i, j), a);
-    if want == 4 {
-        blk.b
-            .insert((i, j), num(toks[3], file, line, "damping B(I,J)")?);
+    if let Some(b) = b {
+        blk.b.insert((i, j), b);
     }
     Ok(())
 }
