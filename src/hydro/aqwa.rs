@@ -29,10 +29,11 @@
 //! metre of wave amplitude; the rotations and moments are about the COG. The
 //! excitation phase is a lag in degrees relative to the incident wave at the
 //! COG, F(t) = |F| cos(ωt − φ) for a crest there at t = 0, so ours is
-//! |F| e^{−iφ}; a COG off the z axis (where the wave at the COG is not the wave
-//! at the origin) is refused rather than shifted. Headings are as WAMIT's (0°:
-//! waves travelling along +x). Everything needed is in the `.AH1`: the `.LIS`
-//! listing is not read. Of a multi-body database one body is read, chosen by name (`body<b>`:
+//! |F| e^{−iφ}. A COG off the z axis (as the RM3 spar's, at (−0.001, 0.001) m) places the
+//! body there: its data refer to the wave at its COG, which is then the wave of a run, and a
+//! check says so (`cog_check`). Headings are as WAMIT's (0°:
+//! waves travelling along +x). Everything needed is in the `.AH1`; a run's `.LIS` listing
+//! alone is read by [`super::aqwa_lis`] (its excitation to 3 digits). Of a multi-body database one body is read, chosen by name (`body<b>`:
 //! the `.AH1` names none) or number, the others held fixed ([`read_body`], [`super::body`]).
 
 use nalgebra::{DMatrix, DVector};
@@ -434,6 +435,26 @@ pub fn parse(name: &str, file: &str, text: &str, opts: &LoadOptions) -> Result<H
     parse_body(name, file, text, opts, None)
 }
 
+/// What reading body `b`, whose COG is at (`x`, `y`) m in AQWA's fixed axes, assumes: the
+/// body is placed at its COG. AQWA refers every phase to the wave crest at the COG of the
+/// structure (and the moments and rotations to the COG), so the data are the body's own,
+/// whatever its (x, y): the heave A, B and F̂ of a body do not depend on where it is, only
+/// the phase against a wave at another point would, and the model's wave is the wave at the
+/// body. Two bodies' relative position is lost, which one body alone (the others held fixed,
+/// their scattering in its data) never needs.
+fn cog_check(b: usize, x: f64, y: f64) -> super::Check {
+    super::Check {
+        name: "COG off the global axis".into(),
+        passed: true,
+        fatal: false,
+        detail: format!(
+            "the COG of body {b} is at (x, y) = ({x}, {y}) m in AQWA's fixed axes: the body is \
+             placed at its COG (AQWA's excitation phases are relative to the wave crest at the \
+             COG, its moments about the COG), so the waves of a run are the waves there"
+        ),
+    }
+}
+
 /// The row of body `b` in a per-body section (`COG`, `DISPLACEMENT`), with `want` values.
 fn body_row<'a>(
     sec: &'a Section,
@@ -509,16 +530,7 @@ pub fn parse_body(
 
     let cog = section(&secs, "COG", file)?;
     let c = body_row(cog, (b, nb), 4, "`b x y z`", file)?;
-    if c[1].abs() > 1e-9 || c[2].abs() > 1e-9 {
-        return Err(Error::parse(
-            file,
-            cog.line,
-            format!(
-                "the COG of body {b} is at (x, y) = ({}, {}) m: AQWA's excitation phases are relative to the wave there, and shifting them to the origin is not supported",
-                c[1], c[2]
-            ),
-        ));
-    }
+    let off_axis = (c[1] != 0.0 || c[2] != 0.0).then(|| cog_check(b, c[1], c[2]));
     let disp = section(&secs, "DISPLACEMENT", file)?;
     let volume = body_row(disp, (b, nb), 2, "`b V`", file)?[1];
     let mass = own(&matrices(section(&secs, "MASS", file)?, 1, nb, file)?);
@@ -557,6 +569,7 @@ pub fn parse_body(
         let modes: Vec<usize> = (1..=6 * nb).collect();
         notes.push(super::body::dropped_check(c, &modes, &damping_all));
     }
+    notes.extend(off_axis);
     let mut h = HydroData {
         name: name.to_string(),
         source: file.to_string(),

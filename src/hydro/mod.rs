@@ -16,6 +16,7 @@
 //! [`aqwa`] (`.AH1` databases) and [`bemio`] (WEC-Sim's BEMIO `.h5`). Checks run on load are in [`checks`].
 
 pub mod aqwa;
+pub mod aqwa_lis;
 pub mod bemio;
 pub mod body;
 pub mod builtin;
@@ -338,6 +339,8 @@ pub enum Format {
     Nemoh,
     /// An AQWA `.AH1` database.
     Aqwa,
+    /// An AQWA-LINE `.LIS` listing of one structure.
+    AqwaLis,
     /// A WEC-Sim BEMIO `.h5` file.
     Bemio,
 }
@@ -357,6 +360,7 @@ impl Format {
             Some("out") => Ok(Format::WamitOut),
             Some("nc") => Ok(Format::Capytaine),
             Some("h5" | "hdf5") => Ok(Format::Bemio),
+            Some("lis") => Ok(Format::AqwaLis),
             Some("1" | "2" | "3" | "hst") => Ok(Format::WamitNumeric),
             _ if path.is_dir() => Ok(Format::Nemoh),
             // `.exists()`, not `.is_file()`: a FIFO there is the reader's to refuse, by name.
@@ -389,10 +393,12 @@ impl Format {
                     Ok(Format::Aqwa)
                 } else if nemoh::looks_like_cal(&text) {
                     Ok(Format::Nemoh)
+                } else if aqwa_lis::looks_like_lis(&text) {
+                    Ok(Format::AqwaLis)
                 } else {
                     Err(Error::file(
                         source,
-                        "unknown kind of hydrodynamic data: expected `builtin`, a WAMIT .out, .1/.3/.hst (or their stem), a Capytaine .nc, a NEMOH run folder or Nemoh.cal (first line `--- Environment ---`), or an AQWA .AH1 (a `*` header naming AQWA-LINE), or a WEC-Sim BEMIO .h5",
+                        "unknown kind of hydrodynamic data: expected `builtin`, a WAMIT .out, .1/.3/.hst (or their stem), a Capytaine .nc, a NEMOH run folder or Nemoh.cal (first line `--- Environment ---`), an AQWA .AH1 (a `*` header naming AQWA-LINE) or .LIS listing, or a WEC-Sim BEMIO .h5",
                     ))
                 }
             }
@@ -513,6 +519,7 @@ impl HydroData {
             Format::Capytaine => capytaine::read(source, opts),
             Format::Nemoh => nemoh::read(source, opts),
             Format::Aqwa => aqwa::read(source, opts),
+            Format::AqwaLis => aqwa_lis::read(source, opts),
             Format::Bemio => bemio::read(source, opts),
         }?;
         validate_frequencies(&h)?;

@@ -11,6 +11,8 @@ mod capytaine;
 mod cdp;
 mod consistency;
 mod control;
+mod aqwa_cog;
+mod aqwa_lis;
 mod data_quality;
 mod fit_cells;
 mod drivetrain;
