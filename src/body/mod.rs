@@ -76,9 +76,10 @@ pub struct Body {
     /// Height of the hull's top above the waterline at rest, m.
     pub freeboard_m: f64,
     /// Heave's hydrostatics on the instantaneous wetted surface instead of −C q
-    /// (`device.hydrostatics = "nonlinear"`; heave-only bodies).
+    /// (`device.hydrostatics = "nonlinear"`, the fast evaluation; heave-only bodies).
     pub nonlinear: Option<NonlinearHydrostatics>,
-    /// The same by the panel evaluation of a mesh (`device.hull.evaluation = "panel"`).
+    /// The same by the panel evaluation of a mesh (`device.hull.evaluation = "panel"`), in
+    /// every DOF modelled.
     pub panel: Option<PanelHydrostatics>,
 }
 
@@ -155,7 +156,8 @@ impl Body {
             return Err(Error::invalid(
                 "device.hydrostatics",
                 format!(
-                    "the nonlinear hydrostatics of an axisymmetric hull are computed for heave alone; the device models {:?}",
+                    "the fast evaluation of nonlinear hydrostatics models heave alone; the device models {:?}: \
+                     set device.hull.evaluation = \"panel\" (surge, heave and pitch), or dofs = [\"heave\"]",
                     self.dofs.iter().map(|d| d.name()).collect::<Vec<_>>()
                 ),
             ));
@@ -166,16 +168,20 @@ impl Body {
         Ok(self)
     }
 
-    /// The same body with heave's hydrostatics on its instantaneous wetted surface by the
-    /// panel evaluation ([`panel_hydrostatics`]), heave alone for now; the hull's draft and
-    /// freeboard become the mesh's.
+    /// The same body with its hydrostatics on its instantaneous wetted surface by the panel
+    /// evaluation ([`panel_hydrostatics`]) in every DOF it models (surge, heave, pitch: the
+    /// plane of motion); the hull's draft and freeboard become the mesh's.
     pub fn with_panel_hydrostatics(mut self, ph: PanelHydrostatics) -> Result<Body> {
-        if self.dofs != [Dof::Heave] {
+        if let Some(d) = self
+            .dofs
+            .iter()
+            .find(|d| !matches!(d, Dof::Surge | Dof::Heave | Dof::Pitch))
+        {
             return Err(Error::invalid(
-                "device.hydrostatics",
+                "device.dofs",
                 format!(
-                    "the panel evaluation of nonlinear hydrostatics runs heave alone; the device models {:?}",
-                    self.dofs.iter().map(|d| d.name()).collect::<Vec<_>>()
+                    "`{}` is out of the plane of motion the panel evaluation models (surge, heave, pitch)",
+                    d.name()
                 ),
             ));
         }
@@ -207,7 +213,17 @@ impl Body {
             return;
         }
         if let Some(ph) = &self.panel {
-            f[self.heave] = ph.still_water_force(q[self.heave]);
+            if self.dofs.len() == 1 {
+                f[self.heave] = ph.still_water_force(q[self.heave]);
+            } else {
+                // Off the right-hand side's path (which keeps its own scratch): a copy.
+                let mut ph = ph.clone();
+                let water = ph.still_water();
+                let l = ph.plane_loads(0.0, &self.pose(q), &water);
+                for (k, d) in self.dofs.iter().enumerate() {
+                    f[k] = plane_component(*d).map_or(0.0, |c| l.still[c]);
+                }
+            }
             return;
         }
         let n = self.dofs.len();
@@ -245,15 +261,41 @@ impl Body {
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         match (&self.nonlinear, &self.panel) {
             (Some(nl), _) => nl.potential(q[self.heave]),
-            (None, Some(ph)) => ph.potential(q[self.heave]),
+            (None, Some(ph)) if self.dofs.len() == 1 => ph.potential(q[self.heave]),
+            (None, Some(ph)) => ph.pose_potential(&self.pose(q)),
             (None, None) => quadratic_form(&self.stiffness, q),
         }
+    }
+
+    /// The rigid-body pose of the displacements `q` (surge, heave and pitch where modelled,
+    /// 0 where not), for the panel evaluation.
+    pub fn pose(&self, q: &[f64]) -> crate::geometry::panel::Pose {
+        let mut p = crate::geometry::panel::Pose::default();
+        for (d, x) in self.dofs.iter().zip(q) {
+            match d {
+                Dof::Surge => p.surge = *x,
+                Dof::Heave => p.heave = *x,
+                Dof::Pitch => p.pitch = *x,
+                _ => {}
+            }
+        }
+        p
     }
 
     /// Whether the hull is in the linear model's domain, from the heave `q3` and the
     /// elevation `eta` at the body (a vertical-wall hull: relative motion only).
     pub fn wetting(&self, q3: f64, eta: f64) -> Wetting {
         Wetting::at(q3 - eta, self.draft_m, self.freeboard_m)
+    }
+}
+
+/// Where `dof` sits in a [`panel_hydrostatics::PlaneLoads`] triple (F_x, F_z, M_y).
+pub fn plane_component(dof: Dof) -> Option<usize> {
+    match dof {
+        Dof::Surge => Some(0),
+        Dof::Heave => Some(1),
+        Dof::Pitch => Some(2),
+        _ => None,
     }
 }
 

@@ -209,6 +209,71 @@ impl PanelHydrostatics {
     }
 }
 
+/// ∫ z dV over the part of `mesh` in `pose` (reference point body (0, 0, `z_ref`)) below the
+/// still water z = 0, m⁴: by the divergence theorem with the field (0, 0, ½ z²), which
+/// vanishes on the cut, ∫_{S_wet} ½ z² n_z dS over the clipped triangles, exact by
+/// [`TRIANGLE_RULE`] (degree 4) for the polyhedron. Allocates its scratch.
+fn first_moment_below(mesh: &Mesh, z_ref: f64, pose: &Pose) -> f64 {
+    let placed: Vec<_> = mesh
+        .vertices()
+        .iter()
+        .map(|v| pose.place(z_ref, *v))
+        .collect();
+    let heights: Vec<f64> = placed.iter().map(|x| x[2]).collect();
+    let mut m = 0.0;
+    mesh.for_each_wet_triangle(&placed, &heights, |tri| {
+        let nz = area_vector(tri)[2];
+        for (wt, l) in &TRIANGLE_RULE {
+            let z = barycentric(tri, l)[2];
+            m += 0.5 * wt * nz * z * z;
+        }
+    });
+    m
+}
+
+/// The generalised loads in the plane of motion at a pose (surge, heave, pitch), split as in
+/// the module docs: (F_x, F_z, M_y), N and N·m, moments about the displaced reference point.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlaneLoads {
+    /// The still water's: −∇U of [`PanelHydrostatics::pose_potential`] (F_z less ρ g V₀).
+    pub still: [f64; 3],
+    /// What the wave adds: the incident field's loads less the still water's at the same pose.
+    pub wave: [f64; 3],
+}
+
+impl PanelHydrostatics {
+    /// The loads at `pose` and time `t` in `field` (surge, heave and pitch; [`PlaneLoads`]):
+    /// the still water's pressure −ρ g z on the hull below z = 0 less the equilibrium
+    /// buoyancy ρ g V₀ in heave (the weight at the reference point, the centre of gravity,
+    /// and the pretension balance it and make no moment about it), and the incident field's
+    /// pressure on the hull below the local incident surface less the former. Two passes over
+    /// the mesh (the still water's has no transcendental function); allocation-free.
+    pub fn plane_loads(&mut self, t: f64, pose: &Pose, field: &impl PressureField) -> PlaneLoads {
+        let water = self.water;
+        let s = self.integrator.loads(pose, &water, t);
+        let w = self.integrator.loads(pose, field, t);
+        PlaneLoads {
+            still: [s.force[0], s.force[2] - self.rho_g * self.v0, s.moment[1]],
+            wave: [
+                w.force[0] - s.force[0],
+                w.force[2] - s.force[2],
+                w.moment[1] - s.moment[1],
+            ],
+        }
+    }
+
+    /// U(pose) = −ρ g ∫_{V_sub} z dV + ρ g V₀ q₃, less its value at rest, J: the potential of
+    /// [`PlaneLoads::still`] over surge x, heave q₃ and pitch θ (a translation in x leaves the
+    /// submerged volume's height unchanged: no surge force; ∂/∂θ moves each point by
+    /// (z − z_ref, 0, −(x − x_ref)), so −∂U/∂θ = −ρ g V_sub (x_B − x_ref), the buoyancy's moment).
+    /// In heave alone it is [`Self::potential`]. Allocates its scratch.
+    pub fn pose_potential(&self, pose: &Pose) -> f64 {
+        let m = first_moment_below(self.mesh(), self.z_ref, pose);
+        let m0 = first_moment_below(self.mesh(), self.z_ref, &Pose::default());
+        self.rho_g * (-(m - m0) + self.v0 * pose.heave)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -251,6 +316,67 @@ mod tests {
             last = err;
             let rel_v = ph.equilibrium_volume() / fast.equilibrium_volume() - 1.0;
             assert!(rel_v < 0.0 && -rel_v < 1.2 * bound, "n {n}: {rel_v}");
+        }
+    }
+
+    #[test]
+    fn the_plane_still_water_loads_derive_from_their_potential_at_any_pose() {
+        let mut ph =
+            PanelHydrostatics::new(HullProfile::builtin().mesh(32).unwrap(), -2.5, RHO, G).unwrap();
+        let water = StillWater { rho: RHO, g: G };
+        let c33 = ph.stiffness_at_rest();
+        for (x, z, th) in [
+            (0.0, 0.0, 0.0),
+            (1.3, 0.4, 0.2),
+            (-0.7, -2.9, -0.35),
+            (0.2, 4.0, 0.5),
+            (0.0, -4.0, 0.1),
+        ] {
+            let pose = Pose {
+                surge: x,
+                heave: z,
+                pitch: th,
+            };
+            let l = ph.plane_loads(1.0, &pose, &water);
+            let u = |dx: f64, dz: f64, dt: f64| {
+                ph.pose_potential(&Pose {
+                    surge: x + dx,
+                    heave: z + dz,
+                    pitch: th + dt,
+                })
+            };
+            let (d, a) = (1e-5, 1e-6);
+            let fx = -(u(d, 0.0, 0.0) - u(-d, 0.0, 0.0)) / (2.0 * d);
+            let fz = -(u(0.0, d, 0.0) - u(0.0, -d, 0.0)) / (2.0 * d);
+            let my = -(u(0.0, 0.0, a) - u(0.0, 0.0, -a)) / (2.0 * a);
+            let tol = 1e-6 * c33;
+            assert!((fx - l.still[0]).abs() < tol, "{pose:?}: {fx} vs {l:?}");
+            assert!(l.still[0].abs() < 1e-9 * c33, "{pose:?}: {l:?}");
+            assert!((fz - l.still[1]).abs() < tol, "{pose:?}: {fz} vs {l:?}");
+            assert!(
+                (my - l.still[2]).abs() < tol * 10.0,
+                "{pose:?}: {my} vs {l:?}"
+            );
+            assert!(l.wave.iter().all(|w| w.abs() < 1e-9 * c33), "{l:?}");
+            // In heave alone the plane split is the heave split.
+            let (still, _) = ph.heave_forces(1.0, z, &water);
+            let uz = ph.pose_potential(&Pose {
+                heave: z,
+                ..Pose::default()
+            });
+            assert!(
+                (uz - ph.potential(z)).abs() < 1e-9 * c33 * (1.0 + z * z),
+                "{z}"
+            );
+            let lz = ph.plane_loads(
+                1.0,
+                &Pose {
+                    heave: z,
+                    ..Pose::default()
+                },
+                &water,
+            );
+            assert!((lz.still[1] - still).abs() < 1e-9 * c33, "{z}");
         }
     }
 }

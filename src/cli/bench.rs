@@ -3,7 +3,7 @@
 /// Arguments of `wecstudy bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Which benchmark: `waves`, `core`, `nonlinear`, `pto`, `sweep`, `predictive`.
+    /// Which benchmark: `waves`, `core`, `nonlinear`, `panel`, `pto`, `sweep`, `predictive`.
     pub name: String,
 }
 
@@ -13,11 +13,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "waves" => crate::bench::waves::run(),
         "core" => crate::bench::core::run(),
         "nonlinear" => crate::bench::nonlinear::run(),
+        "panel" => crate::bench::panel::run(),
         "pto" => crate::bench::pto::run(),
         "sweep" => crate::bench::sweep::run(),
         "predictive" => crate::bench::predictive::run(),
         other => anyhow::bail!(
-            "unknown benchmark `{other}` (available: waves, core, nonlinear, pto, sweep, predictive)"
+            "unknown benchmark `{other}` (available: waves, core, nonlinear, panel, pto, sweep, predictive)"
         ),
     }
 }

@@ -501,15 +501,34 @@ impl Buoy {
             // water (free decay) the still water's pressure.
             let h = self.body.heave;
             let field = self.grid.as_ref().and_then(|g| g.incident_wave());
-            let (still, wave) = match field {
-                Some(f) => ph.heave_forces(t, q[h], f),
-                None => {
-                    let water = ph.still_water();
-                    ph.heave_forces(t, q[h], &water)
+            if n == 1 {
+                let (still, wave) = match field {
+                    Some(f) => ph.heave_forces(t, q[h], f),
+                    None => {
+                        let water = ph.still_water();
+                        ph.heave_forces(t, q[h], &water)
+                    }
+                };
+                p.hydrostatic[h] = still;
+                p.excitation[h] += wave;
+            } else {
+                // Surge, heave and pitch at the body's pose: force and moment about the
+                // displaced reference point (body::panel_hydrostatics::PlaneLoads).
+                let pose = self.body.pose(q);
+                let l = match field {
+                    Some(f) => ph.plane_loads(t, &pose, f),
+                    None => {
+                        let water = ph.still_water();
+                        ph.plane_loads(t, &pose, &water)
+                    }
+                };
+                for (k, d) in self.body.dofs.iter().enumerate() {
+                    if let Some(c) = crate::body::plane_component(*d) {
+                        p.hydrostatic[k] = l.still[c];
+                        p.excitation[k] += l.wave[c];
+                    }
                 }
-            };
-            p.hydrostatic[h] = still;
-            p.excitation[h] += wave;
+            }
         } else {
             self.body.hydrostatic_force(q, &mut p.hydrostatic[..n]);
         }

@@ -24,6 +24,7 @@ mod multi_body;
 mod nemoh_aqwa;
 mod nonlinear_hydrostatics;
 mod nonlinear_panel;
+mod nonlinear_panel_dofs;
 mod nonlinear_panel_thesis;
 mod predictive_latching;
 mod pto;
