@@ -40,8 +40,16 @@
 //! The panel integral of −ρ g z over the same triangles is ρ g V exactly, so F_wave is 0 in
 //! still water to round-off.
 //!
+//! # Surge and pitch
+//! A body that also surges or pitches takes [`PanelHydrostatics::plane_loads`] at its pose
+//! (surge x, heave z, pitch θ about the reference point, the data's centre of gravity): the
+//! still water's (F_x, F_z − ρ g V₀, M_y), the potential's −∇U with
+//! U = −ρ g ∫_{V_sub} z dV + ρ g V₀ z ([`PanelHydrostatics::pose_potential`], exact for the
+//! polyhedron as V and W are), and what the wave adds at the same pose.
+//!
 //! Cost: one pass over the mesh for V (no transcendental function) and one for the pressure
-//! (per quadrature point of each wet triangle, O(wave components)); allocation-free.
+//! (per quadrature point of each wet triangle, O(wave components)); allocation-free. At a
+//! pose, a still-water pass in place of the V pass.
 
 use crate::geometry::mesh::{Mesh, TRIANGLE_RULE, area_vector, barycentric};
 use crate::geometry::panel::{
