@@ -27,6 +27,8 @@ mod multi_body;
 mod nemoh_aqwa;
 mod nonlinear_hydrostatics;
 mod nonlinear_panel;
+mod nonlinear_panel_dofs;
+mod nonlinear_panel_thesis;
 mod prediction_figures;
 mod predictive_latching;
 mod pto;
