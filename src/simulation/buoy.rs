@@ -172,6 +172,8 @@ pub struct Buoy {
     /// (t, η(t)) of the last right-hand side on the grid: the wetting switches at the end of
     /// a step are taken at the time of its last stage, and reuse it.
     last_eta: (f64, f64),
+    /// The node interval of the last Froude–Krylov lookup (`WaveExcitation::eval_with_froude_krylov`).
+    fk_hint: usize,
     /// The body's panel evaluation, with its own scratch (the right-hand side's).
     panel: Option<crate::body::panel_hydrostatics::PanelHydrostatics>,
 }
@@ -292,6 +294,7 @@ impl Buoy {
             total: z,
             wetting,
             last_eta: (f64::NAN, 0.0),
+            fk_hint: 0,
         })
     }
 
@@ -481,7 +484,12 @@ impl Buoy {
         let p = &mut self.parts;
         let (eta, fk) = match (&self.grid, &self.body.nonlinear) {
             (Some(w), Some(_)) => {
-                let r = w.eval_with_froude_krylov(t, q[self.body.heave], &mut p.excitation[..n]);
+                let r = w.eval_with_froude_krylov(
+                    t,
+                    q[self.body.heave],
+                    &mut p.excitation[..n],
+                    &mut self.fk_hint,
+                );
                 self.last_eta = (t, r.0);
                 r
             }

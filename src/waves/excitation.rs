@@ -236,29 +236,40 @@ impl WaveExcitation {
     #[inline]
     pub fn froude_krylov(&self, t: f64, s: f64) -> f64 {
         let (i, h) = self.locate(t);
-        self.ramp.factor(t) * self.fk_unramped(i, &h, s)
+        self.ramp.factor(t) * self.fk_unramped(i, &h, s, &mut 0)
     }
 
     /// [`WaveExcitation::eval`] and [`WaveExcitation::froude_krylov`] at s = η − `q3` in one
     /// pass (one grid search and one ramp factor for both): fills `force`, returns (η, F_FK).
     /// What a nonlinear right-hand side calls, the same to the bit as the two calls.
+    /// `hint` is the caller's node interval of its last call (any value at the start): the
+    /// surface height moves slowly along the hull, so that interval is almost always the one
+    /// again, and a predicted branch on it lets the processor fetch the node signals before
+    /// the surface height is known (the result does not depend on the hint).
     #[inline(always)]
-    pub fn eval_with_froude_krylov(&self, t: f64, q3: f64, force: &mut [f64]) -> (f64, f64) {
+    pub fn eval_with_froude_krylov(
+        &self,
+        t: f64,
+        q3: f64,
+        force: &mut [f64],
+        hint: &mut usize,
+    ) -> (f64, f64) {
         let (i, h) = self.locate(t);
         let r = self.ramp.factor(t);
         let (a, b) = self.rows(i);
         self.fill_force(r, &h, a, b, force);
         let eta = r * (h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1]);
-        (eta, r * self.fk_unramped(i, &h, eta - q3))
+        (eta, r * self.fk_unramped(i, &h, eta - q3, hint))
     }
 
-    /// The unramped FK force at grid interval `i` with Hermite weights `h`, surface height `s`.
+    /// The unramped FK force at grid interval `i` with Hermite weights `h`, surface height
+    /// `s`, starting from node interval `hint` (updated).
     #[inline(always)]
-    fn fk_unramped(&self, i: usize, h: &[f64; 4], s: f64) -> f64 {
+    fn fk_unramped(&self, i: usize, h: &[f64; 4], s: f64, hint: &mut usize) -> f64 {
         let Some(fk) = &self.froude_krylov else {
             return 0.0;
         };
-        let Some((m, u, len)) = fk.heights.locate(s) else {
+        let Some((m, u, len)) = fk.heights.locate_from(s, hint) else {
             return 0.0;
         };
         let at = |node: usize| {
@@ -483,6 +494,31 @@ impl HeightIndex {
         }
     }
 
+    /// [`HeightIndex::locate`] of `s`, tried first in interval `hint` (set to the interval
+    /// found): the same result to the bit whatever the hint. The check is a branch the
+    /// processor predicts (a run's surface height stays in one interval for many calls), so
+    /// the node signals' loads need not wait for `s`; a miss costs the bucket search.
+    #[inline(always)]
+    fn locate_from(&self, s: f64, hint: &mut usize) -> Option<(usize, f64, f64)> {
+        let p = &self.padded;
+        let m = *hint;
+        // Node k is p[k + 1]; interval m is [node m, node m + 1), of positive length when
+        // s lies in it. The last interval also holds s at or above the last node, which the
+        // search below clamps: not taken here.
+        if m + 3 < p.len() {
+            let (lo, hi) = (p[m + 1], p[m + 2]);
+            if lo <= s && s < hi {
+                let len = hi - lo;
+                return Some((m, ((s - lo) / len).min(1.0), len));
+            }
+        }
+        let r = self.locate(s);
+        if let Some((m, _, _)) = r {
+            *hint = m;
+        }
+        r
+    }
+
     /// [`locate_height`] of `s`, to the bit. From the bucket's count c (≤ the number of nodes
     /// at or below s), each step adds 1 while the next node is at or below s.
     #[inline(always)]
@@ -593,13 +629,21 @@ mod tests {
                 probes.extend([z, z.next_down(), z.next_up()]);
             }
             probes.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
+            let bits =
+                |r: Option<(usize, f64, f64)>| r.map(|x| (x.0, x.1.to_bits(), x.2.to_bits()));
             for s in probes {
                 let (a, b) = (index.locate(s), locate_height(&h, s));
-                assert_eq!(
-                    a.map(|x| (x.0, x.1.to_bits(), x.2.to_bits())),
-                    b.map(|x| (x.0, x.1.to_bits(), x.2.to_bits())),
-                    "s {s}"
-                );
+                assert_eq!(bits(a), bits(b), "s {s}");
+                // From any hint (every interval, the repeated heights' empty ones, and past
+                // the end), the same interval and weights; the hint ends on it.
+                for start in 0..h.len() + 2 {
+                    let mut hint = start;
+                    let c = index.locate_from(s, &mut hint);
+                    assert_eq!(bits(c), bits(b), "s {s}, hint {start}");
+                    if let Some((m, _, _)) = b {
+                        assert_eq!(hint, m, "s {s}, hint {start}");
+                    }
+                }
             }
         }
     }

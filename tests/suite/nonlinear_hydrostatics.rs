@@ -369,14 +369,19 @@ fn the_one_pass_evaluation_is_the_excitation_and_the_fk_force_to_the_bit() {
         (120.0, 6.5),
         (199.9, 0.4),
     ] {
-        let (mut a, mut b) = ([0.0], [0.0]);
-        let (eta, fk) = rec.eval_with_froude_krylov(t, q3, &mut a);
-        let eta2 = rec.eval(t, &mut b);
-        assert_eq!((eta, a), (eta2, b));
-        assert_eq!(
-            fk.to_bits(),
-            rec.froude_krylov(t, eta2 - q3).to_bits(),
-            "t {t}"
-        );
+        // Whatever node interval the caller's hint holds (the right interval, another, one
+        // past the end), the same force to the bit.
+        for start in [0, 3, 7, 14, 40] {
+            let (mut a, mut b) = ([0.0], [0.0]);
+            let mut hint = start;
+            let (eta, fk) = rec.eval_with_froude_krylov(t, q3, &mut a, &mut hint);
+            let eta2 = rec.eval(t, &mut b);
+            assert_eq!((eta, a), (eta2, b));
+            assert_eq!(
+                fk.to_bits(),
+                rec.froude_krylov(t, eta2 - q3).to_bits(),
+                "t {t}, hint {start}"
+            );
+        }
     }
 }
