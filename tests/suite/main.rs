@@ -39,5 +39,6 @@ mod waves;
 mod web_app;
 mod web_access;
 mod web_form;
+mod web_page;
 mod web_study;
 mod wetting_time;

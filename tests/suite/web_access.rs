@@ -4,14 +4,11 @@
 
 use crate::browser::{Server, chromium, fixture, run_link};
 use crate::cdp::Tab;
+use crate::web_page::status_js;
 
 use serde_json::{Value, json};
 use std::path::Path;
 use std::time::{Duration, Instant};
-
-fn status_js() -> &'static str {
-    "document.querySelector('#status') ? document.querySelector('#status').textContent : document.body.innerText.slice(0, 500)"
-}
 
 /// Lets the page download into `dir`.
 fn downloads_to(tab: &mut Tab, dir: &Path) {

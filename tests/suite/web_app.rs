@@ -5,12 +5,9 @@
 
 use crate::browser::{Server, chromium, fixture, run_link, sweep_study};
 use crate::cdp::Tab;
+use crate::web_page::{open_study, run_page, status_js};
 
 use serde_json::Value;
-
-pub(crate) fn status_js() -> &'static str {
-    "document.querySelector('#status') ? document.querySelector('#status').textContent : document.body.innerText.slice(0, 500)"
-}
 
 fn journal_records(path: &std::path::Path) -> usize {
     std::fs::read_to_string(path)
@@ -126,25 +123,6 @@ fn a_sweep_from_the_studies_page_counts_up_to_every_cell_and_cancel_reports_the_
     assert!(text.contains("of 64 cells"), "{text}");
 }
 
-/// Runs the `?run=` link on the page and waits for its end.
-pub(crate) fn run_page(
-    browser: &std::path::Path,
-    server: &Server,
-    cases: &[&str],
-    height: u32,
-) -> Tab {
-    let mut tab = Tab::open(browser, &server.url(&run_link(cases)), 1280, height);
-    tab.wait(
-        "document.body.dataset.state === 'done' || document.body.dataset.state === 'error'",
-        120,
-        "the runs did not end",
-        status_js(),
-    );
-    let state = tab.eval("document.body.dataset.state");
-    assert_eq!(state, "done", "{}", tab.eval(status_js()));
-    tab
-}
-
 #[test]
 fn the_thesis_ptos_electrical_power_is_plotted_with_forces_in_kn_and_powers_in_kw() {
     let Some(browser) = chromium() else { return };
@@ -231,13 +209,7 @@ fn a_clicked_cell_of_the_last_map_shows_its_records_inside_the_window() {
     let Some(browser) = chromium() else { return };
     let f = fixture();
     let server = Server::start(&f.results, &f.run_study);
-    let mut tab = Tab::open(&browser, &server.url("/studies/small"), 1280, 800);
-    tab.wait(
-        "document.querySelectorAll('svg.heatmap').length > 0",
-        20,
-        "no maps",
-        "document.body.innerText.slice(0, 300)",
-    );
+    let mut tab = open_study(&browser, &server, "/studies/small", 800);
     assert_eq!(
         tab.eval("!!document.querySelector('meta[name=viewport]')"),
         Value::Bool(true),
@@ -608,13 +580,7 @@ fn the_power_maps_share_one_colour_scale_and_the_difference_map_is_their_differe
     let Some(browser) = chromium() else { return };
     let f = fixture();
     let server = Server::start(&f.results, &f.run_study);
-    let mut tab = Tab::open(&browser, &server.url("/studies/small"), 1280, 900);
-    tab.wait(
-        "document.querySelectorAll('svg.heatmap').length > 0",
-        20,
-        "no maps",
-        "document.body.innerText.slice(0, 300)",
-    );
+    let mut tab = open_study(&browser, &server, "/studies/small", 900);
     // The brightest colour of the scale: the largest value of the scale's maps.
     const TOP: &str = "rgb(253,231,37)";
     let maps = power_maps(&mut tab, "power_w");
@@ -643,18 +609,7 @@ fn the_power_maps_share_one_colour_scale_and_the_difference_map_is_their_differe
 
     // Per map, on request: each bar ends at its own map's largest value.
     drop(tab);
-    let mut tab = Tab::open(
-        &browser,
-        &server.url("/studies/small?scale=per_map"),
-        1280,
-        900,
-    );
-    tab.wait(
-        "document.querySelectorAll('svg.heatmap').length > 0",
-        20,
-        "no maps",
-        "document.body.innerText.slice(0, 300)",
-    );
+    let mut tab = open_study(&browser, &server, "/studies/small?scale=per_map", 900);
     let per = power_maps(&mut tab, "power_w");
     for (name, hi, cells) in &per {
         let m = max_cell(cells);

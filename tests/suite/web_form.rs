@@ -3,37 +3,11 @@
 //! it, the thesis PTO's speed limit and settling in the summary as `simulate` prints them,
 //! and a study's cell opened as a case running to the cell's power.
 
-use crate::browser::{BIN, Server, chromium, fixture};
+use crate::browser::{Server, chromium, fixture};
 use crate::cdp::Tab;
+use crate::web_page::{open_form, press_run, set, simulate, status_js, sum};
 
 use serde_json::Value;
-use std::process::Command;
-
-fn status_js() -> &'static str {
-    "document.querySelector('#status') ? document.querySelector('#status').textContent : document.body.innerText.slice(0, 500)"
-}
-
-/// Opens the run page and waits for its form to hold the defaults.
-fn open_form(browser: &std::path::Path, server: &Server) -> Tab {
-    let mut tab = Tab::open(browser, &server.url("/"), 1280, 1400);
-    tab.wait(
-        "document.querySelector('[name=\"device.mass_kg\"]') && document.querySelector('[name=\"device.mass_kg\"]').value !== ''",
-        30,
-        "the form never held its defaults",
-        status_js(),
-    );
-    tab
-}
-
-/// Sets a form field as a user does (the value, then its input and change events).
-fn set(tab: &mut Tab, name: &str, value: &str) {
-    let ok = tab.eval(&format!(
-        "(() => {{ const el = document.querySelector('#case-form [name=\"{name}\"]'); if (!el) return false; \
-         el.value = {value:?}; el.dispatchEvent(new Event('input', {{bubbles: true}})); \
-         el.dispatchEvent(new Event('change', {{bubbles: true}})); return el.value === {value:?}; }})()"
-    ));
-    assert_eq!(ok, Value::Bool(true), "no field {name} taking {value}");
-}
 
 /// The line of `simulate`'s output that starts with `head`.
 fn line<'a>(text: &'a str, head: &str) -> &'a str {
@@ -53,16 +27,6 @@ fn after<'a>(l: &'a str, after: &str) -> &'a str {
         .split(|c: char| c.is_whitespace() || c == ',' || c == '(')
         .next()
         .unwrap_or("")
-}
-
-/// The full-precision value of the page's summary row `key` for the current run.
-fn sum(tab: &mut Tab, key: &str) -> f64 {
-    tab.eval(&format!(
-        "(document.getElementById('sum-{key}') || {{dataset: {{}}}}).dataset.value"
-    ))
-    .as_str()
-    .and_then(|v| v.parse().ok())
-    .unwrap_or_else(|| panic!("no summary `{key}` on the page"))
 }
 
 #[test]
@@ -215,48 +179,23 @@ fn a_thesis_pto_speed_limit_set_on_the_form_runs_and_reports_as_simulate_does() 
     set(&mut tab, "sea.height", "2.5");
     set(&mut tab, "sea.period", "8");
     set(&mut tab, "control.kind", "latch_threshold");
-    tab.eval("document.querySelector('#run').click(); true");
-    tab.wait(
-        "document.body.dataset.state === 'done' || document.body.dataset.state === 'error'",
-        180,
-        "the run did not end",
-        status_js(),
-    );
-    assert_eq!(
-        tab.eval("document.body.dataset.state"),
-        "done",
-        "{}",
-        tab.eval(status_js())
-    );
+    press_run(&mut tab);
 
-    let file = crate::common::temp_dir("form-thesis").join("thesis.toml");
-    std::fs::write(
-        &file,
-        crate::browser::RUN_STUDY.replace(
+    let text = simulate(
+        &crate::browser::RUN_STUDY.replace(
             "[device.pto]\nkind = \"ideal\"\ndamping_n_s_per_m = 2.0e5",
             "[device.pto]\nkind = \"thesis\"\ngenerator = { max_speed_rad_s = 100.0 }",
         ),
-    )
-    .expect("write");
-    let out = Command::new(BIN)
-        .arg("simulate")
-        .arg(&file)
-        .args([
+        "form-thesis",
+        &[
             "--height",
             "2.5",
             "--period",
             "8",
             "--strategy",
             "latch_threshold",
-        ])
-        .output()
-        .expect("run simulate");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        ],
     );
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
     eprintln!("{text}");
     let power = line(&text, "mean power");
     assert_eq!(
@@ -322,50 +261,25 @@ fn a_run_that_does_not_settle_is_flagged_on_the_page_as_simulate_flags_it() {
     set(&mut tab, "control.kind", "latch_threshold");
     set(&mut tab, "simulation.transient_s", "20");
     set(&mut tab, "simulation.duration_s", "80");
-    tab.eval("document.querySelector('#run').click(); true");
-    tab.wait(
-        "document.body.dataset.state === 'done' || document.body.dataset.state === 'error'",
-        180,
-        "the run did not end",
-        status_js(),
-    );
-    assert_eq!(
-        tab.eval("document.body.dataset.state"),
-        "done",
-        "{}",
-        tab.eval(status_js())
-    );
-    let file = crate::common::temp_dir("form-unsettled").join("thesis.toml");
-    std::fs::write(
-        &file,
-        crate::browser::RUN_STUDY
+    press_run(&mut tab);
+    let text = simulate(
+        &crate::browser::RUN_STUDY
             .replace(
                 "[device.pto]\nkind = \"ideal\"\ndamping_n_s_per_m = 2.0e5",
                 "[device.pto]\nkind = \"thesis\"",
             )
             .replace("duration_s = 200.0", "duration_s = 80.0")
             .replace("transient_s = 80.0", "transient_s = 20.0"),
-    )
-    .expect("write");
-    let out = Command::new(BIN)
-        .arg("simulate")
-        .arg(&file)
-        .args([
+        "form-unsettled",
+        &[
             "--height",
             "2",
             "--period",
             "8",
             "--strategy",
             "latch_threshold",
-        ])
-        .output()
-        .expect("run simulate");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        ],
     );
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
     let settling = line(&text, "settling");
     assert!(
         settling.contains("NOT settled"),
@@ -443,19 +357,7 @@ fn a_study_cell_opened_as_a_case_runs_to_the_cells_power() {
         rec["latch_threshold_m"].as_f64(),
         "{form}"
     );
-    tab.eval("document.querySelector('#run').click(); true");
-    tab.wait(
-        "document.body.dataset.state === 'done' || document.body.dataset.state === 'error'",
-        180,
-        "the run did not end",
-        status_js(),
-    );
-    assert_eq!(
-        tab.eval("document.body.dataset.state"),
-        "done",
-        "{}",
-        tab.eval(status_js())
-    );
+    press_run(&mut tab);
     let page = sum(&mut tab, "mean_power_mech_w");
     let want = rec["mean_power_mech_w"].as_f64().expect("the cell's power");
     eprintln!("cell {want} W, its case on the page {page} W");

@@ -4,7 +4,7 @@
 
 use crate::browser::{Server, chromium, fixture};
 use crate::cdp::Tab;
-use crate::web_app::{run_page, status_js};
+use crate::web_page::{open_study, run_page, status_js};
 
 use serde_json::Value;
 
@@ -13,13 +13,7 @@ fn the_study_page_opens_with_its_summary_and_a_cells_records_show_their_bounds()
     let Some(browser) = chromium() else { return };
     let f = fixture();
     let server = Server::start(&f.results, &f.run_study);
-    let mut tab = Tab::open(&browser, &server.url("/studies/small"), 1280, 900);
-    tab.wait(
-        "document.querySelectorAll('svg.heatmap').length > 0",
-        20,
-        "no maps",
-        "document.body.innerText.slice(0, 300)",
-    );
+    let mut tab = open_study(&browser, &server, "/studies/small", 900);
     let num = |v: &Value| -> f64 {
         v.as_str()
             .and_then(|t| t.trim().parse().ok())
