@@ -44,7 +44,8 @@ fn flatten(prefix: &str, v: &toml::Value, out: &mut BTreeMap<String, String>) {
     }
 }
 
-fn add(
+/// `v` (a table of `prefix`) flattened into `out` as the form's fields.
+pub(crate) fn add(
     out: &mut BTreeMap<String, String>,
     prefix: &str,
     v: std::result::Result<toml::Value, toml::ser::Error>,

@@ -14,6 +14,7 @@
 //! the results folder only), `/api/defaults`, `POST /api/run`, `/api/runs` (the queue),
 //! `/api/runs/{id}/series.csv`
 //! and `.parquet`, `POST /api/study-file` (the form's case as a study file),
+//! `POST /api/load-study` (a study file's text as the form's fields),
 //! `/api/studies/{name}/cell`, `/api/studies/{name}/case` (a cell as the run form's fields),
 //! `POST /api/sweep`, `/api/sweep/events` (SSE),
 //! `POST /api/sweep/cancel`. Runs execute in worker processes ([`runner::Runner`]), never on
@@ -25,6 +26,7 @@
 pub mod cell_case;
 pub mod decimate;
 pub mod guard;
+pub mod load_study;
 pub mod pages;
 pub mod runner;
 pub mod runs;
@@ -184,6 +186,7 @@ fn router(app: Shared) -> Router {
         .route("/api/defaults", get(defaults))
         .route("/api/run", post(run))
         .route("/api/study-file", post(study_file))
+        .route("/api/load-study", post(load_study_file))
         .route("/api/runs", get(runs_queue))
         .route("/api/runs/{id}/{file}", get(series_file))
         .route("/api/studies/{name}/cell", get(cell))
@@ -348,6 +351,30 @@ async fn study_file(State(app): State<Shared>, Json(body): Json<RunBody>) -> Res
             .into_response(),
         Ok(Err(e)) => run_error(e),
         Err(e) => run_error(RunError::Failed(e.to_string())),
+    }
+}
+
+#[derive(Debug, Deserialize)]
+struct LoadBody {
+    text: String,
+    #[serde(default)]
+    name: String,
+}
+
+/// A study file's text (read by the page from the user's disk, at most [`MAX_BODY`]) as the
+/// run form's fields ([`load_study`]); the file is read from the text alone.
+async fn load_study_file(Json(body): Json<LoadBody>) -> Response {
+    let name = match body.name.trim() {
+        "" => "study.toml".to_string(),
+        n => n.chars().take(200).collect(),
+    };
+    let res = tokio::task::spawn_blocking(move || load_study::file_fields(&body.text, &name)).await;
+    match res {
+        Ok(Ok(l)) => {
+            Json(json!({"ok": true, "fields": l.fields, "notes": l.notes})).into_response()
+        }
+        Ok(Err(e)) => json_error(StatusCode::UNPROCESSABLE_ENTITY, None, e.to_string()),
+        Err(e) => json_error(StatusCode::INTERNAL_SERVER_ERROR, None, e.to_string()),
     }
 }
 

@@ -43,13 +43,27 @@ pub const PLOTTED: [&str; 12] = [
 /// Reads the case of the run form: the study file's text (`file` names it) with the form's
 /// fields (dotted study-file paths, e.g. `device.mass_kg`) set on top. A field `X.kind`
 /// that changes the kind of table `X` from the file's starts `X` afresh (its other keys
-/// belong to the old kind). Returns the case and its sea.
+/// belong to the old kind); a field sent empty is not set (taken out of the file's case:
+/// the page sends its optional fields left empty so). Returns the case and its sea.
 pub fn case_from_fields(
     text: &str,
     file: &str,
     fields: &BTreeMap<String, String>,
 ) -> Result<(Case, SeaState)> {
-    let doc: toml::Table = toml::from_str(text).unwrap_or_default();
+    let mut doc: toml::Table = toml::from_str(text).unwrap_or_default();
+    let cleared: Vec<&str> = fields
+        .iter()
+        .filter(|(_, v)| v.trim().is_empty())
+        .map(|(k, _)| k.as_str())
+        .collect();
+    let unset: Vec<bool> = cleared.iter().map(|k| remove_path(&mut doc, k)).collect();
+    let rewritten;
+    let text = if unset.contains(&true) {
+        rewritten = toml::to_string(&doc).map_err(|e| Error::invalid(file, e.to_string()))?;
+        rewritten.as_str()
+    } else {
+        text
+    };
     let mut settings = Vec::new();
     for (key, value) in fields {
         // (A spectrum's `shape` tags its table as `kind` does: its σ, γ belong to JONSWAP.)
@@ -99,6 +113,17 @@ pub fn case_from_fields(
     Ok((case, sea))
 }
 
+/// Takes the dotted `path` out of `doc`; whether it was there.
+fn remove_path(doc: &mut toml::Table, path: &str) -> bool {
+    match path.split_once('.') {
+        None => doc.remove(path).is_some(),
+        Some((head, rest)) => match doc.get_mut(head) {
+            Some(toml::Value::Table(t)) => remove_path(t, rest),
+            _ => false,
+        },
+    }
+}
+
 /// The form field an error is about, and its message: `invalid \`height\`` is the field
 /// `sea.height` when the form has it; a type error on a string value (`invalid type:
 /// string "heavy", expected f64`) is the field holding that string.
@@ -116,8 +141,13 @@ pub fn field_error(e: &Error, fields: &BTreeMap<String, String>) -> (Option<Stri
             (f, m)
         }
         Error::Invalid { field, message } => {
+            // A list's item (`device.dofs[1]`) is its list's field.
+            let field = match field.split_once('[') {
+                Some((list, _)) if fields.contains_key(list) => list,
+                _ => field.as_str(),
+            };
             let f = if fields.contains_key(field) {
-                Some(field.clone())
+                Some(field.to_string())
             } else {
                 let suffix = format!(".{field}");
                 fields
@@ -485,7 +515,12 @@ pub fn reported_settings(
             let v = all.get(&k).cloned().unwrap_or(Value::Null);
             (k, v)
         })
-        .filter(|(k, v)| !(v.is_null() && k == "simulation.max_step_s"))
+        // (An optional field left empty and not set is not a row: the form says what it is.)
+        .filter(|(k, v)| {
+            !(v.is_null()
+                && (k == "simulation.max_step_s"
+                    || fields.get(k).is_some_and(|f| f.trim().is_empty())))
+        })
         .collect()
 }
 
@@ -558,7 +593,11 @@ fn flatten(prefix: &str, v: &toml::Value, out: &mut BTreeMap<String, Value>) {
         toml::Value::Boolean(b) => {
             out.insert(prefix.into(), json!(b));
         }
-        _ => {}
+        // A list (the DOFs, a hull profile, a band) as the study file writes it.
+        a @ toml::Value::Array(_) => {
+            out.insert(prefix.into(), json!(a.to_string()));
+        }
+        toml::Value::Datetime(_) => {}
     }
 }
 

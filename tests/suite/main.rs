@@ -39,6 +39,7 @@ mod waves;
 mod web_app;
 mod web_access;
 mod web_form;
+mod web_lists;
 mod web_page;
 mod web_study;
 mod wetting_time;

@@ -5,29 +5,9 @@
 
 use crate::browser::{Server, chromium, fixture};
 use crate::cdp::Tab;
-use crate::web_page::{open_form, press_run, set, simulate, status_js, sum};
+use crate::web_page::{after, line, open_form, press_run, set, simulate, status_js, sum};
 
 use serde_json::Value;
-
-/// The line of `simulate`'s output that starts with `head`.
-fn line<'a>(text: &'a str, head: &str) -> &'a str {
-    text.lines()
-        .find(|l| l.starts_with(head))
-        .unwrap_or_else(|| panic!("no `{head}` line in\n{text}"))
-}
-
-/// The number after `after` in `l`, as printed.
-fn after<'a>(l: &'a str, after: &str) -> &'a str {
-    let at = l
-        .find(after)
-        .unwrap_or_else(|| panic!("no `{after}` in {l}"))
-        + after.len();
-    l[at..]
-        .trim_start()
-        .split(|c: char| c.is_whitespace() || c == ',' || c == '(')
-        .next()
-        .unwrap_or("")
-}
 
 #[test]
 fn every_thesis_pto_and_strategy_setting_is_on_the_form_with_its_default_and_unit() {

@@ -107,3 +107,23 @@ pub(crate) fn simulate(text: &str, name: &str, args: &[&str]) -> String {
     );
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
+
+/// The line of `simulate`'s output that starts with `head`.
+pub(crate) fn line<'a>(text: &'a str, head: &str) -> &'a str {
+    text.lines()
+        .find(|l| l.starts_with(head))
+        .unwrap_or_else(|| panic!("no `{head}` line in\n{text}"))
+}
+
+/// The number after `after` in `l`, as printed.
+pub(crate) fn after<'a>(l: &'a str, after: &str) -> &'a str {
+    let at = l
+        .find(after)
+        .unwrap_or_else(|| panic!("no `{after}` in {l}"))
+        + after.len();
+    l[at..]
+        .trim_start()
+        .split(|c: char| c.is_whitespace() || c == ',' || c == '(')
+        .next()
+        .unwrap_or("")
+}

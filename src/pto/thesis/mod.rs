@@ -50,6 +50,35 @@ pub const DEFAULT_DEPTH_M: f64 = 50.0;
 /// again a wave period later (8 s in the design wave).
 pub const FREE_DECAY_S: f64 = 4.0;
 
+/// An optional number that is set by default: a number, or `"none"` for unset (read and
+/// written so, that a file saying "unset" reads back unset).
+mod unset_as_none {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(x) => s.serialize_f64(*x),
+            None => s.serialize_str("none"),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            N(f64),
+            S(String),
+        }
+        match Raw::deserialize(d)? {
+            Raw::N(x) => Ok(Some(x)),
+            Raw::S(s) if s == "none" => Ok(None),
+            Raw::S(s) => Err(serde::de::Error::custom(format!(
+                "expected a number of seconds or \"none\", not `{s}`"
+            ))),
+        }
+    }
+}
+
 /// How the wire behaves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -95,7 +124,9 @@ pub struct ThesisPtoConfig {
     pub pfrac_down: f64,
     /// The generator controller's free-decay time constant τ, s: torque J ξ̇/τ up to the
     /// generator's rated power (see [`converter::Converter::free_decay_s`]); unset: the fixed
-    /// shares `pfrac_up`, `pfrac_down` of the curve.
+    /// shares `pfrac_up`, `pfrac_down` of the curve, written `free_decay_s = "none"` (a key
+    /// left out is the default τ, so "unset" needs a word of its own).
+    #[serde(with = "unset_as_none")]
     pub free_decay_s: Option<f64>,
     /// Oscillator friction µ, N·s/m [2.54].
     pub friction_n_s_per_m: f64,

@@ -29,11 +29,19 @@ function switchVisibility(form) {
 
 function fillForm(form, fields) {
   for (const [name, value] of Object.entries(fields)) {
+    if (LISTS[name]) { LISTS[name].fill(value); continue; }
     const el = form.elements[name];
     if (!el || el.type === "hidden") continue;
-    el.value = String(value);
+    // A file's word for "not set" shows as the empty field that says what is used instead.
+    el.value = el.dataset.unset !== undefined && String(value) === el.dataset.unset ? "" : String(value);
   }
   switchVisibility(form);
+}
+
+// Empties the optional fields (not set), as a file that does not give them has them.
+function clearOptional(form) {
+  for (const el of $$("[data-optional]", form)) el.value = "";
+  for (const w of Object.values(LISTS)) w.fill("");
 }
 
 // A link's settings that have no field on the form (simulation.max_step_s, …) are shown
@@ -78,7 +86,8 @@ function shown(el) {
   return true;
 }
 
-// The form's fields (visible, non-empty) and the errors of those that are not numbers.
+// The form's fields (visible; an empty one only when optional, sent as "not set") and the
+// errors of those that are not numbers or not lists.
 function readForm(form) {
   const fields = {};
   const errors = [];
@@ -86,12 +95,21 @@ function readForm(form) {
     if (!el.name || el.name === "label") continue;
     if (!shown(el)) continue;
     const v = el.value.trim();
-    if (v === "") continue;
+    if (v === "") {
+      if (el.dataset.optional !== undefined) fields[el.name] = el.dataset.unset || "";
+      continue;
+    }
     if (el.dataset.number !== undefined) {
       const e = numberError(v);
       if (e) { errors.push([el.name, e]); continue; }
     }
     fields[el.name] = v;
+  }
+  for (const [name, w] of Object.entries(LISTS)) {
+    if (!shown(w.box)) continue;
+    const [v, e] = w.read();
+    if (e) errors.push([name, e]);
+    else fields[name] = v;
   }
   return { fields, errors };
 }
@@ -405,6 +423,39 @@ async function saveStudyFile(form) {
   $("#study-file").click();
 }
 
+// "Load study file": the file's case fills the form (the server reads the text, as
+// `wecstudy sweep` would, and touches no file); what the form cannot hold is said.
+async function loadStudyFile(form, file) {
+  clearErrors(form);
+  const status = $("#status");
+  if (file.size > 256 * 1024) {
+    status.className = "status error";
+    status.textContent = `${file.name}: ${file.size} bytes is too large for a study file (at most 256 KiB)`;
+    return;
+  }
+  const text = await file.text();
+  const res = await fetch("/api/load-study", {
+    method: "POST",
+    headers: { "Content-Type": "application/json" },
+    body: JSON.stringify({ text, name: file.name }),
+  });
+  const body = await res.json();
+  if (!body.ok) {
+    status.className = "status error";
+    status.textContent = "Not loaded: " + body.error;
+    document.body.dataset.state = "error";
+    return;
+  }
+  clearExtraFields(form);
+  clearOptional(form);
+  fillForm(form, body.fields);
+  for (const [key, v] of Object.entries(body.fields)) if (!form.elements[key] && !LISTS[key]) addExtraField(form, key, v);
+  form.elements.label.value = file.name.replace(/\.toml$/, "");
+  status.className = body.notes.length ? "status warn" : "status";
+  status.textContent = `Loaded ${file.name}: press Run.${body.notes.length ? " " + body.notes.join("; ") + "." : ""}`;
+  document.body.dataset.state = "loaded";
+}
+
 function describe(fields) {
   return [fields["control.kind"], fields["sea.kind"] === "irregular" ? `Hs ${fields["sea.hs"]} Te ${fields["sea.te"]}` : `H ${fields["sea.height"]} T ${fields["sea.period"]}`].join(", ");
 }
@@ -446,6 +497,11 @@ async function initRunPage() {
   });
   $("#cancel").addEventListener("click", () => { if (state.abort) state.abort.abort(); });
   $("#save-study").addEventListener("click", () => saveStudyFile(form));
+  $("#load-study").addEventListener("change", (ev) => {
+    const f = ev.target.files && ev.target.files[0];
+    if (f) loadStudyFile(form, f);
+    ev.target.value = "";
+  });
   $("#pin").addEventListener("click", () => {
     if (!state.current) return;
     state.pinned.unshift(state.current);
@@ -470,8 +526,9 @@ async function initRunPage() {
     const fields = {};
     for (const [key, v] of p) if (key !== "label") fields[key] = v;
     clearExtraFields(form);
+    clearOptional(form);
     fillForm(form, fields);
-    for (const [key, v] of Object.entries(fields)) if (!form.elements[key]) addExtraField(form, key, v);
+    for (const [key, v] of Object.entries(fields)) if (!form.elements[key] && !LISTS[key]) addExtraField(form, key, v);
     form.elements.label.value = p.get("label") || "";
     $("#status").textContent = `Opened ${p.get("label") || "a case"}: press Run.`;
     document.body.dataset.state = "opened";
@@ -484,7 +541,7 @@ async function initRunPage() {
     for (const [key, v] of p) if (key !== "label") fields[key] = v;
     clearExtraFields(form);
     fillForm(form, fields);
-    for (const [key, v] of Object.entries(fields)) if (!form.elements[key]) addExtraField(form, key, v);
+    for (const [key, v] of Object.entries(fields)) if (!form.elements[key] && !LISTS[key]) addExtraField(form, key, v);
     form.elements.label.value = p.get("label") || "";
     const label = p.get("label") || describe(formFields(form));
     const ok = await runCase(form, label);

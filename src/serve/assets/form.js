@@ -6,13 +6,17 @@
 "use strict";
 
 // [name, label, unit, options]: options.sel (a select's [value, text] pairs), .empty (what
-// an empty field means), .text (not a number), .sw (switches the fields shown).
+// an empty field means: the setting is then not set), .text (not a number), .sw (switches
+// the fields shown), .unset (the word a file uses for "not set", sent for the field left
+// empty), .list (a list entered as the user thinks of it: "dofs" ticked, "points" one (z, r)
+// per line, "pair" a low and a high end; written as the study file's TOML list).
 const T = "device.pto.";
 const G = "device.pto.generator.";
 const FORM_GROUPS = [
   { legend: "Device", items: [
     ["device.hydro", "hydro source", "", { text: true, empty: "builtin or a file in the studies folder" }],
     ["device.mass_kg", "mass", "kg"],
+    ["device.dofs", "degrees of freedom", "", { list: "dofs" }],
     ["device.hydrostatics", "hydrostatics", "", { sel: [["linear", "linear (−C33 q, BEM excitation)"], ["nonlinear", "nonlinear (wetted hull, Froude–Krylov)"]] }],
     ["device.pto.kind", "PTO", "", { sw: true, sel: [["ideal", "ideal damper + latch"], ["thesis", "thesis PTO (wire, oscillator, flywheels)"]] }],
     { when: "device.pto.kind=ideal", items: [
@@ -42,7 +46,7 @@ const FORM_GROUPS = [
       [G + "max_torque_nm", "maximum torque", "N·m", { empty: "the rated torque P/ω" }],
       [T + "pfrac_up", "controller share Pfrac, up", "–"],
       [T + "pfrac_down", "controller share Pfrac, down", "–"],
-      [T + "free_decay_s", "free-decay time constant τ", "s"],
+      [T + "free_decay_s", "free-decay time constant τ", "s", { unset: "none", empty: "not set: the fixed shares Pfrac of the curve" }],
     ] },
     { when: "device.pto.kind=thesis", details: "thesis PTO: wire", items: [
       [T + "wire", "wire", "", { sel: [["slack", "slack (may go slack)"], ["always_taut", "always taut"]] }],
@@ -62,6 +66,7 @@ const FORM_GROUPS = [
       ["device.draft_m", "draft", "m"],
       ["device.freeboard_m", "freeboard", "m"],
       ["device.reference_depth_m", "reference point below the waterline", "m"],
+      ["device.hull.profile", "hull profile, (z, r) from the keel to the top, one point a line", "m", { list: "points", empty: "the built-in hull (hemisphere r 4 m under a cylinder to 3 m)" }],
       ["device.drag.cd.heave", "drag coefficient C_D, heave", "–"],
       ["device.drag.area_m2.heave", "drag area, heave", "m²", { empty: "the waterplane area" }],
       ["device.drag.cd.surge", "drag coefficient C_D, surge", "–"],
@@ -72,6 +77,7 @@ const FORM_GROUPS = [
       ["device.radiation.order", "states per pair", "", { text: true, empty: "auto" }],
       ["device.radiation.r2_target", "fit R² target", "–"],
       ["device.radiation.power_tolerance", "fit check: power tolerance", "–"],
+      ["device.radiation.check_band_rad_s", "fit check: band", "rad/s", { list: "pair", empty: "the sea state's" }],
       ["device.radiation.omega_max_rad_s", "highest frequency fitted", "rad/s", { empty: "all the data" }],
       ["device.radiation.convolution_dt_s", "convolution step", "s"],
       ["device.radiation.convolution_memory_s", "convolution memory", "s"],
@@ -128,7 +134,119 @@ const FORM_GROUPS = [
   ] },
 ];
 
+// The list fields by name: each reads itself ([TOML text or "" for not set, error]) and
+// fills itself from a study file's TOML list.
+const LISTS = {};
+
+// A study file's list (TOML, which for these lists is JSON) as an array, else null.
+function parseList(v) {
+  if (Array.isArray(v)) return v;
+  try { const a = JSON.parse(String(v)); return Array.isArray(a) ? a : null; } catch (e) { return null; }
+}
+
+const DOFS = ["surge", "heave", "pitch"];
+
+function listField(name, label, unit, o) {
+  const frag = document.createDocumentFragment();
+  const err = document.createElement("span");
+  err.className = "err";
+  err.dataset.errFor = name;
+  const u = unit ? ` (${unit})` : "";
+  let box, w;
+  if (o.list === "dofs") {
+    box = document.createElement("span");
+    box.className = "list-field";
+    box.setAttribute("role", "group");
+    box.setAttribute("aria-label", label);
+    box.append(`${label} `);
+    const boxes = DOFS.map((d) => {
+      const l = document.createElement("label");
+      const c = document.createElement("input");
+      c.type = "checkbox";
+      c.value = d;
+      c.dataset.listOf = name;
+      l.append(c, ` ${d} `);
+      box.append(l);
+      return c;
+    });
+    w = {
+      read: () => {
+        const on = boxes.filter((c) => c.checked).map((c) => c.value);
+        if (!on.includes("heave")) return [null, "heave must be modelled (the PTO acts in heave): tick it"];
+        return [JSON.stringify(on).replace(/,/g, ", "), null];
+      },
+      fill: (v) => {
+        const a = parseList(v) || [];
+        for (const c of boxes) c.checked = a.includes(c.value);
+      },
+    };
+  } else if (o.list === "points") {
+    box = document.createElement("label");
+    box.append(`${label}${u} `);
+    const ta = document.createElement("textarea");
+    ta.name = name;
+    ta.rows = 4;
+    ta.cols = 24;
+    ta.placeholder = `empty: ${o.empty}`;
+    box.append(ta);
+    w = {
+      read: () => {
+        const lines = ta.value.split("\n").map((l) => l.trim()).filter((l) => l !== "");
+        if (!lines.length) return ["", null];
+        const pts = [];
+        for (const [k, l] of lines.entries()) {
+          const xs = l.split(/\s*[,;\s]\s*/);
+          if (xs.length !== 2 || xs.some((x) => !NUMBER.test(x))) return [null, `line ${k + 1}: \`${l}\` is not two numbers z r (m)`];
+          pts.push(`[${xs.map(Number).join(", ")}]`);
+        }
+        if (pts.length < 3) return [null, `${pts.length} point(s): a hull needs at least 3, from the keel on the axis to the top on the axis`];
+        return [`[${pts.join(", ")}]`, null];
+      },
+      fill: (v) => {
+        const a = parseList(v);
+        ta.value = a ? a.map((p) => p.join(" ")).join("\n") : "";
+      },
+    };
+  } else {
+    box = document.createElement("span");
+    box.className = "list-field";
+    box.setAttribute("role", "group");
+    box.setAttribute("aria-label", label);
+    box.append(`${label}${u} `);
+    const ends = ["low", "high"].map((end) => {
+      const l = document.createElement("label");
+      const i = document.createElement("input");
+      i.inputMode = "decimal";
+      i.size = 6;
+      i.dataset.listOf = name;
+      i.placeholder = end === "low" ? `empty: ${o.empty}` : "";
+      l.append(`${end} `, i, " ");
+      box.append(l);
+      return i;
+    });
+    w = {
+      read: () => {
+        const [lo, hi] = ends.map((i) => i.value.trim());
+        if (lo === "" && hi === "") return ["", null];
+        if (lo === "" || hi === "") return [null, "give both ends of the band, or neither"];
+        for (const x of [lo, hi]) { const e = numberError(x); if (e) return [null, e]; }
+        if (!(Number(hi) > Number(lo))) return [null, `[${lo}, ${hi}]: the high end must be above the low one`];
+        return [`[${Number(lo)}, ${Number(hi)}]`, null];
+      },
+      fill: (v) => {
+        const a = parseList(v);
+        ends.forEach((i, k) => { i.value = a && a.length === 2 ? String(a[k]) : ""; });
+      },
+    };
+  }
+  w.box = box;
+  LISTS[name] = w;
+  frag.append(box, err);
+  return frag;
+}
+
 function formField([name, label, unit, o = {}]) {
+  if (o.list) return listField(name, label, unit, o);
   const frag = document.createDocumentFragment();
   const l = document.createElement("label");
   l.append(`${label}${unit && unit !== "–" ? ` (${unit})` : ""} `);
@@ -146,7 +264,11 @@ function formField([name, label, unit, o = {}]) {
     el = document.createElement("input");
     el.inputMode = o.int ? "numeric" : o.text ? "text" : "decimal";
     if (!o.text) el.dataset.number = "";
-    if (o.empty) el.placeholder = `empty: ${o.empty}`;
+    if (o.empty) {
+      el.placeholder = `empty: ${o.empty}`;
+      el.dataset.optional = "";
+    }
+    if (o.unset) el.dataset.unset = o.unset;
   }
   el.name = name;
   l.append(el);
