@@ -43,49 +43,8 @@ pub struct Made {
     pub files: Vec<PathBuf>,
 }
 
-/// The figures this build can draw, by thesis number.
-pub const FIGURES: &[(&str, &str)] = &[
-    (
-        "2.6",
-        "JONSWAP spectrum Hs = 2.26 m, Te = 8 s, and an elevation record",
-    ),
-    (
-        "4.1",
-        "heave of the buoy alone, regular and irregular, with η",
-    ),
-    (
-        "4.2",
-        "heave with phase control, regular and irregular, with η",
-    ),
-    (
-        "4.3",
-        "oscillator and scaled flywheel velocities, phase control, thesis PTO",
-    ),
-    (
-        "4.3L",
-        "fig. 4.3 in a large wave (H 8 m, T 9 s): the flywheels at the speed limit, and the power its brake curtails",
-    ),
-    (
-        "4.4",
-        "RMS error of the heave velocity and run time against tolerance",
-    ),
-    (
-        "4.5",
-        "heave radiation force: 2-state vs high-order state space vs direct convolution",
-    ),
-    (
-        "4.6",
-        "heave with and without phase control on the thesis PTO, mean electrical powers in the legend",
-    ),
-    (
-        "4.7",
-        "mean power against T (H = 2 m) and H (T = 8 s): optimal linear damping vs phase control",
-    ),
-    (
-        "nl",
-        "linear against nonlinear hydrostatics: mean power against H at T = 8 s, and the heave of a 6 m wave",
-    ),
-];
+/// The figures this build can draw, by thesis number (the catalogue is the experiments').
+pub use crate::reproduce::FIGURES;
 
 type Maker = fn(&Args, &Context) -> Result<Made>;
 

@@ -16,7 +16,8 @@
 //! and `.parquet`, `POST /api/study-file` (the form's case as a study file),
 //! `POST /api/load-study` (a study file's text as the form's fields),
 //! `/api/studies/{name}/cell`, `/api/studies/{name}/case` (a cell as the run form's fields),
-//! `POST /api/sweep`, `/api/sweep/events` (SSE),
+//! `/figures` and `/api/figures/{id}[/{file}]` (the thesis's figures, drawn on demand by
+//! [`figures`]), `POST /api/sweep`, `/api/sweep/events` (SSE),
 //! `POST /api/sweep/cancel`. Runs execute in worker processes ([`runner::Runner`]), never on
 //! the request threads, and end when their request goes away; a full queue answers 503.
 //! Every request is checked for its Host and, when it changes anything, its Origin
@@ -25,6 +26,7 @@
 
 pub mod cell_case;
 pub mod decimate;
+pub mod figures;
 pub mod guard;
 pub mod load_study;
 pub mod pages;
@@ -102,6 +104,7 @@ struct App {
     program: PathBuf,
     runner: Runner,
     sweep: Mutex<Option<Sweep>>,
+    figures: figures::Figures,
 }
 
 type Shared = Arc<App>;
@@ -137,6 +140,7 @@ pub fn serve(opts: ServeOptions, announce: impl FnOnce(SocketAddr)) -> Result<()
             .unwrap_or_else(|| "studies".into())
     });
     let runner = Runner::start(opts.program.clone())?;
+    let figures = figures::Figures::new(opts.program.clone())?;
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -160,6 +164,7 @@ pub fn serve(opts: ServeOptions, announce: impl FnOnce(SocketAddr)) -> Result<()
             program: opts.program.clone(),
             runner,
             sweep: Mutex::new(None),
+            figures,
         });
         announce(bound);
         axum::serve(listener, router(app))
@@ -181,6 +186,9 @@ fn router(app: Shared) -> Router {
         .route("/", get(run_page))
         .route("/studies", get(studies_page))
         .route("/studies/{name}", get(study_page))
+        .route("/figures", get(figures_page))
+        .route("/api/figures/{id}", get(figure))
+        .route("/api/figures/{id}/{file}", get(figure_file))
         .route("/files/{*path}", get(file))
         .route("/assets/{name}", get(asset))
         .route("/api/defaults", get(defaults))
@@ -241,6 +249,46 @@ async fn study_page(
         )
             .into_response(),
         Err(e) => (StatusCode::INTERNAL_SERVER_ERROR, e.to_string()).into_response(),
+    }
+}
+
+async fn figures_page() -> Html<String> {
+    Html(pages::figures_page(figures::Figures::catalogue()))
+}
+
+/// Figure `id` drawn (now, if not yet): its headline and files.
+async fn figure(State(app): State<Shared>, Path(id): Path<String>) -> Response {
+    let a = app.clone();
+    let res = tokio::task::spawn_blocking(move || a.figures.draw(&id).map(|d| (id, d))).await;
+    match res {
+        Ok(Ok((id, d))) => {
+            Json(json!({"ok": true, "id": id, "headline": d.headline, "files": d.files}))
+                .into_response()
+        }
+        Ok(Err(figures::FigureError::Unknown)) => not_found("figure"),
+        Ok(Err(figures::FigureError::Busy)) => json_error(
+            StatusCode::SERVICE_UNAVAILABLE,
+            None,
+            "busy drawing another figure: ask again".into(),
+        ),
+        Ok(Err(figures::FigureError::Failed(m))) => {
+            json_error(StatusCode::INTERNAL_SERVER_ERROR, None, m)
+        }
+        Err(e) => json_error(StatusCode::INTERNAL_SERVER_ERROR, None, e.to_string()),
+    }
+}
+
+/// A file of a drawn figure (only the files its drawing wrote, by name).
+async fn figure_file(
+    State(app): State<Shared>,
+    Path((id, name)): Path<(String, String)>,
+) -> Response {
+    let Some(p) = app.figures.file(&id, &name) else {
+        return not_found(&name);
+    };
+    match tokio::fs::read(&p).await {
+        Ok(bytes) => ([(header::CONTENT_TYPE, content_type(&name))], bytes).into_response(),
+        Err(_) => not_found(&name),
     }
 }
 

@@ -45,7 +45,7 @@ fn shell(title: &str, body: &str, page: &str) -> String {
 <link rel=\"stylesheet\" href=\"/assets/style.css\"><link rel=\"stylesheet\" href=\"/assets/uPlot.min.css\">\
 <link rel=\"stylesheet\" href=\"/assets/app.css\">\
 <link rel=\"icon\" href=\"data:,\"></head>\
-<body data-page=\"{page}\"><nav><a href=\"/\">Run a case</a><a href=\"/studies\">Studies</a>\
+<body data-page=\"{page}\"><nav><a href=\"/\">Run a case</a><a href=\"/studies\">Studies</a><a href=\"/figures\">Thesis figures</a>\
 <span class=\"addr\">wecstudy {v}</span></nav><main>{body}</main>\
 <script src=\"/assets/uPlot.iife.min.js\"></script><script src=\"/assets/form.js\"></script><script src=\"/assets/export.js\"></script><script src=\"/assets/app.js\"></script></body></html>\n",
         t = esc_html(title),
@@ -115,6 +115,26 @@ pub fn study_page(r: &StudyResults, view: &crate::serve::studies::View) -> Strin
         ),
         "study",
     )
+}
+
+/// The thesis's figures (`catalogue`: number, what it shows), each drawn by the page's script
+/// on demand as `wecstudy figures --only` draws it, with its files for download.
+pub fn figures_page(catalogue: &[(&str, &str)]) -> String {
+    let mut body = String::from(
+        "<h1>The thesis's figures</h1><p>Reproduced on the built-in buoy by the same code as \
+<code>wecstudy figures</code> (one figure at a time, drawn when first shown and kept while the \
+server runs): the headline is the number the command prints; SVG, PNG and the CSV of the data \
+drawn for download.</p>",
+    );
+    for (id, title) in catalogue {
+        let id = esc_html(id);
+        body.push_str(&format!(
+            "<section class=\"figure\" data-id=\"{id}\"><h2>Figure {id}: {}</h2>\
+<p class=\"headline\">waiting to be drawn…</p><div class=\"fig-img\"></div><p class=\"fig-files\"></p></section>",
+            esc_html(title)
+        ));
+    }
+    shell("Thesis figures", &body, "figures")
 }
 
 /// A page saying what went wrong.

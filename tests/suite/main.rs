@@ -38,6 +38,7 @@ mod wamit_numeric;
 mod waves;
 mod web_app;
 mod web_access;
+mod web_figures;
 mod web_form;
 mod web_lists;
 mod web_page;

@@ -684,7 +684,46 @@ function initStudiesPage() {
   followSweep();
 }
 
+// ---------- the thesis's figures ----------
+
+// Draws the figures one after another (the server draws one at a time), each shown as its
+// SVG with its headline and its files for download.
+async function initFiguresPage() {
+  for (const sec of $$("section.figure")) {
+    const id = sec.dataset.id;
+    const head = $(".headline", sec);
+    head.textContent = "drawing…";
+    let body;
+    for (;;) {
+      const res = await fetch(`/api/figures/${encodeURIComponent(id)}`);
+      body = await res.json();
+      if (res.status !== 503) break;
+      await new Promise((r) => setTimeout(r, 1000));
+    }
+    if (!body.ok) {
+      head.className = "headline status error";
+      head.textContent = body.error;
+      continue;
+    }
+    head.textContent = body.headline;
+    const url = (f) => `/api/figures/${encodeURIComponent(id)}/${encodeURIComponent(f)}`;
+    const svg = body.files.find((f) => f.endsWith(".svg"));
+    if (svg) {
+      const img = document.createElement("img");
+      img.src = url(svg);
+      img.alt = `Figure ${id}: ${$("h2", sec).textContent}`;
+      $(".fig-img", sec).append(img);
+    }
+    $(".fig-files", sec).innerHTML = body.files
+      .map((f) => `<a href="${url(f)}" download="${escapeHtml(f)}" data-kind="${escapeHtml(f.split(".").pop())}">${escapeHtml(f.split(".").pop().toUpperCase())}</a>`)
+      .join(" · ");
+    sec.dataset.drawn = "yes";
+  }
+  document.body.dataset.figures = "done";
+}
+
 const page = document.body.dataset.page;
 if (page === "run") initRunPage();
 else if (page === "study") initStudyPage();
 else if (page === "studies") initStudiesPage();
+else if (page === "figures") initFiguresPage();
