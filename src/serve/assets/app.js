@@ -712,7 +712,10 @@ async function initFiguresPage() {
       const img = document.createElement("img");
       img.src = url(svg);
       img.alt = `Figure ${id}: ${$("h2", sec).textContent}`;
+      const shownNow = new Promise((r) => { img.onload = r; img.onerror = r; });
       $(".fig-img", sec).append(img);
+      // (A figure counts as drawn once its image is shown.)
+      await shownNow;
     }
     $(".fig-files", sec).innerHTML = body.files
       .map((f) => `<a href="${url(f)}" download="${escapeHtml(f)}" data-kind="${escapeHtml(f.split(".").pop())}">${escapeHtml(f.split(".").pop().toUpperCase())}</a>`)
