@@ -48,6 +48,7 @@ mod wave_flux;
 mod waves;
 mod web_app;
 mod web_access;
+mod web_figures;
 mod web_form;
 mod web_lists;
 mod web_page;
