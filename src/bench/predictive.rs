@@ -16,25 +16,22 @@ use crate::simulation::Model;
 use crate::simulation::config::{DeviceConfig, SimulationConfig};
 use crate::waves::{SeaState, SpectrumShape, WaveExcitation};
 
-/// Median wall time (s) of `reps` runs of `s` on the prebuilt excitation (as a sweep runs
-/// its strategies), and the last run's mean power (W).
+/// Wall time (s) of one run of `s` on the prebuilt excitation (as a sweep runs its
+/// strategies), and its mean power (W).
 fn time(
     model: &Model,
     exc: &Arc<WaveExcitation>,
     s: &Strategy,
     cfg: &SimulationConfig,
-    reps: usize,
 ) -> anyhow::Result<(f64, f64)> {
-    let mut walls = Vec::with_capacity(reps);
-    let mut power = f64::NAN;
-    for _ in 0..reps {
-        let t = Instant::now();
-        let r = model.simulate_excitation(exc, 2.26, 8.0, None, s, cfg)?;
-        walls.push(t.elapsed().as_secs_f64());
-        power = r.summary.mean_power_mech_w;
-    }
-    walls.sort_by(f64::total_cmp);
-    Ok((walls[walls.len() / 2], power))
+    let t = Instant::now();
+    let r = model.simulate_excitation(exc, 2.26, 8.0, None, s, cfg)?;
+    Ok((t.elapsed().as_secs_f64(), r.summary.mean_power_mech_w))
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }
 
 /// The 1-minute load average, for the printed figures (the machine is shared).
@@ -57,45 +54,70 @@ pub fn run() -> anyhow::Result<()> {
     let comps = model.components(&sea, &cfg)?.components;
     let exc = Arc::new(model.excitation(&comps, &cfg)?);
     println!("predictive: load before {}", load());
-    let (base, p0) = time(&model, &exc, &Strategy::default(), &cfg, 9)?;
-    println!(
-        "predictive: threshold [2.60] run {:.1} ms (median of 9), {:.2} kW",
-        base * 1e3,
-        p0 / 1e3
-    );
+    let mut runs = vec![("threshold [2.60]", Strategy::default())];
     for kind in [
         PredictorKind::Ar,
         PredictorKind::Kalman,
         PredictorKind::Perfect,
     ] {
-        let s = Strategy::LatchPredictive {
-            predictor: kind,
-            horizon_s: None,
-            order: None,
-            window_s: None,
-            damping_n_s_per_m: None,
+        let name = match kind {
+            PredictorKind::Ar => "latch_predictive ar",
+            PredictorKind::Kalman => "latch_predictive kalman",
+            PredictorKind::Perfect => "latch_predictive perfect",
         };
-        let (w, p) = time(&model, &exc, &s, &cfg, 5)?;
+        runs.push((
+            name,
+            Strategy::LatchPredictive {
+                predictor: kind,
+                horizon_s: None,
+                order: None,
+                window_s: None,
+                damping_n_s_per_m: None,
+            },
+        ));
+    }
+    runs.push((
+        "latch_optimal (the bound)",
+        Strategy::LatchOptimal {
+            horizon_s: None,
+            steps_per_period: None,
+            damping_n_s_per_m: None,
+        },
+    ));
+    // Rounds of one run each, interleaved, and each run's ratio to its round's threshold
+    // run: the load on a shared machine drifts less within a round than across the bench.
+    const ROUNDS: usize = 7;
+    let mut walls = vec![Vec::new(); runs.len()];
+    let mut ratios = vec![Vec::new(); runs.len()];
+    let mut power = vec![f64::NAN; runs.len()];
+    for _ in 0..ROUNDS {
+        let mut base = f64::NAN;
+        for (i, (_, s)) in runs.iter().enumerate() {
+            let (w, p) = time(&model, &exc, s, &cfg)?;
+            if i == 0 {
+                base = w;
+            }
+            walls[i].push(w);
+            ratios[i].push(w / base);
+            power[i] = p;
+        }
+    }
+    for (i, (name, _)) in runs.iter().enumerate() {
+        let (w, r) = (median(walls[i].clone()), median(ratios[i].clone()));
+        let target = match i {
+            0 => String::new(),
+            i if i + 1 == runs.len() => format!(" = {:.2} × 20 (target ≤ 1)", r / 20.0),
+            _ => " (target ≤ 2×)".into(),
+        };
         println!(
-            "predictive: latch_predictive {:<7} {:.1} ms = {:.2}× a threshold run (target ≤ 2×), {:.2} kW",
-            kind.name(),
+            "predictive: {name:<25} {:>7.1} ms, {:>5.2}× a threshold run{target}, {:.2} kW",
             w * 1e3,
-            w / base,
-            p / 1e3
+            r,
+            power[i] / 1e3
         );
     }
-    let s = Strategy::LatchOptimal {
-        horizon_s: None,
-        steps_per_period: None,
-        damping_n_s_per_m: None,
-    };
-    let (w, p) = time(&model, &exc, &s, &cfg, 3)?;
     println!(
-        "predictive: latch_optimal (the bound) {:.1} ms = {:.1} threshold runs = {:.2} × 20 (target ≤ 1), {:.2} kW",
-        w * 1e3,
-        w / base,
-        w / (20.0 * base),
-        p / 1e3
+        "predictive: medians of {ROUNDS} interleaved rounds (ratio: to the same round's threshold run)"
     );
     println!("predictive: load after {}", load());
     Ok(())

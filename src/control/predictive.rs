@@ -21,6 +21,16 @@
 //! the window counts, and beyond the record the excitation is not defined (held at its last
 //! value, a stored ½(C+K)q² would otherwise make holding to the end look best).
 //!
+//!
+//! # Cost
+//! The model is linear between latches, so the planner propagates it in closed form: the
+//! forced response P from rest over the horizon once per plan, the powers of the free and
+//! held transitions once per run, and a free stroke released at step r from x_r as
+//! x_{r+m} = P_{r+m} + Φᵐ(x_r − P_r) (plus the drag's kicks to the velocity, a scalar
+//! convolution): a step costs a d-long dot product instead of a d×d product. The AR model
+//! is fitted on a fixed grid of the record's samples whose normal equations slide with the
+//! window ([`super::predictor::SlidingFit`]), so a refit costs O(p²) per new sample.
+//!
 //! ```
 //! use nalgebra::{DMatrix, DVector};
 //! use wecstudy::control::predictive::{LinearHeave, Planner, PlannerSettings};
@@ -41,7 +51,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::Strategy;
-use super::predictor::{ArModel, PredictorKind};
+use super::predictor::{ArModel, PredictorKind, SlidingFit};
 use crate::{Error, Result};
 
 /// Planning grid steps per wave period of predictive latching.
@@ -277,15 +287,23 @@ pub struct Planner {
     /// Free transition Φ_f (row-major d×d) and force input Γ_f.
     phi_f: Vec<f64>,
     gam_f: Vec<f64>,
-    /// Held transition of z (row-major n_r × n_r).
-    phi_h: Vec<f64>,
+    /// Powers Φ_fᵐ, m = 0 … steps (each row-major d×d): a free stroke is propagated in
+    /// closed form from its release (module docs, "Cost").
+    pow_f: Vec<f64>,
+    /// Powers of the held transition of z, Φ_hᵐ, m = 0 … steps (each n_r × n_r).
+    pow_h: Vec<f64>,
     steps: usize,
     /// Work space.
     forecast: Vec<f64>,
+    /// The forced response P_k from a zero state at the plan's start, k = 0 … n.
+    part: Vec<f64>,
     held: Vec<f64>,
     values: Vec<f64>,
     x: Vec<f64>,
-    xn: Vec<f64>,
+    x1: Vec<f64>,
+    y: Vec<f64>,
+    /// The drag's velocity kicks δ_m of the stroke being propagated.
+    kicks: Vec<f64>,
     /// The base policy's release step from each step for an upward (downward) stroke.
     release_up: Vec<usize>,
     release_down: Vec<usize>,
@@ -294,8 +312,10 @@ pub struct Planner {
     /// The end of the run's averaging window, s: no work after it counts, so a horizon that
     /// reaches it is cut there and values no energy left at its end (`INFINITY`: no end).
     end_s: f64,
-    /// The last AR fit and the time it was made at.
-    fit: Option<(ArModel, f64)>,
+    /// The last AR fit, the time it was made at and its window's mean square.
+    fit: Option<(ArModel, f64, f64)>,
+    /// The sliding normal equations the AR model is fitted from.
+    sliding: SlidingFit,
     /// A recorded schedule to replay instead of planning (the bound's polish pass).
     replay: Option<Replay>,
     /// Number of releases planned.
@@ -307,9 +327,32 @@ pub struct Planner {
 fn matvec(phi: &[f64], x: &[f64], out: &mut [f64]) {
     let n = x.len();
     for i in 0..n {
-        let row = &phi[i * n..(i + 1) * n];
-        out[i] = row.iter().zip(x).map(|(a, b)| a * b).sum();
+        out[i] = dot(&phi[i * n..(i + 1) * n], x);
     }
+}
+
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| a * b).sum()
+}
+
+/// The powers Φ⁰ … Φ^`m` of the row-major n×n `phi`, one after another.
+fn powers(phi: &[f64], n: usize, m: usize) -> Vec<f64> {
+    let nn = n * n;
+    let mut out = vec![0.0; (m + 1) * nn];
+    for i in 0..n {
+        out[i * n + i] = 1.0;
+    }
+    for k in 1..=m {
+        let (done, rest) = out.split_at_mut(k * nn);
+        let prev = &done[(k - 1) * nn..];
+        for i in 0..n {
+            for j in 0..n {
+                rest[i * n + j] = (0..n).map(|l| phi[i * n + l] * prev[l * n + j]).sum();
+            }
+        }
+    }
+    out
 }
 
 impl Planner {
@@ -368,6 +411,19 @@ impl Planner {
             ));
         }
         let steps = (settings.horizon_s / dt).round().max(2.0) as usize;
+        // The powers take (steps + 1) d² numbers: a horizon of a million planning steps
+        // is no plan (the study's checks keep it to periods of steps).
+        if steps > 1_000_000 {
+            return Err(Error::invalid(
+                "control.horizon_s",
+                format!(
+                    "{} s is {steps} planning steps of {dt} s: at most 1 000 000",
+                    settings.horizon_s
+                ),
+            ));
+        }
+        let pow_f = powers(&phi_f, d, steps);
+        let pow_h = powers(&phi_h, nr, steps);
         Ok(Planner {
             settings,
             d,
@@ -377,20 +433,25 @@ impl Planner {
             drag_step: settings.dt_s * model.drag.max(0.0) / model.mass,
             phi_f,
             gam_f,
-            phi_h,
+            pow_f,
+            pow_h,
             steps,
             forecast: vec![0.0; steps],
+            part: vec![0.0; (steps + 1) * d],
             held: vec![0.0; (steps + 1) * d],
             values: vec![0.0; steps],
+            y: vec![0.0; d],
+            kicks: Vec::with_capacity(steps + 1),
             release_up: vec![0; steps],
             release_down: vec![0; steps],
             lead: (0.25 * std::f64::consts::TAU * (model.mass / model.stiffness.max(1e-300)).sqrt()
                 / dt)
                 .round() as usize,
             x: vec![0.0; d],
-            xn: vec![0.0; d],
+            x1: vec![0.0; d],
             end_s: f64::INFINITY,
             fit: None,
+            sliding: SlidingFit::new(settings.order),
             replay: None,
             decisions: 0,
         })
@@ -435,14 +496,25 @@ impl Planner {
         }
         self.fill_base_policy(n);
         // Held states: q, q̇ frozen, z decaying.
-        self.held[..d].copy_from_slice(&x0[..d]);
-        self.held[1] = 0.0;
-        for j in 0..n {
-            let (a, b) = self.held.split_at_mut((j + 1) * d);
-            let prev = &a[j * d..];
-            b[0] = prev[0];
-            b[1] = 0.0;
-            matvec(&self.phi_h, &prev[2..d], &mut b[2..d]);
+        let nr = d - 2;
+        for j in 0..=n {
+            let h = &mut self.held[j * d..(j + 1) * d];
+            h[0] = x0[0];
+            h[1] = 0.0;
+            matvec(
+                &self.pow_h[j * nr * nr..(j + 1) * nr * nr],
+                &x0[2..d],
+                &mut h[2..d],
+            );
+        }
+        // The forced response from rest: P₀ = 0, P_{k+1} = Φ P_k + Γ f_k.
+        self.part[..d].fill(0.0);
+        for k in 0..n {
+            let (a, b) = self.part.split_at_mut((k + 1) * d);
+            matvec(&self.phi_f, &a[k * d..], &mut b[..d]);
+            for (v, g) in b[..d].iter_mut().zip(&self.gam_f) {
+                *v += g * self.forecast[k];
+            }
         }
         let terminal = n == self.steps;
         for j in 0..n {
@@ -477,66 +549,164 @@ impl Planner {
 
     /// The value of holding `j` steps now over `n` steps, with the better of the two
     /// continuations (module docs); the energy left at the end counts when `terminal`.
+    /// Both continuations share the first stroke, which is propagated once.
     fn value_of(&mut self, j: f64, n: usize, terminal: bool) -> f64 {
-        self.rollout(j, false, n, terminal)
-            .max(self.rollout(j, true, n, terminal))
+        let d = self.d;
+        let mut x = std::mem::take(&mut self.x);
+        let mut x1 = std::mem::take(&mut self.x1);
+        let start = (j.floor() as usize).min(n - 1);
+        x.copy_from_slice(&self.held[start * d..(start + 1) * d]);
+        let mut k = start;
+        let (first, latch) = self.stroke(&mut x, &mut k, n, terminal);
+        let v = match latch {
+            None => first + self.left(&x, terminal),
+            Some(at) => {
+                let mut best = f64::NEG_INFINITY;
+                for same in [false, true] {
+                    x1.copy_from_slice(&x);
+                    let mut kk = k;
+                    let mut at = at;
+                    let mut e = first;
+                    loop {
+                        self.hold(&mut x1, &mut kk, at, j, same, n);
+                        if kk >= n {
+                            break;
+                        }
+                        let (de, next) = self.stroke(&mut x1, &mut kk, n, terminal);
+                        e += de;
+                        match next {
+                            Some(a) => at = a,
+                            None => break,
+                        }
+                    }
+                    best = best.max(e + self.left(&x1, terminal));
+                }
+                best
+            }
+        };
+        self.x = x;
+        self.x1 = x1;
+        v
     }
 
-    /// The value of holding `hold` steps now, each later latch inside the `n` steps held as
-    /// long (`same`, to ±Δ/2) or released by the base policy ([`Planner::fill_base_policy`]).
-    fn rollout(&mut self, hold: f64, same: bool, n: usize, terminal: bool) -> f64 {
-        let d = self.d;
-        let dt = self.settings.dt_s;
-        let mut x = std::mem::take(&mut self.x);
-        let mut xn = std::mem::take(&mut self.xn);
-        let j = (hold.floor() as usize).min(n - 1);
-        x.copy_from_slice(&self.held[j * d..(j + 1) * d]);
-        let mut energy = 0.0;
-        let mut dir = 0.0;
-        let mut k = j;
-        while k < n {
-            matvec(&self.phi_f, &x, &mut xn);
-            let f = self.forecast[k];
-            for (v, g) in xn.iter_mut().zip(&self.gam_f) {
-                *v += g * f;
-            }
-            if self.drag_step > 0.0 {
-                xn[1] /= 1.0 + self.drag_step * xn[1].abs();
-            }
-            energy += 0.5 * self.damping * dt * (x[1] * x[1] + xn[1] * xn[1]);
-            k += 1;
-            if dir == 0.0 {
-                dir = xn[1].signum();
-            } else if xn[1] * dir < 0.0 {
-                // The next velocity zero: latch again, released by the continuation. The
-                // zero falls at a fraction θ of the step: the same hold then ends
-                // round(hold − 1 + θ) steps after the step's end (unbiased to ±Δ/2).
-                let theta = x[1] / (x[1] - xn[1]);
-                xn[1] = 0.0;
-                let next = if dir > 0.0 {
-                    &self.release_down
-                } else {
-                    &self.release_up
-                };
-                let until = if same {
-                    k + (hold - 1.0 + theta).round().max(0.0) as usize
-                } else {
-                    next[k.min(n - 1)].max(k)
-                };
-                dir = 0.0;
-                while k < until.min(n) {
-                    matvec(&self.phi_h, &xn[2..d], &mut x[2..d]);
-                    xn[2..d].copy_from_slice(&x[2..d]);
-                    k += 1;
-                }
-            }
-            std::mem::swap(&mut x, &mut xn);
+    /// The mechanical energy ½(M+A∞)q̇² + ½(C+K)q² of `x` when `terminal`, else 0.
+    fn left(&self, x: &[f64], terminal: bool) -> f64 {
+        if terminal {
+            0.5 * self.mass * x[1] * x[1] + 0.5 * self.stiffness * x[0] * x[0]
+        } else {
+            0.0
         }
-        let left = 0.5 * self.mass * x[1] * x[1] + 0.5 * self.stiffness * x[0] * x[0];
-        let v = energy + if terminal { left } else { 0.0 };
-        self.x = x;
-        self.xn = xn;
-        v
+    }
+
+    /// The free stroke released at step `k` from `x`, to its next velocity zero or the
+    /// `n`th step: returns the damper's work B∫q̇² and, at a velocity zero, the fraction θ
+    /// of its step where it fell and the stroke's direction; `x` and `k` are left at the
+    /// stroke's end (latched: velocity 0), `x` formed only when needed (at a latch, or at
+    /// the end when `terminal`).
+    ///
+    /// The stroke is propagated in closed form: with y = x_r − P_r (r the release step),
+    /// x_{r+m} = P_{r+m} + Φᵐ y + Σ_{i ≤ m} Φ^{m−i} e₂ δ_i (δ_i the drag's kicks to the
+    /// velocity), so each step costs a d-long dot product for the velocity (and m products
+    /// for the drag).
+    fn stroke(
+        &mut self,
+        x: &mut [f64],
+        k: &mut usize,
+        n: usize,
+        terminal: bool,
+    ) -> (f64, Option<(f64, f64)>) {
+        let d = self.d;
+        let dd = d * d;
+        let dt = self.settings.dt_s;
+        let mut y = std::mem::take(&mut self.y);
+        let mut kicks = std::mem::take(&mut self.kicks);
+        let r = *k;
+        for i in 0..d {
+            y[i] = x[i] - self.part[r * d + i];
+        }
+        kicks.clear();
+        kicks.push(0.0);
+        let mut energy = 0.0;
+        let mut v_prev = x[1];
+        let mut dir = 0.0;
+        let mut m = 0;
+        let mut latched = None;
+        while *k < n {
+            m += 1;
+            *k += 1;
+            let mut v = self.part[*k * d + 1] + dot(&self.pow_f[m * dd + d..m * dd + 2 * d], &y);
+            if self.drag_step > 0.0 {
+                for (l, &dl) in kicks.iter().enumerate().skip(1) {
+                    v += self.pow_f[(m - l) * dd + d + 1] * dl;
+                }
+                let vk = v / (1.0 + self.drag_step * v.abs());
+                kicks.push(vk - v);
+                v = vk;
+            }
+            energy += 0.5 * self.damping * dt * (v_prev * v_prev + v * v);
+            if dir == 0.0 {
+                dir = v.signum();
+            } else if v * dir < 0.0 {
+                latched = Some((v_prev / (v_prev - v), dir));
+                break;
+            }
+            v_prev = v;
+        }
+        if latched.is_some() || terminal {
+            let pm = &self.pow_f[m * dd..(m + 1) * dd];
+            for i in 0..d {
+                let mut v = self.part[(r + m) * d + i] + dot(&pm[i * d..(i + 1) * d], &y);
+                for (l, &dl) in kicks.iter().enumerate().take(m + 1).skip(1) {
+                    v += self.pow_f[(m - l) * dd + i * d + 1] * dl;
+                }
+                x[i] = v;
+            }
+            if latched.is_some() {
+                x[1] = 0.0;
+            }
+        }
+        self.y = y;
+        self.kicks = kicks;
+        (energy, latched)
+    }
+
+    /// The latch at step `k` (θ, direction `at` from [`Planner::stroke`]) held by a
+    /// continuation: as long as the first hold `hold` (`same`, to ±Δ/2: the zero falls at
+    /// θ of its step, so the hold ends round(hold − 1 + θ) steps after the step's end) or
+    /// released by the base policy ([`Planner::fill_base_policy`]); `x`'s radiation states
+    /// decay meanwhile and `k` moves to the release (at most `n`).
+    fn hold(
+        &mut self,
+        x: &mut [f64],
+        k: &mut usize,
+        at: (f64, f64),
+        hold: f64,
+        same: bool,
+        n: usize,
+    ) {
+        let (theta, dir) = at;
+        let d = self.d;
+        let nr = d - 2;
+        let next = if dir > 0.0 {
+            &self.release_down
+        } else {
+            &self.release_up
+        };
+        let until = if same {
+            *k + (hold - 1.0 + theta).round().max(0.0) as usize
+        } else {
+            next[(*k).min(n - 1)].max(*k)
+        };
+        let l = until.min(n) - *k;
+        if l > 0 {
+            self.y[..nr].copy_from_slice(&x[2..d]);
+            matvec(
+                &self.pow_h[l * nr * nr..(l + 1) * nr * nr],
+                &self.y[..nr],
+                &mut x[2..d],
+            );
+            *k += l;
+        }
     }
 
     /// For each step k, where the base policy releases a stroke latched at k: `lead` steps
@@ -577,38 +747,35 @@ impl Planner {
             }
             return;
         }
-        // Past samples at t0 − iΔs, i ≥ 0, from t = 0 on, oldest first: causal by construction.
-        // The whole window when the fit is refreshed, else only the newest the forecast reads.
+        // The model is fitted on the record's samples at kΔs, k ≤ t0/Δs, of the past
+        // window (causal by construction), sliding along the record ([`SlidingFit`]); the
+        // forecast starts from the newest samples at t0 − iΔs, i ≥ 0, oldest first.
         let available = (t0 / s.sample_s).floor() as usize + 1;
         let window = ((s.window_s / s.sample_s).floor() as usize).min(available);
         let stale = match &self.fit {
-            Some((_, at)) => t0 - at >= s.refit_s || t0 < *at,
+            Some((_, at, _)) => t0 - at >= s.refit_s || t0 < *at,
             None => true,
         };
+        if stale {
+            let fit = self.sliding.fit(available - window, available, &mut |k| {
+                force(k as f64 * s.sample_s)
+            });
+            let ms = self.sliding.mean_square();
+            self.fit = fit.map(|ar| (ar, t0, ms));
+        }
         let tail = match s.predictor {
             PredictorKind::Kalman => 4 * s.order,
             _ => s.order,
         };
-        let m = if stale {
-            window
-        } else {
-            window.min(tail.max(2))
-        };
+        let m = window.min(tail.max(2));
         let past: Vec<f64> = (0..m)
             .map(|i| force(t0 - (m - 1 - i) as f64 * s.sample_s))
             .collect();
-        if stale {
-            self.fit = ArModel::fit(&past, s.order).map(|ar| (ar, t0));
-        }
         let ahead = ((self.steps as f64 * dt) / s.sample_s).ceil() as usize + 3;
         let fc = match &self.fit {
             None => vec![0.0; ahead],
-            Some((ar, _)) => match s.predictor {
-                PredictorKind::Kalman => {
-                    let var = past.iter().map(|v| v * v).sum::<f64>() / m.max(1) as f64;
-                    let tail = &past[past.len().saturating_sub(tail)..];
-                    ar.kalman_forecast(tail, s.noise * var, ahead)
-                }
+            Some((ar, _, var)) => match s.predictor {
+                PredictorKind::Kalman => ar.kalman_forecast(&past, s.noise * var, ahead),
                 _ => ar.forecast(&past, ahead),
             },
         };

@@ -60,40 +60,11 @@ impl ArModel {
         if p == 0 || n < 2 * p + 1 {
             return None;
         }
-        let mut ata = DMatrix::<f64>::zeros(p, p);
-        let mut atb = DVector::<f64>::zeros(p);
+        let mut eq = NormalEquations::new(p);
         for k in p..n {
-            for i in 0..p {
-                let xi = x[k - 1 - i];
-                atb[i] += xi * x[k];
-                for j in 0..=i {
-                    ata[(i, j)] += xi * x[k - 1 - j];
-                }
-            }
+            eq.row(x, k, 1.0);
         }
-        for i in 0..p {
-            for j in 0..i {
-                ata[(j, i)] = ata[(i, j)];
-            }
-        }
-        let energy: f64 = (0..p).map(|i| ata[(i, i)]).sum::<f64>() / p as f64;
-        if !(energy.is_finite() && energy > 0.0) {
-            return None;
-        }
-        for i in 0..p {
-            ata[(i, i)] += 1e-9 * energy;
-        }
-        let a = ata.cholesky()?.solve(&atb);
-        let coefficients: Vec<f64> = a.iter().copied().collect();
-        let mut ss = 0.0;
-        for k in p..n {
-            let pred: f64 = (0..p).map(|i| coefficients[i] * x[k - 1 - i]).sum();
-            ss += (x[k] - pred).powi(2);
-        }
-        Some(ArModel {
-            coefficients,
-            residual_variance: ss / (n - p) as f64,
-        })
+        eq.solve()
     }
 
     /// The order p.
@@ -130,47 +101,221 @@ impl ArModel {
         let mut x = vec![0.0; p];
         // A broad prior: the signal's own variance on every component.
         let var = measured.iter().map(|v| v * v).sum::<f64>() / measured.len().max(1) as f64;
-        let mut pm = DMatrix::<f64>::identity(p, p) * var.max(1e-300);
-        let mut f = DMatrix::<f64>::zeros(p, p);
-        for j in 0..p {
-            f[(0, j)] = a[j];
+        // P (row-major p × p, symmetric) and its prediction F P Fᵀ, in O(p²) by the
+        // companion form: with u = P a, (F P Fᵀ)₀₀ = aᵀu, (F P Fᵀ)₀ₖ = u_{k−1} and
+        // (F P Fᵀ)ᵢₖ = P_{i−1,k−1} for i, k ≥ 1.
+        let mut pm = vec![0.0; p * p];
+        for i in 0..p {
+            pm[i * p + i] = var.max(1e-300);
         }
-        for i in 1..p {
-            f[(i, i - 1)] = 1.0;
-        }
-        let step = |x: &[f64]| -> Vec<f64> {
-            let mut n = vec![0.0; p];
-            n[0] = (0..p).map(|j| a[j] * x[j]).sum();
-            n[1..p].copy_from_slice(&x[..(p - 1)]);
-            n
+        let mut next = vec![0.0; p * p];
+        let mut u = vec![0.0; p];
+        let mut row0 = vec![0.0; p];
+        let step = |x: &mut [f64]| {
+            let x0: f64 = (0..p).map(|j| a[j] * x[j]).sum();
+            x.copy_within(0..p - 1, 1);
+            x[0] = x0;
         };
         for &z in measured {
             // predict
-            x = step(&x);
-            pm = &f * &pm * f.transpose();
-            pm[(0, 0)] += q;
+            step(&mut x);
+            for i in 0..p {
+                u[i] = (0..p).map(|j| pm[i * p + j] * a[j]).sum();
+            }
+            next[0] = (0..p).map(|j| a[j] * u[j]).sum::<f64>() + q;
+            for k in 1..p {
+                next[k] = u[k - 1];
+                next[k * p] = u[k - 1];
+            }
+            for i in 1..p {
+                let (dst, src) = (i * p + 1, (i - 1) * p);
+                next[dst..dst + p - 1].copy_from_slice(&pm[src..src + p - 1]);
+            }
+            std::mem::swap(&mut pm, &mut next);
             // update with z = x₀ + v
-            let s = pm[(0, 0)] + r;
+            let s = pm[0] + r;
             if s > 0.0 {
-                let k: Vec<f64> = (0..p).map(|i| pm[(i, 0)] / s).collect();
                 let innov = z - x[0];
+                row0.copy_from_slice(&pm[..p]);
                 for i in 0..p {
-                    x[i] += k[i] * innov;
-                }
-                let row0: Vec<f64> = (0..p).map(|j| pm[(0, j)]).collect();
-                for i in 0..p {
+                    let k = pm[i * p] / s;
+                    x[i] += k * innov;
                     for j in 0..p {
-                        pm[(i, j)] -= k[i] * row0[j];
+                        pm[i * p + j] -= k * row0[j];
                     }
                 }
             }
         }
         let mut out = Vec::with_capacity(steps);
         for _ in 0..steps {
-            x = step(&x);
+            step(&mut x);
             out.push(x[0]);
         }
         out
+    }
+}
+
+/// The least-squares normal equations of an AR(p) fit — AᵀA, Aᵀb and bᵀb over its rows,
+/// one row per predicted sample x_k from x_{k−1}, …, x_{k−p} — kept as sums, so that rows
+/// can be added and removed as a window slides ([`SlidingFit`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NormalEquations {
+    p: usize,
+    /// AᵀA, lower triangle (row-major p × p).
+    ata: Vec<f64>,
+    atb: Vec<f64>,
+    bb: f64,
+    rows: usize,
+}
+
+impl NormalEquations {
+    /// No rows yet, order `p`.
+    pub fn new(p: usize) -> NormalEquations {
+        NormalEquations {
+            p,
+            ata: vec![0.0; p * p],
+            atb: vec![0.0; p],
+            bb: 0.0,
+            rows: 0,
+        }
+    }
+
+    /// Adds (`sign` 1) or removes (−1) the row predicting `x[k]` (k ≥ p).
+    pub fn row(&mut self, x: &[f64], k: usize, sign: f64) {
+        let p = self.p;
+        let xk = x[k];
+        for i in 0..p {
+            let xi = sign * x[k - 1 - i];
+            self.atb[i] += xi * xk;
+            let r = &mut self.ata[i * p..i * p + i + 1];
+            for (j, v) in r.iter_mut().enumerate() {
+                *v += xi * x[k - 1 - j];
+            }
+        }
+        self.bb += sign * xk * xk;
+        if sign > 0.0 {
+            self.rows += 1;
+        } else {
+            self.rows = self.rows.saturating_sub(1);
+        }
+    }
+
+    /// The least-squares AR model with a ridge of 1e-9 of the mean diagonal (regular on a
+    /// pure sinusoid), its residual variance bᵀb − 2aᵀAᵀb + aᵀAᵀAa over the rows; `None`
+    /// without rows or signal.
+    pub fn solve(&self) -> Option<ArModel> {
+        let p = self.p;
+        if p == 0 || self.rows == 0 {
+            return None;
+        }
+        let full = DMatrix::<f64>::from_fn(p, p, |i, j| {
+            if j <= i {
+                self.ata[i * p + j]
+            } else {
+                self.ata[j * p + i]
+            }
+        });
+        let energy: f64 = (0..p).map(|i| full[(i, i)]).sum::<f64>() / p as f64;
+        if !(energy.is_finite() && energy > 0.0) {
+            return None;
+        }
+        let mut ridged = full.clone();
+        for i in 0..p {
+            ridged[(i, i)] += 1e-9 * energy;
+        }
+        let atb = DVector::from_column_slice(&self.atb);
+        let a = ridged.cholesky()?.solve(&atb);
+        let ss = self.bb - 2.0 * a.dot(&atb) + a.dot(&(&full * &a));
+        Some(ArModel {
+            coefficients: a.iter().copied().collect(),
+            residual_variance: ss.max(0.0) / self.rows as f64,
+        })
+    }
+}
+
+/// An AR fit on a window sliding along one record sampled on a fixed grid: samples are
+/// read once and the normal equations move with the window (rows in, rows out), so a refit
+/// costs O(p²) per new sample instead of O(N p²) for the whole window.
+///
+/// ```
+/// use wecstudy::control::predictor::{ArModel, SlidingFit};
+/// let x: Vec<f64> = (0..400).map(|k| (0.3 * k as f64).sin() + 0.2 * (0.71 * k as f64).cos()).collect();
+/// let mut s = SlidingFit::new(4);
+/// s.fit(0, 300, &mut |k| x[k]).unwrap();
+/// let slid = s.fit(40, 360, &mut |k| x[k]).unwrap();
+/// let direct = ArModel::fit(&x[40..360], 4).unwrap();
+/// for (a, b) in slid.coefficients.iter().zip(&direct.coefficients) {
+///     assert!((a - b).abs() < 1e-9, "{a} {b}");
+/// }
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlidingFit {
+    eq: NormalEquations,
+    samples: Vec<f64>,
+    /// The window [lo, hi) of the equations, in samples.
+    lo: usize,
+    hi: usize,
+    /// Moves since the equations were last summed afresh (bounds the rounding drift).
+    moves: usize,
+}
+
+impl SlidingFit {
+    /// Order `p`, no samples yet.
+    pub fn new(p: usize) -> SlidingFit {
+        SlidingFit {
+            eq: NormalEquations::new(p),
+            samples: Vec::new(),
+            lo: 0,
+            hi: 0,
+            moves: 0,
+        }
+    }
+
+    /// The fit on samples [lo, hi) of the record, `sample(k)` its k-th sample (read once
+    /// each); as [`ArModel::fit`] on them (to rounding), `None` on fewer than 2p + 1.
+    pub fn fit(
+        &mut self,
+        lo: usize,
+        hi: usize,
+        sample: &mut dyn FnMut(usize) -> f64,
+    ) -> Option<ArModel> {
+        let p = self.eq.p;
+        if p == 0 || hi < lo + 2 * p + 1 {
+            return None;
+        }
+        while self.samples.len() < hi {
+            let k = self.samples.len();
+            self.samples.push(sample(k));
+        }
+        let x = &self.samples;
+        // Rows predict samples [lo + p, hi).
+        let (a0, b0, a1, b1) = (self.lo + p, self.hi, lo + p, hi);
+        if b0 > a0 && a1 >= a0 && b1 >= b0 && a1 <= b0 && self.moves < 256 {
+            for k in a0..a1 {
+                self.eq.row(x, k, -1.0);
+            }
+            for k in b0..b1 {
+                self.eq.row(x, k, 1.0);
+            }
+            self.moves += 1;
+        } else {
+            self.eq = NormalEquations::new(p);
+            for k in a1..b1 {
+                self.eq.row(x, k, 1.0);
+            }
+            self.moves = 0;
+        }
+        (self.lo, self.hi) = (lo, hi);
+        self.eq.solve()
+    }
+
+    /// The mean square of the samples the last fit predicted (0 before any).
+    pub fn mean_square(&self) -> f64 {
+        if self.eq.rows == 0 {
+            0.0
+        } else {
+            self.eq.bb / self.eq.rows as f64
+        }
     }
 }
 

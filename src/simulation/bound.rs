@@ -3,48 +3,95 @@
 //! zero-order-hold grid, its split drag, the grid's quantisation of later holds) cannot
 //! leave the bound below a schedule the true system would reward. The planned run's
 //! latches are replayed ([`Replay`]) with every hold shifted by one offset c, c found by
-//! golden section on [−Δ, Δ] (Δ the planning step) to [`OFFSET_TOL_S`]; the best run of all,
-//! the planned run (c = 0) included, is the bound. Every candidate is a complete
-//! simulation of the true system, so the bound is the mean power of a schedule the system
-//! really achieves, and never below the planner's own.
+//! successive parabolic interpolation on [−Δ, Δ] (Δ the planning step) to [`OFFSET_TOL_S`],
+//! at most [`MAX_REPLAYS`] replays: the mean power is smooth in c and near-quadratic about
+//! its peak, so a parabola through three runs lands within the tolerance in a few replays.
+//! The best run of all, the planned run (c = 0) included, is the
+//! bound. Every candidate is a complete simulation of the true system, so the bound is the
+//! mean power of a schedule the system really achieves, and never below the planner's own.
 //!
 //! ```
-//! use wecstudy::simulation::bound::golden_max;
-//! // The maximum of a parabola peaked at 0.3 on [−1, 1], to 1e-3.
-//! let (x, _) = golden_max(&mut |x: f64| Ok(-(x - 0.3) * (x - 0.3)), -1.0, 1.0, 1e-3).unwrap();
-//! assert!((x - 0.3).abs() < 1e-3);
+//! use wecstudy::simulation::bound::parabolic_max;
+//! // The maximum of a quartic peaked at 0.3 on [−1, 1], from f(0) = known, to 1e-3.
+//! let mut f = |x: f64| Ok(-(x - 0.3).powi(2) - (x - 0.3).powi(4));
+//! let f0 = f(0.0).unwrap();
+//! let (x, _, evals) = parabolic_max(&mut f, f0, 1.0, 1e-3, 8).unwrap();
+//! assert!((x - 0.3).abs() < 1e-3, "{x}");
+//! assert!(evals <= 8);
 //! ```
 
 use crate::Result;
 use crate::control::predictive::Replay;
 use crate::simulation::Response;
 
-/// The polish pass stops when the offset's bracket is this narrow, s.
+/// The polish pass stops when its next offset is this close to one it ran, s.
 pub const OFFSET_TOL_S: f64 = 2e-3;
 
-/// Golden-section search for the maximum of `f` on [a, b] to `tol`: the best point
-/// evaluated and its value.
-pub fn golden_max(
+/// The polish pass runs at most this many replays.
+pub const MAX_REPLAYS: usize = 6;
+
+/// The maximum of `f` on [−`half`, `half`] by successive parabolic interpolation, from
+/// f(0) = `f0`: first ±`half`/2, then the vertex of the parabola through the best point
+/// and its neighbours (the middle of the wider gap when it is not concave, a step out when
+/// the best is at an end), until the next point is within `tol` of one evaluated or
+/// `max_evals` are spent. Returns the best point, its value and the evaluations made.
+pub fn parabolic_max(
     f: &mut dyn FnMut(f64) -> Result<f64>,
-    mut a: f64,
-    mut b: f64,
+    f0: f64,
+    half: f64,
     tol: f64,
-) -> Result<(f64, f64)> {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (f(c)?, f(d)?);
-    while b - a > tol {
-        if fc > fd {
-            (b, d, fd) = (d, c, fc);
-            c = b - g * (b - a);
-            fc = f(c)?;
-        } else {
-            (a, c, fc) = (c, d, fd);
-            d = a + g * (b - a);
-            fd = f(d)?;
+    max_evals: usize,
+) -> Result<(f64, f64, usize)> {
+    let mut pts: Vec<(f64, f64)> = vec![(0.0, f0)];
+    let mut evals = 0;
+    for c in [-0.5 * half, 0.5 * half] {
+        if evals < max_evals {
+            pts.push((c, f(c)?));
+            evals += 1;
         }
     }
-    Ok(if fc > fd { (c, fc) } else { (d, fd) })
+    while evals < max_evals {
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let b = (0..pts.len())
+            .max_by(|&i, &j| pts[i].1.total_cmp(&pts[j].1))
+            .unwrap_or(0);
+        let next = if b == 0 || b + 1 == pts.len() {
+            // The best is at an end: step out by its gap to the neighbour, up to the bound.
+            let (c, o) = if b == 0 {
+                (pts[0].0, pts.get(1).map_or(half, |p| p.0))
+            } else {
+                (pts[b].0, pts[b - 1].0)
+            };
+            (c + (c - o)).clamp(-half, half)
+        } else {
+            let ((x0, y0), (x1, y1), (x2, y2)) = (pts[b - 1], pts[b], pts[b + 1]);
+            let num = (x1 - x0).powi(2) * (y1 - y2) - (x1 - x2).powi(2) * (y1 - y0);
+            let den = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0);
+            let v = if den != 0.0 {
+                x1 - 0.5 * num / den
+            } else {
+                f64::NAN
+            };
+            if v.is_finite() && v > x0 && v < x2 {
+                v
+            } else if x2 - x1 > x1 - x0 {
+                0.5 * (x1 + x2)
+            } else {
+                0.5 * (x0 + x1)
+            }
+        };
+        if pts.iter().any(|p| (p.0 - next).abs() < tol) {
+            break;
+        }
+        pts.push((next, f(next)?));
+        evals += 1;
+    }
+    let best = pts
+        .iter()
+        .copied()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((0.0, f0));
+    Ok((best.0, best.1, evals))
 }
 
 /// The bound: `run(None)` is the planned run, `run(Some(replay))` a replay of its schedule;
@@ -72,6 +119,7 @@ pub fn polish(
         .map(|w| w[1] - w[0])
         .fold(f64::INFINITY, f64::min);
     let tol = if gap.is_finite() { 0.25 * gap } else { 1.0 };
+    let f0 = planned.summary.mean_power_mech_w;
     let mut best = planned;
     let mut f = |c: f64| -> Result<f64> {
         let r = run(Some(Replay {
@@ -86,6 +134,6 @@ pub fn polish(
         }
         Ok(if p.is_finite() { p } else { f64::NEG_INFINITY })
     };
-    golden_max(&mut f, -dt, dt, OFFSET_TOL_S)?;
+    parabolic_max(&mut f, f0, dt, OFFSET_TOL_S, MAX_REPLAYS)?;
     Ok(best)
 }
