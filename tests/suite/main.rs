@@ -24,6 +24,7 @@ mod multi_body;
 mod nemoh_aqwa;
 mod nonlinear_hydrostatics;
 mod nonlinear_panel;
+mod planned_refusals;
 mod predictive_latching;
 mod pto;
 mod radiation;
