@@ -62,11 +62,16 @@ fn run(m: &Model, sea: &SeaState) -> (Response, f64) {
 
 /// The heave force of the water apart from radiation and drag — still water, the wave's
 /// pressure on the wetted surface and diffraction — with `m`'s evaluation along the
-/// trajectory (`t`, `q`) of a run of `sea`.
-fn hydro_force(m: &Model, sea: &SeaState, t: &[f64], q: &[f64]) -> Vec<f64> {
-    let cfg = config();
-    let comps = m.components(sea, &cfg).unwrap().components;
-    let exc = Arc::new(m.excitation(&comps, &cfg).unwrap());
+/// trajectory (`t`, `q`) of a run of `sea` with `cfg`'s record.
+pub(crate) fn hydro_force(
+    m: &Model,
+    sea: &SeaState,
+    cfg: &SimulationConfig,
+    t: &[f64],
+    q: &[f64],
+) -> Vec<f64> {
+    let comps = m.components(sea, cfg).unwrap().components;
+    let exc = Arc::new(m.excitation(&comps, cfg).unwrap());
     let mut buoy = Buoy::new(m.body.clone(), m.radiation.clone(), exc).unwrap();
     let mut y = vec![0.0; buoy.dim()];
     t.iter()
@@ -123,9 +128,9 @@ fn fast_and_panel_evaluations_agree_on_the_builtin_hull_in_the_design_wave_and_i
         let s = rf.series.as_ref().unwrap();
         let (t, q) = (s.column("t").unwrap(), s.column("q_heave").unwrap());
         let i0 = t.iter().position(|&x| x >= 60.0).unwrap();
-        let f_fast = hydro_force(&fast, &sea, t, q);
-        let d48 = rms_share(&f_fast, &hydro_force(&panel, &sea, t, q), i0);
-        let d96 = rms_share(&f_fast, &hydro_force(&fine, &sea, t, q), i0);
+        let f_fast = hydro_force(&fast, &sea, &config(), t, q);
+        let d48 = rms_share(&f_fast, &hydro_force(&panel, &sea, &config(), t, q), i0);
+        let d96 = rms_share(&f_fast, &hydro_force(&fine, &sea, &config(), t, q), i0);
         let (pf, pp) = (rf.summary.mean_power_mech_w, rp.summary.mean_power_mech_w);
         let dp = pp / pf - 1.0;
         let steps = rp.outcome.stats.accepted;

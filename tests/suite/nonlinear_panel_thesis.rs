@@ -8,16 +8,16 @@
 //! 48-sector mesh (1440 panels) at every right-hand side, so the run is a short regular-wave
 //! record: 100 s from rest, averaged over the last 5 periods.
 
-use std::sync::Arc;
 use std::time::Instant;
 
 use wecstudy::control::{Strategy, ThresholdRule};
 use wecstudy::pto::thesis::ThesisPtoConfig;
 use wecstudy::simulation::Model;
-use wecstudy::simulation::buoy::Buoy;
 use wecstudy::simulation::config::{DeviceConfig, PtoConfig, SimulationConfig};
 use wecstudy::simulation::hull::{Evaluation, HullConfig, Hydrostatics};
 use wecstudy::waves::SeaState;
+
+use super::nonlinear_panel::hydro_force;
 
 fn thesis_device(hull: HullConfig) -> DeviceConfig {
     DeviceConfig {
@@ -35,25 +35,6 @@ fn config() -> SimulationConfig {
         transient_s: 60.0,
         ..SimulationConfig::default()
     }
-}
-
-/// The heave force of the water apart from radiation and drag (still water, the wave's
-/// pressure on the wetted surface, diffraction) by `m`'s evaluation along (`t`, `q`).
-fn hydro_force(m: &Model, sea: &SeaState, t: &[f64], q: &[f64]) -> Vec<f64> {
-    let cfg = config();
-    let comps = m.components(sea, &cfg).unwrap().components;
-    let exc = Arc::new(m.excitation(&comps, &cfg).unwrap());
-    let mut buoy = Buoy::new(m.body.clone(), m.radiation.clone(), exc).unwrap();
-    let mut y = vec![0.0; buoy.dim()];
-    t.iter()
-        .zip(q)
-        .map(|(&ti, &qi)| {
-            y[0] = qi;
-            buoy.loads_heave(ti, &y, 0.0, None);
-            let p = buoy.parts();
-            p.excitation[0] + p.hydrostatic[0]
-        })
-        .collect()
 }
 
 #[test]
@@ -93,8 +74,8 @@ fn the_thesis_pto_on_the_panel_evaluation_gives_the_fast_paths_run_in_the_design
     let (t, q) = (s.column("t").unwrap(), s.column("q_heave").unwrap());
     let i0 = t.iter().position(|&x| x >= 60.0).unwrap();
     let (ff, fp) = (
-        hydro_force(&fast, &sea, t, q),
-        hydro_force(&panel, &sea, t, q),
+        hydro_force(&fast, &sea, &config(), t, q),
+        hydro_force(&panel, &sea, &config(), t, q),
     );
     let (lo, hi) = ff[i0..]
         .iter()
