@@ -82,6 +82,15 @@ pub trait Excitation: Any + Send + Sync {
     fn elevation(&self, t: f64) -> f64;
     /// dη/dt at the body, m/s (consistent with [`Excitation::elevation`]).
     fn elevation_rate(&self, t: f64) -> f64;
+    /// The heave excitation force the device's linear model sees, N: τexc on `heave`, and,
+    /// where τexc is the diffraction force alone (nonlinear hydrostatics), with the linear
+    /// Froude–Krylov force it leaves out ([`crate::waves::WaveExcitation::linear_heave_excitation`]).
+    /// What a planner predicting with the linear model forecasts.
+    fn linear_heave_excitation(&self, t: f64, heave: usize) -> f64 {
+        let mut f = vec![0.0; heave + 1];
+        self.eval(t, &mut f);
+        f[heave]
+    }
 }
 
 /// The forces on the buoy at one instant (each slice per DOF, N or N·m).

@@ -59,6 +59,9 @@ impl Excitation for WaveExcitation {
     fn elevation_rate(&self, t: f64) -> f64 {
         WaveExcitation::elevation_rate(self, t)
     }
+    fn linear_heave_excitation(&self, t: f64, heave: usize) -> f64 {
+        WaveExcitation::linear_heave_excitation(self, t, heave)
+    }
 }
 
 /// The wave height and period a controller resolves its threshold with: H and T of a
@@ -320,10 +323,9 @@ impl Model {
                 self.hydro.g,
                 ramp,
             )?;
-            return Ok(
-                WaveExcitation::new(components, diffraction, config.duration_s, ramp)?
-                    .with_incident_wave(incident),
-            );
+            return WaveExcitation::new(components, diffraction, config.duration_s, ramp)?
+                .with_incident_wave(incident)
+                .with_linear_reference(components, &self.hydro, diffraction);
         }
         match &self.froude_krylov {
             Some(t) => WaveExcitation::with_froude_krylov(

@@ -17,8 +17,6 @@
 //! # Ok(()) }
 //! ```
 
-use std::cell::RefCell;
-
 use nalgebra::{DMatrix, DVector};
 
 use super::buoy::{Buoy, Excitation};
@@ -87,7 +85,8 @@ pub fn linear_heave(
 /// At a latch the controller took at `t` with the buoy's state `y` (its first
 /// [`Buoy::dim`] components): asks `planner` when to release and returns the latch with
 /// its release time, or `None` when the best hold is shorter than [`MIN_HOLD_S`] (stay free).
-/// The planner reads the record's heave excitation through `buoy`'s excitation.
+/// The planner reads the heave excitation the linear model sees through `buoy`'s excitation
+/// ([`Excitation::linear_heave_excitation`]).
 pub fn plan_release(
     planner: &mut Planner,
     controller: &Controller,
@@ -108,13 +107,10 @@ pub fn plan_release(
     if nr + 2 == d {
         x0[2..].copy_from_slice(&y[2 * n..2 * n + nr]);
     }
+    // The linear model's excitation: with nonlinear hydrostatics the record's heave τexc is
+    // the diffraction force alone, and a plan on it misses the Froude–Krylov force.
     let exc: &dyn Excitation = buoy.excitation().as_ref();
-    let scratch = RefCell::new(vec![0.0; n]);
-    let force = |s: f64| {
-        let mut f = scratch.borrow_mut();
-        exc.eval(s, &mut f);
-        f[h]
-    };
+    let force = |s: f64| exc.linear_heave_excitation(s, h);
     let hold = planner.plan(t, &x0, &force);
     (hold >= MIN_HOLD_S).then(|| {
         latch.until = Some(t + hold);

@@ -75,6 +75,10 @@ pub struct WaveExcitation {
     froude_krylov: Option<FkSignals>,
     /// The same components' field in space, for the panel evaluation of nonlinear hydrostatics.
     incident: Option<std::sync::Arc<super::field::IncidentWave>>,
+    /// Where τexc leaves out the linear Froude–Krylov heave force (a record for nonlinear
+    /// hydrostatics): that force on the mean wetted surface, per grid point [F, F']
+    /// (unramped), and the heave DOF ([`WaveExcitation::linear_heave_excitation`]).
+    linear_fk: Option<(usize, Vec<f64>)>,
 }
 
 /// A hull's Froude–Krylov heave transfer per frequency and surface height (implemented by
@@ -164,6 +168,7 @@ impl WaveExcitation {
         let stride = 2 * (1 + nd);
         // cₙ per signal: η then each DOF, [3.5].
         let mut coef = Vec::with_capacity(n_c * (1 + nd));
+        let mut fk_coef = Vec::with_capacity(if transfer.is_some() { n_c } else { 0 });
         for n in 0..n_c {
             let (w, a, th) = (
                 components.omega[n],
@@ -184,6 +189,9 @@ impl WaveExcitation {
                     _ => 0.0,
                 };
                 coef.push((fexc[k] - fk_linear) * c);
+                if heave == Some(k) {
+                    fk_coef.push(fk_linear * c);
+                }
             }
         }
         let w_max = components.omega.iter().cloned().fold(0.0, f64::max);
@@ -197,6 +205,7 @@ impl WaveExcitation {
             (Some(t), Some(h)) => Some(fk_signals(components, t, h, dt, n_points)?),
             _ => None,
         };
+        let linear_fk = heave.map(|h| (h, heave_signal(&components.omega, &fk_coef, dt, n_points)));
         Ok(WaveExcitation {
             n_dofs: nd,
             dt,
@@ -209,7 +218,56 @@ impl WaveExcitation {
             rel_bound,
             froude_krylov,
             incident: None,
+            linear_fk,
         })
+    }
+
+    /// The record built on diffraction data `used` (the panel evaluation's, whose excitation
+    /// is the diffraction force alone) with the linear Froude–Krylov heave force that τexc
+    /// leaves out, F̂exc − F̂exc,used on heave from the full data `reference`, attached for
+    /// [`WaveExcitation::linear_heave_excitation`]. Errors: as [`WaveExcitation::new`], or no
+    /// heave in `reference`.
+    pub fn with_linear_reference(
+        mut self,
+        components: &WaveComponents,
+        reference: &HydroData,
+        used: &HydroData,
+    ) -> Result<WaveExcitation> {
+        let h = reference.require_dof(crate::hydro::Dof::Heave)?;
+        let hu = used.require_dof(crate::hydro::Dof::Heave)?;
+        let mut coef = Vec::with_capacity(components.len());
+        for n in 0..components.len() {
+            let w = components.omega[n];
+            let (full, diff) = (reference.excitation_at(w)?, used.excitation_at(w)?);
+            let c = Complex64::from_polar(components.amplitude[n], components.phase[n]);
+            coef.push((full[h] - diff[hu]) * c);
+        }
+        self.linear_fk = Some((
+            hu,
+            heave_signal(&components.omega, &coef, self.dt, self.n_points),
+        ));
+        Ok(self)
+    }
+
+    /// The heave excitation force the device's linear model sees, N (ramped): τexc's heave
+    /// signal, plus, in a record for nonlinear hydrostatics (whose heave τexc is diffraction
+    /// alone), the linear Froude–Krylov force on the mean wetted surface it leaves out — the
+    /// BEM data's whole F̂exc,3 [3.5]. What the planner of predictive latching and of the
+    /// bound, which predicts with the linear model, forecasts. `heave`: the DOF to read where
+    /// the record has no such split.
+    pub fn linear_heave_excitation(&self, t: f64, heave: usize) -> f64 {
+        let (i, h) = self.locate(t);
+        let r = self.ramp.factor(t);
+        let (a, b) = self.rows(i);
+        let (k, extra) = match &self.linear_fk {
+            Some((k, d)) => {
+                let (c, e) = (&d[2 * i..2 * i + 2], &d[2 * i + 2..2 * i + 4]);
+                (*k, h[0] * c[0] + h[1] * c[1] + h[2] * e[0] + h[3] * e[1])
+            }
+            None => (heave, 0.0),
+        };
+        let (a, b) = (&a[2 + 2 * k..4 + 2 * k], &b[2 + 2 * k..4 + 2 * k]);
+        r * (h[0] * a[0] + h[1] * a[1] + h[2] * b[0] + h[3] * b[1] + extra)
     }
 
     /// The record with `wave`, the incident field of the same components, attached (the
@@ -551,6 +609,13 @@ impl HeightIndex {
 }
 
 /// The FK node signals of `components` on the grid (Δt `dt`, `n_points`).
+/// One signal Σₙ cₙ e^{iωₙ t} and its derivative on the grid, [F, F'] per point [3.5].
+fn heave_signal(omega: &[f64], coef: &[Complex64], dt: f64, n_points: usize) -> Vec<f64> {
+    let mut data = vec![0.0; 2 * n_points];
+    synthesise(omega, coef, 1, dt, n_points, &mut data);
+    data
+}
+
 fn fk_signals(
     components: &WaveComponents,
     transfer: &dyn FroudeKrylovTransfer,

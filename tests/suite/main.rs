@@ -29,6 +29,7 @@ mod nonlinear_hydrostatics;
 mod nonlinear_panel;
 mod nonlinear_panel_dofs;
 mod nonlinear_panel_thesis;
+mod nonlinear_planned;
 mod planned_refusals;
 mod prediction_figures;
 mod predictive_latching;
