@@ -186,6 +186,7 @@ pub const COLUMNS: &[CellColumn] = &[
         "s",
         Getter::OptF64(|r, _| r.latch_duration_s),
     ),
+    c("horizon_s", "s", Getter::OptF64(|r, _| r.horizon_s)),
     metric!("mean_power_mech_w", "W", mean_power_mech_w),
     metric!("mean_power_elec_w", "W", mean_power_elec_w?),
     c(
@@ -264,6 +265,10 @@ pub const COLUMNS: &[CellColumn] = &[
     c("seed_index", "", Getter::U32(|r| r.key.i_seed as u32)),
 ];
 
+/// Columns added after files were written without them (all `f64?`): a file without one
+/// reads as null there. Every other column is required.
+const ADDED: &[&str] = &["horizon_s"];
+
 /// The `cells.parquet` frame: one row per record, in the records' order.
 pub fn cells_frame(records: &[CellRecord], study: &Study) -> Result<DataFrame> {
     let cols = COLUMNS.iter().map(|c| c.column(records, study)).collect();
@@ -292,6 +297,11 @@ impl<'a> Frame<'a> {
             flag: HashMap::new(),
         };
         for c in COLUMNS.iter().filter(|c| !c.derived) {
+            if ADDED.contains(&c.name) && df.column(c.name).is_err() {
+                // A file written before the column was: null in every row.
+                f.float.insert(c.name, vec![None; df.height()]);
+                continue;
+            }
             let col = df.column(c.name).map_err(|e| pl(path, e))?;
             if col.dtype() != &c.kind().dtype() {
                 return Err(Error::file(
@@ -434,6 +444,7 @@ impl<'a> Frame<'a> {
             damping_n_s_per_m: self.opt_f64("damping_n_s_per_m", i)?,
             latch_threshold_m: self.opt_f64("latch_threshold_m", i)?,
             latch_duration_s: self.opt_f64("latch_duration_s", i)?,
+            horizon_s: self.opt_f64("horizon_s", i)?,
             metrics: self.metrics(i)?,
             wave_power_flux_w_per_m: self.f64("wave_power_flux_w_per_m", i)?,
             evaluations: self.index("evaluations", i)?,

@@ -57,8 +57,8 @@ pub(crate) fn add(
 
 /// The form's fields of the cell (`grid`, `strategy`, row `i`, column `j`) of the study `r`,
 /// for the record of `seed` (`None`: the cell's first), and a label naming it. Refused when
-/// the study file is no longer the one swept, or for a strategy whose parameters the records
-/// do not hold (the planned kinds' tuned horizon).
+/// the study file is no longer the one swept, or for a record that does not hold its
+/// strategy's parameter (a `cells.parquet` written before the `horizon_s` column).
 pub fn cell_fields(
     r: &StudyResults,
     grid: &str,
@@ -151,13 +151,14 @@ pub fn cell_fields(
             );
         }
         StrategyKind::LatchPredictive | StrategyKind::LatchOptimal => {
-            return Err(Error::invalid(
-                "strategy",
-                format!(
-                    "`{strategy}` ({}): its records do not hold the tuned horizon, so its run cannot be opened as a case",
-                    spec.kind.name()
-                ),
-            ));
+            // The cell's horizon (tuned or fixed) with the strategy's own settings, as the
+            // `[control]` keys of the same name.
+            let planned = spec
+                .plan
+                .strategy(spec.kind, None, None)
+                .ok_or_else(|| Error::invalid("strategy", "not a planned kind"))?;
+            add(&mut out, "control", toml::Value::try_from(planned))?;
+            out.insert("control.horizon_s".into(), f(rec.horizon_s, "horizon")?);
         }
     }
     // A damping tuned with the switching: the cell's own (else the PTO's, already in device).

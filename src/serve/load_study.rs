@@ -156,6 +156,10 @@ fn study_fields(study: &Study) -> Result<Loaded> {
         ));
     }
     fields.insert("control.kind".into(), spec.kind.name().to_string());
+    // A planned kind's own settings (predictor, order, window, planning steps).
+    if let Some(planned) = spec.plan.strategy(spec.kind, None, None) {
+        add(&mut fields, "control", toml::Value::try_from(planned))?;
+    }
     let key = match spec.kind {
         StrategyKind::None => None,
         StrategyKind::LinearDamping => Some("control.damping_n_s_per_m"),

@@ -55,7 +55,8 @@ fn table(v: std::result::Result<Value, toml::ser::Error>, what: &str) -> Result<
 
 /// The study file (TOML text) of one case: `[device]` and `[simulation]` as the case has them
 /// (every key written out, the seed moved to `[waves] seeds`), one grid of one sea state and
-/// one strategy with the case's fixed parameter. A strategy's own damping while engaged
+/// one strategy with the case's fixed parameter (a planned kind's predictor, order, window,
+/// planning steps and horizon, its default horizon written out). A strategy's own damping while engaged
 /// becomes the ideal PTO's damping (a study's latching strategies use the PTO's); a sea the
 /// study schema cannot state (a measured record, a spectrum other than JONSWAP with its
 /// default σ or Pierson–Moskowitz) is refused, naming the field.
@@ -100,16 +101,28 @@ pub fn study_file(case: &Case, sea: &SeaState, label: &str) -> Result<String> {
             strategy.insert("duration_s".into(), Value::from(*duration_s));
             engaged = *damping_n_s_per_m;
         }
-        Strategy::LatchPredictive { .. } | Strategy::LatchOptimal { .. } => {
-            // Studies do not tune the planned kinds yet (docs/predictive-latching.md).
-            return Err(Error::invalid(
-                "control.kind",
-                format!(
-                    "a `{}` case is not saved as a study file: studies do not run the planned \
-                     latching kinds yet",
-                    case.strategy.name()
-                ),
-            ));
+        Strategy::LatchPredictive {
+            damping_n_s_per_m, ..
+        }
+        | Strategy::LatchOptimal {
+            damping_n_s_per_m, ..
+        } => {
+            // The case's settings under the same keys; a study states its horizon, so an
+            // unset one is written as the default the run resolves for this sea's period.
+            let mut keys = table(Value::try_from(case.strategy), "control")?;
+            keys.remove("kind");
+            keys.remove("damping_n_s_per_m");
+            if !keys.contains_key("horizon_s") {
+                let t = match sea {
+                    SeaState::Regular { period, .. } => *period,
+                    SeaState::Irregular { te, .. } => *te,
+                    SeaState::Measured(_) => f64::NAN, // refused with the sea below
+                };
+                let h = crate::control::plan_settings::resolve(&case.strategy, t).horizon_s;
+                keys.insert("horizon_s".into(), Value::from(h));
+            }
+            strategy.extend(keys);
+            engaged = *damping_n_s_per_m;
         }
     }
     if let Some(d) = engaged {

@@ -9,7 +9,7 @@
 //! # Ok(()) }
 //! ```
 //!
-//! Format: a header `wecstudy-journal 7`, one `input <sha256> <path>` line per input file
+//! Format: a header `wecstudy-journal 8`, one `input <sha256> <path>` line per input file
 //! (the study file and its BEM data, [`crate::study::provenance`]), then one record a line:
 //! tab-separated fields, `END`, and a checksum (the first 16 hex digits of the SHA-256 of the
 //! line before it). Numbers are written with Rust's shortest round-trip formatting, so a
@@ -28,9 +28,9 @@ use crate::study::sweep::{CellMetrics, CellRecord, Status};
 use crate::{Error, Result};
 
 const MAGIC: &str = "wecstudy-journal";
-const VERSION: &str = "7";
+const VERSION: &str = "8";
 /// Fields of a record, `END` included (the checksum follows).
-const FIELDS: usize = 46;
+const FIELDS: usize = 47;
 /// Hex digits of the per-line checksum.
 const CHECK: usize = 16;
 
@@ -129,6 +129,7 @@ fn fields(r: &CellRecord) -> String {
         opt(m.and_then(|m| m.fit_power_error)),
         opt(m.and_then(|m| m.fit_error_omega_rad_s)),
         opt(m.and_then(|m| m.fit_flagged)),
+        opt(r.horizon_s),
         "END".into(),
     ];
     debug_assert_eq!(f.len(), FIELDS);
@@ -225,6 +226,7 @@ pub fn decode(line: &str) -> Option<CellRecord> {
         damping_n_s_per_m: ox(f[13])?,
         latch_threshold_m: ox(f[14])?,
         latch_duration_s: ox(f[15])?,
+        horizon_s: ox(f[45])?,
         metrics,
         wave_power_flux_w_per_m: x(f[26])?,
         evaluations: u(f[27])?,

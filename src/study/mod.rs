@@ -10,7 +10,7 @@
 //! ```
 //!
 //! The pieces: [`schema`] (the file as written), `validate` (its sections checked), [`grid`] (sea states and cells),
-//! [`occurrence`] (Haver–Nyhus scatter), [`tuning`] (argmin Brent, Nelder–Mead), [`bounds`]
+//! [`occurrence`] (Haver–Nyhus scatter), [`plan_keys`] (the planned kinds' own keys), [`tuning`] (argmin Brent, Nelder–Mead), [`bounds`]
 //! (Falnes and Budal limits of each cell), [`sweep`] (rayon,
 //! journal, shards), [`matrix`] (power matrices, ratios, AEP).
 
@@ -20,6 +20,7 @@ pub mod grid;
 pub mod journal;
 pub mod matrix;
 pub mod occurrence;
+pub mod plan_keys;
 pub mod progress;
 pub mod provenance;
 pub mod records;
@@ -78,6 +79,9 @@ pub struct StrategySpec {
     /// Bounds (N·s/m) of a switching strategy's damping tuned jointly with `param`
     /// (`tune.damping_n_s_per_m`); `None`: it uses the PTO's damping.
     pub joint_damping: Option<(f64, f64)>,
+    /// A planned kind's own settings (predictor, AR order and window, planning steps), the
+    /// same in every cell; the defaults for every other kind.
+    pub plan: plan_keys::PlanKeys,
 }
 
 /// A validated `[site]`.

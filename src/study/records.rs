@@ -40,6 +40,7 @@ pub(crate) fn record<E: CellEvaluator>(
         damping_n_s_per_m: None,
         latch_threshold_m: None,
         latch_duration_s: None,
+        horizon_s: None,
         metrics: None,
         wave_power_flux_w_per_m: evaluator.wave_power_flux(&cell.sea),
         evaluations: 0,
@@ -67,9 +68,9 @@ pub(crate) fn record<E: CellEvaluator>(
                 | Strategy::DeclutchDuration { duration_s, .. } => {
                     rec.latch_duration_s = Some(duration_s)
                 }
-                Strategy::None
-                | Strategy::LatchPredictive { .. }
-                | Strategy::LatchOptimal { .. } => {}
+                Strategy::LatchPredictive { horizon_s, .. }
+                | Strategy::LatchOptimal { horizon_s, .. } => rec.horizon_s = horizon_s,
+                Strategy::None => {}
             }
             if params.latches() || matches!(params, Strategy::DeclutchDuration { .. }) {
                 rec.damping_n_s_per_m = params.engaged_damping().or(pto_damping);

@@ -169,6 +169,7 @@ pub struct RangeAxis {
 }
 
 pub use crate::control::StrategyKind;
+use crate::control::predictor::PredictorKind;
 
 /// `[[strategy]]`.
 #[derive(Debug, Clone, Deserialize)]
@@ -176,7 +177,8 @@ pub use crate::control::StrategyKind;
 pub struct StrategySection {
     /// Name in the results (`strategy` column, file names).
     pub name: String,
-    /// `none`, `linear_damping`, `latch_threshold`, `latch_duration` or `declutch_duration`.
+    /// `none`, `linear_damping`, `latch_threshold`, `latch_duration`, `declutch_duration`,
+    /// `latch_predictive` or `latch_optimal`.
     pub kind: StrategyKind,
     /// Threshold rule of `latch_threshold` when not tuned: `thesis` [2.60] or `timing`.
     #[serde(default)]
@@ -191,6 +193,21 @@ pub struct StrategySection {
     /// without `tune`).
     #[serde(default)]
     pub duration_s: Option<Spanned<f64>>,
+    /// A fixed planning horizon, s (`latch_predictive`, `latch_optimal` without `tune`).
+    #[serde(default)]
+    pub horizon_s: Option<Spanned<f64>>,
+    /// Where `latch_predictive`'s forecast comes from: `ar` (default), `kalman`, `perfect`.
+    #[serde(default)]
+    pub predictor: Option<Spanned<PredictorKind>>,
+    /// `latch_predictive`'s AR order (default 12, on samples T/12 apart).
+    #[serde(default)]
+    pub order: Option<Spanned<usize>>,
+    /// `latch_predictive`'s past window the AR model is fitted on, s (default 30 T).
+    #[serde(default)]
+    pub window_s: Option<Spanned<f64>>,
+    /// `latch_optimal`'s planning grid steps per wave period (default 64).
+    #[serde(default)]
+    pub steps_per_period: Option<Spanned<f64>>,
     /// Tune the strategy's parameter per sea state within bounds.
     #[serde(default)]
     pub tune: Option<Spanned<TuneSection>>,

@@ -264,6 +264,8 @@ pub struct CellRecord {
     pub latch_threshold_m: Option<f64>,
     /// Latching duration used, s.
     pub latch_duration_s: Option<f64>,
+    /// Planning horizon used (tuned or fixed) by a planned kind, s.
+    pub horizon_s: Option<f64>,
     /// What the (best) evaluation measured; `None` for a failed cell.
     pub metrics: Option<CellMetrics>,
     /// Wave power flux, W/m.
@@ -443,9 +445,10 @@ fn tune_spec(strategy: &StrategySpec, sea: &SeaStateSpec) -> Option<TuneSpec> {
 }
 
 /// The strategy with parameter `x` and, for a switching kind, the damping `b` while engaged
-/// (`None`: the PTO's).
-fn params_of(kind: StrategyKind, x: f64, b: Option<f64>) -> Params {
-    match kind {
+/// (`None`: the PTO's); a planned kind's parameter is its horizon, its other settings the
+/// strategy's own ([`crate::study::plan_keys`]).
+fn params_of(strategy: &StrategySpec, x: f64, b: Option<f64>) -> Params {
+    match strategy.kind {
         StrategyKind::None => Strategy::None,
         StrategyKind::LinearDamping => Strategy::LinearDamping {
             damping_n_s_per_m: x,
@@ -463,19 +466,8 @@ fn params_of(kind: StrategyKind, x: f64, b: Option<f64>) -> Params {
             duration_s: x,
             damping_n_s_per_m: b,
         },
-        // The planned kinds' one parameter is their horizon.
-        StrategyKind::LatchPredictive => Strategy::LatchPredictive {
-            predictor: Default::default(),
-            horizon_s: x.is_finite().then_some(x),
-            order: None,
-            window_s: None,
-            damping_n_s_per_m: b,
-        },
-        StrategyKind::LatchOptimal => Strategy::LatchOptimal {
-            horizon_s: x.is_finite().then_some(x),
-            steps_per_period: None,
-            damping_n_s_per_m: b,
-        },
+        StrategyKind::LatchPredictive => strategy.plan.predictive(x.is_finite().then_some(x), b),
+        StrategyKind::LatchOptimal => strategy.plan.optimal(x.is_finite().then_some(x), b),
     }
 }
 
@@ -692,13 +684,12 @@ fn tune<E: CellEvaluator>(
                 tolerance: *tolerance,
             };
             let mut eval = |x: f64, b: f64| {
-                let m =
-                    evaluator.evaluate(prepared, cell, &params_of(strategy.kind, x, Some(b)))?;
+                let m = evaluator.evaluate(prepared, cell, &params_of(strategy, x, Some(b)))?;
                 Ok((m.tuning_score(objective)?, m))
             };
             maximise_joint(&joint, &mut eval).map(|o| {
                 (
-                    params_of(strategy.kind, o.params[0], Some(o.params[1])),
+                    params_of(strategy, o.params[0], Some(o.params[1])),
                     o.best,
                     o.evaluations,
                     [Some(o.on_bound[0]), Some(o.on_bound[1])],
@@ -707,7 +698,7 @@ fn tune<E: CellEvaluator>(
         }
         (_, Some(spec), _) => {
             let mut eval = |x: f64| {
-                let m = evaluator.evaluate(prepared, cell, &params_of(strategy.kind, x, None))?;
+                let m = evaluator.evaluate(prepared, cell, &params_of(strategy, x, None))?;
                 Ok((m.tuning_score(objective)?, m))
             };
             maximise(&spec, &mut eval).map(|o| {
@@ -718,7 +709,7 @@ fn tune<E: CellEvaluator>(
                     [on, None]
                 };
                 (
-                    params_of(strategy.kind, o.param, None),
+                    params_of(strategy, o.param, None),
                     o.best,
                     o.evaluations,
                     on_bound,
@@ -728,13 +719,13 @@ fn tune<E: CellEvaluator>(
         (param, None, _) => {
             let params = match *param {
                 ParamSpec::Nothing => Strategy::None,
-                ParamSpec::Fixed(v) => params_of(strategy.kind, v, None),
+                ParamSpec::Fixed(v) => params_of(strategy, v, None),
                 ParamSpec::Rule(rule) => Strategy::LatchThreshold {
                     threshold_m: None,
                     rule,
                     damping_n_s_per_m: None,
                 },
-                ParamSpec::Tuned { .. } => params_of(strategy.kind, f64::NAN, None),
+                ParamSpec::Tuned { .. } => params_of(strategy, f64::NAN, None),
             };
             evaluator
                 .evaluate(prepared, cell, &params)

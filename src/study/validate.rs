@@ -136,6 +136,7 @@ impl Ctx<'_> {
         let value = cx.fixed_value(i, s)?;
         let rule = cx.threshold_rule(i, s)?;
         let (tuned, joint_damping) = cx.tuning(i, s, device)?;
+        let plan = cx.plan_keys(i, s, span.clone())?;
         if s.kind == StrategyKind::DeclutchDuration
             && matches!(device.pto, crate::simulation::PtoConfig::Thesis(_))
         {
@@ -180,22 +181,11 @@ impl Ctx<'_> {
             (StrategyKind::LatchThreshold, None, None, None) => {
                 ParamSpec::Rule(ThresholdRule::Thesis)
             }
-            (k @ (StrategyKind::LatchPredictive | StrategyKind::LatchOptimal), ..) => {
-                return cx.err(
-                    span,
-                    &key("tune"),
-                    format!(
-                        "kind `{}` needs `tune` (over its horizon, s); a fixed horizon is not \
-                         a study key yet",
-                        k.name()
-                    ),
-                );
-            }
             (k, ..) => {
-                let which = if k == StrategyKind::LinearDamping {
-                    "damping_n_s_per_m"
-                } else {
-                    "duration_s"
+                let which = match k {
+                    StrategyKind::LinearDamping => "damping_n_s_per_m",
+                    StrategyKind::LatchPredictive | StrategyKind::LatchOptimal => "horizon_s",
+                    _ => "duration_s",
                 };
                 return cx.err(
                     span,
@@ -221,6 +211,7 @@ impl Ctx<'_> {
             kind: s.kind,
             param,
             joint_damping,
+            plan,
         })
     }
 
@@ -251,14 +242,14 @@ impl Ctx<'_> {
         Ok(())
     }
 
-    /// The fixed value of a strategy's parameter (`damping_n_s_per_m`, `threshold_m` or
-    /// `duration_s`), refused on a kind it does not apply to.
+    /// The fixed value of a strategy's parameter (`damping_n_s_per_m`, `threshold_m`,
+    /// `duration_s` or `horizon_s`), refused on a kind it does not apply to.
     pub(super) fn fixed_value(&self, i: usize, s: &schema::StrategySection) -> Result<Option<f64>> {
         let cx = self;
         let key = |k: &str| format!("strategy[{i}].{k}");
         // Which fixed-value key each kind takes, and which ones it must not have.
         type Fixed<'a> = (&'a str, &'a Option<Spanned<f64>>, &'a [StrategyKind]);
-        let fixed: [Fixed; 3] = [
+        let fixed: [Fixed; 4] = [
             (
                 "damping_n_s_per_m",
                 &s.damping_n_s_per_m,
@@ -273,6 +264,11 @@ impl Ctx<'_> {
                 "duration_s",
                 &s.duration_s,
                 &[StrategyKind::LatchDuration, StrategyKind::DeclutchDuration],
+            ),
+            (
+                "horizon_s",
+                &s.horizon_s,
+                &[StrategyKind::LatchPredictive, StrategyKind::LatchOptimal],
             ),
         ];
         let mut value = None;

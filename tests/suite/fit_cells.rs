@@ -167,6 +167,7 @@ fn record_with_fit(err: f64, omega: f64, flagged: bool) -> CellRecord {
         damping_n_s_per_m: Some(1e5),
         latch_threshold_m: None,
         latch_duration_s: None,
+        horizon_s: None,
         metrics: Some(CellMetrics {
             mean_power_mech_w: 1e4,
             max_stroke_m: 1.0,
