@@ -6,8 +6,8 @@
 //! ```
 //!
 //! Reads the sweep's own files ([`crate::output::matrices`]): `cells.parquet` for the grids
-//! and strategies, the `power_w_*`, `capture_width_m_*`, `ratio_*` and `occurrence_*`
-//! matrices, and `aep.parquet` for the hours per year; draws them with
+//! and strategies, the `power_w_*`, `capture_width_m_*`, `share_of_bound_*`, `ratio_*` and
+//! `occurrence_*` matrices, and `aep.parquet` for the hours per year; draws them with
 //! [`crate::figures::matrix::plot_matrices`]. A heat map shows exactly the sweep's values.
 
 use std::path::PathBuf;

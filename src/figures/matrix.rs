@@ -1,5 +1,6 @@
 //! Heat maps of the matrices a sweep wrote: mean power, capture width, the study's ratio of
-//! two strategies and, where the study has a site, each sea state's contribution to the
+//! two strategies, each strategy's share of the bound (a study with `latch_optimal`) and,
+//! where the study has a site, each sea state's contribution to the
 //! annual energy (power × occurrence × hours).
 //!
 //! ```no_run
@@ -161,6 +162,30 @@ pub fn plot_matrices(
         report
             .lines
             .push(format!("{grid} / ratio {words}: {min:.2} … {max:.2}"));
+    }
+    for r in of(crate::output::bound_share::QUANTITY) {
+        let (grid, s) = (&r.grid, &r.strategy);
+        let v = dense(r, 100.0);
+        report.files.extend(
+            map(
+                format!("Share of the bound, {s} (grid {grid})"),
+                "share of the bound [%]",
+                r,
+                v.clone(),
+            )
+            .save(dir, &format!("{}_{}_share_of_bound", slug(grid), slug(s)))?,
+        );
+        let finite: Vec<f64> = v
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|v| v.is_finite())
+            .collect();
+        let min = finite.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        report.lines.push(format!(
+            "{grid} / {s}: share of the bound {min:.1} … {max:.1} %"
+        ));
     }
     Ok(report)
 }

@@ -1,6 +1,7 @@
 //! The matrix files of a sweep, one schema for all: `<quantity>_<grid>[_<strategy>].parquet`
 //! with the row labels (`hs_m`, or `height_m` for a regular grid) then one column per period
-//! (`te_s=<Te>`, or `period_s=<T>`); the power matrices also as CSV; `aep.parquet`.
+//! (`te_s=<Te>`, or `period_s=<T>`); the power and share-of-the-bound matrices also as CSV;
+//! `aep.parquet`.
 //! Written by the sweep, read back by `plot`, `report` and `serve`.
 //!
 //! ```no_run
@@ -24,8 +25,15 @@ use crate::{Error, Result};
 /// Matrix values `[row][column]`, `None` where not available.
 pub type MatrixValues = Vec<Vec<Option<f64>>>;
 
-/// The quantities the sweep writes as matrix files (the power ones also as CSV).
-pub const WRITTEN: [&str; 4] = ["power_w", "capture_width_m", "ratio", "occurrence"];
+/// The quantities the sweep writes as matrix files (the power and share ones also as CSV;
+/// `share_of_bound` only in a study with a bound, [`super::bound_share`]).
+pub const WRITTEN: [&str; 5] = [
+    "power_w",
+    "capture_width_m",
+    "share_of_bound",
+    "ratio",
+    "occurrence",
+];
 
 fn row_name(kind: GridKind) -> &'static str {
     match kind {
@@ -139,8 +147,8 @@ fn files_with(dir: &Path, prefix: &str) -> Result<Vec<PathBuf>> {
 }
 
 /// Every matrix file the sweep wrote in `dir` for the grids and strategies of `records`,
-/// in the order of [`WRITTEN`] (power and capture width per grid and strategy, the ratio
-/// and the occurrence per grid).
+/// in the order of [`WRITTEN`] (power, capture width and share of the bound per grid and
+/// strategy, the ratio and the occurrence per grid).
 pub fn read_matrices(dir: &Path, records: &[CellRecord]) -> Result<Vec<Matrix>> {
     let mut pairs: Vec<(String, String)> = Vec::new();
     let mut grids: Vec<String> = Vec::new();
@@ -154,7 +162,7 @@ pub fn read_matrices(dir: &Path, records: &[CellRecord]) -> Result<Vec<Matrix>> 
         }
     }
     let mut matrices = Vec::new();
-    for q in ["power_w", "capture_width_m"] {
+    for q in ["power_w", "capture_width_m", super::bound_share::QUANTITY] {
         for (g, s) in &pairs {
             let p = dir.join(format!("{q}_{g}_{s}.parquet"));
             if p.is_file() {
@@ -180,6 +188,33 @@ pub fn read_matrices(dir: &Path, records: &[CellRecord]) -> Result<Vec<Matrix>> 
         }
     }
     Ok(matrices)
+}
+
+/// The bound's strategy named in the share-of-the-bound files of `dir` (the first found for
+/// the grids and strategies of `records`), `None` when the study had no bound.
+pub fn read_bound(dir: &Path, records: &[CellRecord]) -> Result<Option<String>> {
+    let mut seen: Vec<(&str, &str)> = Vec::new();
+    for r in records {
+        let pair = (r.grid.as_str(), r.strategy.as_str());
+        if seen.contains(&pair) {
+            continue;
+        }
+        seen.push(pair);
+        let p = dir.join(format!(
+            "{}_{}_{}.parquet",
+            super::bound_share::QUANTITY,
+            pair.0,
+            pair.1
+        ));
+        if p.is_file() {
+            let (_, kv) = read_parquet(&p)?;
+            return Ok(
+                super::parquet::metadata_value(&kv, super::bound_share::BOUND_KEY)
+                    .map(str::to_string),
+            );
+        }
+    }
+    Ok(None)
 }
 
 /// The `aep.parquet` frame: one row per strategy.

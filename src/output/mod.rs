@@ -1,5 +1,6 @@
 //! Output of a sweep, one file per concept: [`cells`] (the `cells.parquet` schema, writer
-//! and reader), [`matrices`] (the matrix files and `aep.parquet`), [`summary`]
+//! and reader), [`matrices`] (the matrix files and `aep.parquet`), [`bound_share`] (the
+//! share of the bound per sea state and in the summary), [`summary`]
 //! (`summary.md`), [`metadata`] (the provenance in every Parquet file), [`parquet`] (polars
 //! I/O) and [`mod@unit`] (a study's files written as a set into a staging folder swapped in
 //! whole). Every file is written through [`crate::atomic`], so a reader never sees a
@@ -17,6 +18,7 @@
 
 use std::path::{Path, PathBuf};
 
+pub mod bound_share;
 pub mod cells;
 pub mod fit;
 pub mod matrices;
@@ -75,14 +77,19 @@ pub fn write_outputs(
         .chain(&m.capture_width)
         .chain(&m.ratio)
         .chain(m.occurrence.iter());
-    for mat in all {
+    let bound = bound_share::bound_strategy(study);
+    let shares = bound.map_or_else(Vec::new, |b| bound_share::share_matrices(&m.power, b));
+    for mat in all.chain(&shares) {
         let p = dir.join(format!("{}.parquet", mat.stem()));
         let mut kv = meta.to_vec();
         kv.push(("wecstudy.quantity".into(), mat.quantity.clone()));
+        if let (Some(b), bound_share::QUANTITY) = (bound, mat.quantity.as_str()) {
+            kv.push((bound_share::BOUND_KEY.into(), b.to_string()));
+        }
         write_parquet(&p, &mut matrix_frame(mat)?, &kv)?;
         written.push(p);
     }
-    for mat in &m.power {
+    for mat in m.power.iter().chain(&shares) {
         let p = dir.join(format!("{}.csv", mat.stem()));
         write_atomic(&p, matrices::csv_matrix(mat).as_bytes())?;
         written.push(p);

@@ -1,5 +1,6 @@
 //! `summary.md`: the Markdown summary of a study a person reads in a terminal (the matrices
-//! as tables, the AEP, the failed cells, the line on the physical bounds).
+//! as tables, the AEP, the share of the bound ([`super::bound_share`]), the failed cells,
+//! the line on the physical bounds).
 //!
 //! ```no_run
 //! # fn demo(study: &wecstudy::study::Study, records: &[wecstudy::study::CellRecord]) {
@@ -111,6 +112,12 @@ pub fn summary_markdown(study: &Study, records: &[CellRecord], m: &Matrices) -> 
             ));
         }
         s.push('\n');
+    }
+    if let Some(bound) = super::bound_share::bound_strategy(study) {
+        let hours = study.site.as_ref().map_or(0.0, |site| site.hours_per_year);
+        s.push_str(&super::bound_share::share_markdown(
+            &super::bound_share::share_summary(&m.power, m.occurrence.as_ref(), bound, hours),
+        ));
     }
     if failed > 0 {
         s.push_str("## Failed cells\n\n");

@@ -1,6 +1,7 @@
 //! `report.html`: one self-contained page of a study's results (inline CSS, inline SVG
 //! heat maps, no script, nothing fetched) to send to a colleague: the description, device
-//! and numerics, every matrix, the AEP, the failed or flagged cells and the provenance.
+//! and numerics, every matrix, the AEP, the share of the bound (maps and tables, when the
+//! study has a `latch_optimal` bound), the failed or flagged cells and the provenance.
 //!
 //! ```no_run
 //! use wecstudy::report::{StudyResults, render};
@@ -93,6 +94,77 @@ pub fn aep_table(r: &StudyResults) -> String {
     s
 }
 
+/// The summary's "Share of the bound" tables as HTML (nothing without a bound): per grid
+/// the AEP over the common sea states with its share of the bound's, and the share per
+/// sea-state class; each share's full value in `data-value`.
+pub fn share_tables(r: &StudyResults) -> String {
+    use crate::output::bound_share::{BOUND_TOLERANCE, SeaClass};
+    let mut s = String::new();
+    for x in r.share_summary() {
+        let _ = write!(
+            s,
+            "<section class=\"share\" data-grid=\"{g}\"><h2>Share of the bound <code>{b}</code>, grid <code>{g}</code></h2>\
+<p>Over the <span class=\"share-common\">{c}</span> of {t} sea states where every strategy has a value ({w}).</p>\
+<table class=\"share\"><tr><th>strategy</th>{aep}<th>share of the bound</th>",
+            g = esc_html(&x.grid),
+            b = esc_html(&x.bound),
+            c = x.common,
+            t = x.total,
+            w = if x.weighted {
+                "weighted by the site's occurrence"
+            } else {
+                "no site: each sea state weighs the same"
+            },
+            aep = if x.weighted {
+                "<th>AEP, common sea states (MWh/yr)</th>"
+            } else {
+                ""
+            }
+        );
+        for (k, c) in SeaClass::ALL.iter().enumerate() {
+            let _ = write!(
+                s,
+                "<th>{} [{}]</th>",
+                esc_html(&c.label(x.kind)),
+                x.class_counts[k]
+            );
+        }
+        let _ = write!(
+            s,
+            "<th>sea states above the bound (&gt; 1 + {:.1} %)</th></tr>",
+            100.0 * BOUND_TOLERANCE
+        );
+        for st in &x.strategies {
+            let name = esc_html(&st.strategy);
+            let _ = write!(s, "<tr data-strategy=\"{name}\"><td>{name}</td>");
+            if let Some(e) = st.aep_wh {
+                let _ = write!(s, "<td>{:.1}</td>", e / 1e6);
+            }
+            let _ = write!(
+                s,
+                "<td class=\"share-all\" data-value=\"{:e}\">{:.1} %</td>",
+                st.share,
+                100.0 * st.share
+            );
+            for c in st.classes {
+                match c {
+                    Some(v) => {
+                        let _ = write!(
+                            s,
+                            "<td class=\"share-class\" data-value=\"{v:e}\">{:.1} %</td>",
+                            100.0 * v
+                        );
+                    }
+                    None => s.push_str("<td>–</td>"),
+                }
+            }
+            let _ = write!(s, "<td>{}</td></tr>", st.above_bound);
+        }
+        s.push_str("</table></section>");
+    }
+    s
+}
+
 /// The provenance table.
 pub fn provenance_table(r: &StudyResults) -> String {
     let mut s = String::from("<table class=\"meta\">");
@@ -139,13 +211,15 @@ pub fn flagged_table(r: &StudyResults) -> String {
 /// report), else the title alone (the interactive study page, which shows values on hover).
 ///
 /// With `shared`, the maps of one quantity and grid share one colour scale (one colour is
-/// one value on every strategy's map: comparable by eye); else each map has its own.
+/// one value on every strategy's map: comparable by eye; the share of the bound's is 0–100 %,
+/// [`svg::shared_scale`]); else each map has its own.
 pub fn heatmap_sections(matrices: &[Matrix], captions: bool, shared: bool) -> String {
     let mut s = String::new();
     let mut current = "";
     for m in matrices {
         let scale = if shared {
-            svg::scale_of(
+            svg::shared_scale(
+                &m.quantity,
                 matrices
                     .iter()
                     .filter(|o| o.quantity == m.quantity && o.grid == m.grid),
@@ -317,6 +391,7 @@ pub fn render(r: &StudyResults) -> String {
         s.push_str("<h2>Annual energy production</h2>");
         s.push_str(&aep_table(r));
     }
+    s.push_str(&share_tables(r));
     if !tables.is_empty() {
         s.push_str("<h2>Device and numerics</h2><div class=\"tables\">");
         for (_, text) in &tables {

@@ -14,14 +14,15 @@ use std::path::{Path, PathBuf};
 use sha2::{Digest, Sha256};
 
 use crate::Result;
-use crate::output::matrices::{read_aep, read_matrices};
+use crate::output::matrices::{read_aep, read_bound, read_matrices};
 use crate::output::{Metadata, metadata_value, read_cells};
 use crate::study::matrix::{Aep, Matrix};
 use crate::study::sweep::{CellRecord, Status};
 
 /// The quantities of [`StudyResults::matrices`], in display order, with their unit.
-pub const QUANTITIES: [(&str, &str); 8] = [
+pub const QUANTITIES: [(&str, &str); 9] = [
     ("power_w", "W"),
+    ("share_of_bound", ""),
     ("capture_width_m", "m"),
     ("ratio", ""),
     ("occurrence", ""),
@@ -42,11 +43,15 @@ pub struct StudyResults {
     pub records: Vec<CellRecord>,
     /// The Parquet key-value metadata of `cells.parquet` (version, commit, SHA-256, …).
     pub meta: Metadata,
-    /// Every matrix: the ones the sweep wrote (power, capture width, ratio, occurrence),
+    /// Every matrix: the ones the sweep wrote (power, share of the bound, capture width,
+    /// ratio, occurrence),
     /// then the derived ones (AEP contribution, tuned parameters), ordered as [`QUANTITIES`].
     pub matrices: Vec<Matrix>,
     /// `aep.parquet`, when the study has a site.
     pub aep: Vec<Aep>,
+    /// The bound's strategy (`latch_optimal`) named by the share-of-the-bound files, when the
+    /// study had one.
+    pub bound: Option<String>,
     /// The study file's text, when the file named in the metadata still has the SHA-256
     /// the sweep recorded.
     pub study_text: Option<String>,
@@ -61,6 +66,7 @@ impl StudyResults {
             .or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()))
             .unwrap_or_default();
         let mut matrices = read_matrices(dir, &records)?;
+        let bound = read_bound(dir, &records)?;
         let mut pairs: Vec<(String, String)> = Vec::new();
         for r in &records {
             let p = (r.grid.clone(), r.strategy.clone());
@@ -104,6 +110,7 @@ impl StudyResults {
             meta,
             matrices,
             aep,
+            bound,
             study_text,
         })
     }
@@ -127,6 +134,35 @@ impl StudyResults {
             .iter()
             .filter(|r| r.status == Status::Failed || !r.message.is_empty())
             .collect()
+    }
+
+    /// The summary's share-of-the-bound figures ([`crate::output::bound_share::share_summary`]
+    /// on the power and occurrence matrices read back), empty without a bound.
+    pub fn share_summary(&self) -> Vec<crate::output::bound_share::ShareSummary> {
+        let Some(bound) = &self.bound else {
+            return Vec::new();
+        };
+        let power: Vec<Matrix> = self
+            .matrices
+            .iter()
+            .filter(|m| m.quantity == "power_w")
+            .cloned()
+            .collect();
+        let occurrence = self.matrices.iter().find(|m| m.quantity == "occurrence");
+        let hours = self.aep.first().map_or(0.0, |a| a.hours_per_year);
+        crate::output::bound_share::share_summary(&power, occurrence, bound, hours)
+    }
+
+    /// The share of the bound of `strategy` in sea state (`i`, `j`) of `grid`, when written.
+    pub fn share_of_bound(&self, grid: &str, strategy: &str, i: usize, j: usize) -> Option<f64> {
+        self.matrices
+            .iter()
+            .find(|m| {
+                m.quantity == crate::output::bound_share::QUANTITY
+                    && m.grid == grid
+                    && m.strategy == strategy
+            })
+            .and_then(|m| *m.values.get(i)?.get(j)?)
     }
 
     /// A metadata value, or `unknown`.

@@ -30,6 +30,7 @@ pub fn display_unit(quantity: &str) -> (&'static str, f64, &'static str) {
         "power_w" => ("kW", 1e-3, "mean power"),
         "capture_width_m" => ("m", 1.0, "capture width"),
         "ratio" => ("", 1.0, "power ratio"),
+        "share_of_bound" => ("%", 100.0, "share of the bound"),
         "occurrence" => ("%", 100.0, "occurrence"),
         "aep_contribution_wh" => ("MWh/yr", 1e-6, "AEP contribution"),
         "power_difference_w" => ("kW", 1e-3, "mean power difference"),
@@ -129,6 +130,17 @@ pub fn scale_of<'a>(ms: impl IntoIterator<Item = &'a Matrix>) -> (f64, f64) {
         (0.0, 1.0)
     } else {
         (lo.min(0.0), hi)
+    }
+}
+
+/// The colour scale of a quantity's maps shown on one scale: the share of the bound on
+/// 0–100 % (a little beyond when a share passes 1), every other quantity on [`scale_of`].
+pub fn shared_scale<'a>(quantity: &str, ms: impl IntoIterator<Item = &'a Matrix>) -> (f64, f64) {
+    let (lo, hi) = scale_of(ms);
+    if quantity == crate::output::bound_share::QUANTITY {
+        (lo.min(0.0), hi.max(1.0))
+    } else {
+        (lo, hi)
     }
 }
 
@@ -264,6 +276,7 @@ mod tests {
         assert_eq!(format_value("occurrence", 0.0123), "1.230 %");
         assert_eq!(format_value("aep_contribution_wh", 2.5e7), "25.00 MWh/yr");
         assert_eq!(format_value("ratio", 1.5), "1.500");
+        assert_eq!(format_value("share_of_bound", 0.91625), "91.63 %");
     }
 
     #[test]

@@ -16,7 +16,7 @@ use serde_json::{Value, json};
 
 use crate::report::results::is_results_dir;
 use crate::report::{
-    StudyResults, aep_table, flagged_table, heatmap_sections, provenance_table, svg,
+    StudyResults, aep_table, flagged_table, heatmap_sections, provenance_table, share_tables, svg,
 };
 use crate::{Error, Result};
 
@@ -132,7 +132,7 @@ pub fn page_body(r: &StudyResults, view: &View) -> String {
     let mut s = String::new();
     let _ = write!(
         s,
-        "<h1>Study <code>{}</code></h1><p>{} cells. Click a cell of a power or capture-width map for its seeds, tuned parameters and evaluations. <a href=\"/files/{}/summary.md\">summary.md</a></p>",
+        "<h1>Study <code>{}</code></h1><p>{} cells. Click a cell of a power, share-of-the-bound or capture-width map for its seeds, tuned parameters and evaluations. <a href=\"/files/{}/summary.md\">summary.md</a></p>",
         e(&r.name),
         r.records.len(),
         e(&r.dir
@@ -145,6 +145,7 @@ pub fn page_body(r: &StudyResults, view: &View) -> String {
         s.push_str("<h2>Annual energy production</h2>");
         s.push_str(&aep_table(r));
     }
+    s.push_str(&share_tables(r));
     s.push_str("<div id=\"cell-detail\" class=\"cell-detail\" hidden></div>");
     s.push_str(&view_form(r, view));
     if let (Some(a), Some(b)) = (&view.diff, &view.minus) {
@@ -178,7 +179,8 @@ pub fn page_body(r: &StudyResults, view: &View) -> String {
     s
 }
 
-/// The records of one sea state of one strategy, as JSON.
+/// The records of one sea state of one strategy, as JSON, with its share of the bound (the
+/// share matrix's value, `null` where there is none).
 pub fn cell_json(r: &StudyResults, grid: &str, strategy: &str, i: usize, j: usize) -> Value {
     let recs: Vec<Value> = r
         .cell_records(grid, strategy, i, j)
@@ -202,5 +204,8 @@ pub fn cell_json(r: &StudyResults, grid: &str, strategy: &str, i: usize, j: usiz
             })
         })
         .collect();
-    json!({ "grid": grid, "strategy": strategy, "i": i, "j": j, "records": recs })
+    json!({
+        "grid": grid, "strategy": strategy, "i": i, "j": j, "records": recs,
+        "bound": r.bound, "share_of_bound": r.share_of_bound(grid, strategy, i, j),
+    })
 }

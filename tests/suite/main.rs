@@ -6,6 +6,7 @@ mod common;
 
 mod bem_users;
 mod bemio;
+mod bound_share;
 mod browser;
 mod capytaine;
 mod cdp;

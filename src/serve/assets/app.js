@@ -576,6 +576,10 @@ function initStudyPage() {
       html += `<tr class="${r.status}"><td>${r.hs_m}</td><td>${r.te_s}</td><td>${fmt(r.tp_s)}</td><td>${r.seed ?? "–"}</td><td>${r.status}</td><td>${r.evaluations}</td><td>${r.on_bound ?? "–"}</td><td>${fmt(r.damping_n_s_per_m)}</td><td>${fmt(r.latch_threshold_m)}</td><td>${fmt(r.latch_duration_s)}</td><td>${r.mean_power_mech_w === null ? "–" : fmt(r.mean_power_mech_w / 1e3)}</td><td>${r.mean_power_elec_w === null ? "–" : fmt(r.mean_power_elec_w / 1e3)}</td><td>${r.latched_fraction === null ? "–" : fmt(100 * r.latched_fraction) + " %"}</td><td class="falnes">${r.radiation_limit_w == null ? "–" : fmt(r.radiation_limit_w / 1e3)}</td><td class="stroke">${r.stroke_limit_w == null ? "–" : fmt(r.stroke_limit_w / 1e3)}</td><td>${fmt(r.energy_residual)}</td><td>${escapeHtml(r.message)}</td><td><button type="button" class="open-case" data-seed="${seed}">open as a case</button></td></tr>`;
     }
     html += "</table>";
+    // The sea state's share of the bound (the share matrix's value: seed means of both).
+    if (body.share_of_bound !== null && body.share_of_bound !== undefined) {
+      html += `<p id="cell-share">Share of the bound <b>${escapeHtml(body.bound ?? "")}</b> in this sea state: <span class="share" data-value="${body.share_of_bound}">${(100 * body.share_of_bound).toFixed(2)} %</span> (mean power over the seeds, against the bound's)</p>`;
+    }
     detail.innerHTML = html;
     detail.hidden = false;
     // "Open this cell as a case": the cell's sea state, seed and strategy settings fill the
