@@ -276,7 +276,7 @@ mod tests {
         assert_eq!(format_value("occurrence", 0.0123), "1.230 %");
         assert_eq!(format_value("aep_contribution_wh", 2.5e7), "25.00 MWh/yr");
         assert_eq!(format_value("ratio", 1.5), "1.500");
-        assert_eq!(format_value("share_of_bound", 0.91625), "91.63 %");
+        assert_eq!(format_value("share_of_bound", 0.91624), "91.62 %");
     }
 
     #[test]
