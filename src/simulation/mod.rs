@@ -24,6 +24,7 @@ pub mod planned;
 pub mod response;
 pub mod run;
 pub mod thesis_device;
+pub mod thesis_planned;
 pub mod thesis_pto;
 pub mod thesis_response;
 pub mod wetting_clock;

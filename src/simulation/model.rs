@@ -352,17 +352,13 @@ impl Model {
         config.validate()?;
         if let (Some(dev), PtoConfig::Thesis(_)) = (&self.thesis, &self.device.pto) {
             // Its latching runs have no damper: the generators behind the flywheels load it.
-            if matches!(
-                strategy,
-                Strategy::DeclutchDuration { .. }
-                    | Strategy::LatchPredictive { .. }
-                    | Strategy::LatchOptimal { .. }
-            ) || strategy.engaged_damping().is_some()
+            if matches!(strategy, Strategy::DeclutchDuration { .. })
+                || strategy.engaged_damping().is_some()
             {
                 return Err(Error::invalid(
                     "strategy",
-                    "declutching, planned releases (latch_predictive, latch_optimal) and a \
-                     latching strategy's damping are modelled with the ideal PTO only (`device.pto.kind = \"ideal\"`)",
+                    "declutching and a latching strategy's damping are modelled with the ideal \
+                     PTO only (`device.pto.kind = \"ideal\"`): the thesis PTO's generators load it",
                 ));
             }
             let ctx = ControlContext {
@@ -371,13 +367,12 @@ impl Model {
                 natural_period_s: self.natural_period,
                 pto_damping_n_s_per_m: 0.0,
             };
-            let ctl = Controller::new(strategy, &ctx)?;
             let info = RunInfo {
                 regular_period,
                 natural_period: dev.natural_period_s,
                 wave_period_s: t,
             };
-            return super::thesis_pto::run(dev, exc, ctl, config, info);
+            return super::thesis_planned::simulate(dev, exc, strategy, &ctx, config, info);
         }
         let exc: Arc<dyn Excitation> = exc.clone();
         if matches!(strategy, Strategy::LatchOptimal { .. }) {

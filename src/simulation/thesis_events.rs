@@ -21,6 +21,18 @@
 use super::*;
 
 impl ThesisSystem<'_> {
+    /// The same system with the release planner of a planned controller (predictive
+    /// latching, the bound; [`crate::simulation::thesis_planned`]): asked at each latch.
+    pub fn with_planner(mut self, planner: Option<crate::control::predictive::Planner>) -> Self {
+        self.planner = planner.map(Box::new);
+        self
+    }
+
+    /// The planner, if any (its decision count).
+    pub fn planner(&self) -> Option<&crate::control::predictive::Planner> {
+        self.planner.as_deref()
+    }
+
     /// Makes the oscillator's state copies match the geometry while taut.
     pub(super) fn sync_taut(&self, y: &mut [f64]) {
         if self.mode.taut && !self.mode.latched {
@@ -202,9 +214,18 @@ impl ThesisSystem<'_> {
 
     pub(super) fn latch_now(&mut self, t: f64, y: &mut [f64], rising: bool) -> bool {
         let eta = self.buoy.elevation(t);
-        let Some(l) = self.ctl.on_velocity_zero(t, eta, rising) else {
+        let Some(mut l) = self.ctl.on_velocity_zero(t, eta, rising) else {
             return false;
         };
+        // A planned controller's release time comes from its planner, at the latch: the
+        // same latch and release events as every latching strategy (one path); a hold
+        // shorter than the planner's least is no latch.
+        if let Some(p) = self.planner.as_deref_mut() {
+            match crate::simulation::planned::plan_release(p, &self.ctl, &self.buoy, t, y, l) {
+                Some(planned) => l = planned,
+                None => return false,
+            }
+        }
         let n = self.n;
         if self.mode.taut {
             // hold the span exactly: remove the (tiny, root-finding-sized) rate along the wire

@@ -63,18 +63,17 @@
 use std::sync::Arc;
 
 use crate::body::Body;
-use crate::control::{Controller, Crossing, Latch, LatchSide, Strategy};
+use crate::control::{Controller, Crossing, Latch, LatchSide};
 use crate::integrator::{Direction, EventAction, HybridSystem, Step};
 use crate::pto::thesis::WireModel;
 use crate::pto::thesis::oscillator::{Accelerations, Mode, PtoState};
 use crate::pto::thesis::wire::{WireKinematics, plastic_impact, quad};
+use crate::simulation::RunInfo;
 use crate::simulation::buoy::Buoy;
-use crate::simulation::config::SimulationConfig;
 use crate::simulation::ideal::LatchInterval;
 use crate::simulation::layout::StateLayout;
 use crate::simulation::response::Series;
 use crate::simulation::run::{PtoReport, PtoSystem, RunRecord};
-use crate::simulation::{Response, RunInfo};
 use crate::waves::WaveExcitation;
 use crate::{Error, Result};
 
@@ -176,6 +175,8 @@ pub struct ThesisSystem<'a> {
     steps: StepExtremes,
     /// Room for a state interpolated at an event.
     observe_buf: Vec<f64>,
+    /// The release planner of a planned controller ([`crate::simulation::thesis_planned`]).
+    planner: Option<Box<crate::control::predictive::Planner>>,
 }
 
 /// The oscillator's largest |x| and the wire's largest tension over the run, and its least
@@ -280,6 +281,7 @@ impl<'a> ThesisSystem<'a> {
                 least_taut: f64::INFINITY,
             },
             observe_buf: vec![0.0; layout.dim()],
+            planner: None,
         })
     }
 
@@ -739,31 +741,4 @@ impl HybridSystem for ThesisSystem<'_> {
         }
         EventAction::Continue
     }
-}
-
-/// Runs `device` driven by `exc` under `ctl` through the one run driver
-/// ([`crate::simulation::run::run`]; [`crate::simulation::Model::simulate`] calls it).
-/// `Strategy::LinearDamping` turns the flywheels off and damps the oscillator [3.12]; the
-/// others run the converters.
-pub(crate) fn run(
-    device: &ThesisDevice,
-    exc: &Arc<WaveExcitation>,
-    ctl: Controller,
-    sim: &SimulationConfig,
-    info: RunInfo,
-) -> Result<Response> {
-    let damping_mode = matches!(ctl.strategy(), Strategy::LinearDamping { .. });
-    let owned;
-    let dev = if damping_mode && device.pto.flywheels {
-        let mut d = device.clone();
-        d.pto.flywheels = false;
-        owned = d;
-        &owned
-    } else {
-        device
-    };
-    let mu_damp = if damping_mode { ctl.damping() } else { 0.0 };
-    let sys = ThesisSystem::new(dev, exc, ctl, mu_damp)?;
-    let y = sys.initial_state();
-    crate::simulation::run::run(sys, y, sim, info)
 }

@@ -146,24 +146,6 @@ impl Ctx<'_> {
                      (`device.pto.kind = \"ideal\"`)",
             );
         }
-        // The planner's linear model has no counterpart for the thesis PTO's clutched
-        // flywheels: refused here, before any cell runs (the simulation refuses it too).
-        if matches!(
-            s.kind,
-            StrategyKind::LatchPredictive | StrategyKind::LatchOptimal
-        ) && matches!(device.pto, crate::simulation::PtoConfig::Thesis(_))
-        {
-            return cx.err(
-                span,
-                &key("kind"),
-                format!(
-                    "{} is modelled with the ideal PTO only (`device.pto.kind = \"ideal\"`): \
-                     the planner's linear model has no counterpart for the thesis PTO's \
-                     clutched flywheels",
-                    s.kind.name()
-                ),
-            );
-        }
         let given = value.is_some() as u8 + rule.is_some() as u8 + tuned.is_some() as u8;
         if given > 1 {
             return cx.err(

@@ -42,6 +42,7 @@ mod simulation;
 mod study;
 mod study_file_errors;
 mod study_simulated;
+mod thesis_planned;
 mod thesis_wec;
 mod thesis_wire;
 mod wamit_numeric;

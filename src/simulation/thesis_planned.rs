@@ -1,0 +1,208 @@
+//! Runs of the thesis PTO, and its planned releases (issue 28): predictive latching
+//! (`latch_predictive`) and the non-causal bound (`latch_optimal`) on the thesis's wire,
+//! oscillator, gas spring and clutched flywheels. The planner
+//! ([`crate::control::predictive::Planner`]) plans on a *linear* heave model of the device
+//! ([`linear_heave`]); its releases go through the thesis system's own latch and release
+//! events ([`crate::simulation::thesis_pto`], `latch_now`), as every latching strategy's do;
+//! the bound's schedule is then polished on the true thesis system
+//! ([`crate::simulation::bound::polish`]), so the bound is the power of a schedule the thesis
+//! system really achieves, never below the planner's own.
+//!
+//! # The planner's linear model of the thesis PTO
+//! While unlatched with the wire taut, the oscillator follows the buoy along the wire
+//! (x_osc = d − d₀, ẋ_osc = wᵀq̇ [2.57–2.58, 3.8]; w_h the wire's heave entry at rest, 1 for a
+//! vertical wire), so eliminating the tension between the buoy [2.48, 3.7] and the
+//! oscillator [2.49] puts the oscillator's forces on heave, times w_h²:
+//! - mass: m_b + A∞,33 + w_h² (m_osc + s m_fw), with m_fw = J_fw (u/r_pin)² one converter's
+//!   flywheel engaged (ξ̇ⱼ = |ẋ| u/r_pin: the inertial term J ξ̈ u/r of F_trans [2.50, 3.9];
+//!   one of the two converters drives each stroke, up or down) and s = [`ENGAGED_SHARE`] = ½
+//!   the share of the stroke it is engaged for;
+//! - stiffness: C33 [2.45] + w_h² k_gas, the gas spring [2.52] linearised at its mean
+//!   (x_osc = 0, where it balances the pretension and the oscillator's weight);
+//! - damping: w_h² (µ + c_gen), friction [2.54] and the generator's term Pfrac T_gen u/r of
+//!   F_trans [2.50]: c_gen = (u/r)² T(ω_r)/ω_r, the generator torque per unit flywheel speed at
+//!   its rated speed (the mean of the two converters). With the default controller
+//!   (torque J ξ̇/τ, τ = 4 s) this is m_fw/τ exactly wherever J ξ̇/τ is below the curve and its
+//!   rated power (0.5–3.95 m/s of the oscillator on the default device), so engaged the
+//!   converter *is* this mass and damper;
+//! - radiation states and (the bound) heave drag as the ideal PTO's model
+//!   ([`crate::simulation::planned::linear_heave`]).
+//!
+//! What it leaves out: the clutches. A converter engages only when the oscillator catches its
+//! still-spinning flywheel and lets go when the flywheel overruns (past the stroke's peak
+//! speed), so the true stroke is heavier than the model's while engaged and lighter after,
+//! and the flywheel's kinetic energy at the overrun goes to the generator instead of back to
+//! the buoy; the slack wire and the flywheel's speed limit are not in it either. The model is an
+//! approximation for choosing release times; what is measured is always the true system.
+//!
+//! # The bound
+//! `latch_optimal` on the thesis PTO polishes two seeds on the true system
+//! ([`crate::simulation::bound::polish`]) and takes the better: the bound's own plan (its
+//! horizon, grid and the drag in its model) and perfect prediction's plan (one period, T/32,
+//! no drag). On the thesis PTO the linear model is rough, and the bound's finer plan was not
+//! always the better (JONSWAP Hs 3.5 m, Te 10 s, seed 3: 174.9 kW against perfect
+//! prediction's 178.9 kW). With both seeds the bound is never below perfect prediction by
+//! construction (its run is the second seed's c = 0), at twice the cost.
+//!
+//! The thesis's latching strategies tune only their release (the generators' load is the
+//! device's generator controller, `device.pto.free_decay_s`, not a strategy's damping), so
+//! the planned strategies with the thesis PTO take no `damping_n_s_per_m` either.
+//!
+//! ```no_run
+//! use wecstudy::control::Strategy;
+//! use wecstudy::control::predictor::PredictorKind;
+//! use wecstudy::simulation::{Model, config::{DeviceConfig, SimulationConfig}};
+//! use wecstudy::waves::SeaState;
+//! # fn main() -> wecstudy::Result<()> {
+//! let device: DeviceConfig = toml::from_str("[pto]\nkind = \"thesis\"\n").unwrap();
+//! let sea = SeaState::Regular { height: 2.0, period: 8.0 };
+//! let s = Strategy::LatchPredictive { predictor: PredictorKind::Perfect, horizon_s: None,
+//!     order: None, window_s: None, damping_n_s_per_m: None };
+//! let r = Model::load(&device)?.simulate(&sea, &s, &SimulationConfig::default())?;
+//! println!("{:.1} kW, energy residual {:.1e}", r.summary.mean_power_mech_w / 1e3,
+//!     r.summary.energy_residual);
+//! # Ok(()) }
+//! ```
+
+use std::sync::Arc;
+
+use super::thesis_pto::{ThesisDevice, ThesisSystem};
+use super::{Response, RunInfo};
+use crate::control::predictive::{LinearHeave, Planner, Replay};
+use crate::control::predictor::PredictorKind;
+use crate::control::{Controller, Strategy};
+use crate::pto::thesis::ThesisPto;
+use crate::simulation::config::SimulationConfig;
+use crate::waves::WaveExcitation;
+use crate::{Error, Result};
+
+/// The share of one converter's reflected flywheel inertia m_fw the linear model carries:
+/// a converter is engaged for about half of each stroke, from catching its still-spinning
+/// flywheel on the way to the stroke's peak speed until the flywheel overruns just past it
+/// (module docs; the measured effect of the choice is in docs/predictive-latching.md).
+pub const ENGAGED_SHARE: f64 = 0.5;
+
+/// The generators' equivalent damping on the oscillator, c_gen = (u/r)² T(ω_r)/ω_r, N·s/m
+/// (module docs; the mean of the two converters; 0 with the flywheels off).
+pub fn generator_damping(pto: &ThesisPto) -> f64 {
+    if !pto.flywheels {
+        return 0.0;
+    }
+    let per = |c: &crate::pto::thesis::converter::Converter| {
+        let r = c.drivetrain.ratio();
+        let w = c.generator.rated_speed_rad_s;
+        r * r * c.generator_torque(w) / w
+    };
+    0.5 * (per(&pto.converters[0]) + per(&pto.converters[1]))
+}
+
+/// The planner's linear heave model of `dev` (module docs): with the body's heave drag when
+/// `drag` (the bound's model).
+pub fn linear_heave(dev: &ThesisDevice, drag: bool) -> Result<LinearHeave> {
+    let pto = &dev.pto;
+    let n = dev.n_dofs();
+    let rest = vec![0.0; n];
+    let w = pto.wire.kinematics(&rest, &rest).w[dev.heave];
+    let w2 = w * w;
+    let m_fw = if pto.flywheels {
+        pto.converters[0].drivetrain.reflected_mass()
+    } else {
+        0.0
+    };
+    let mut lin = super::planned::linear_heave(
+        &dev.body,
+        &dev.radiation,
+        w2 * pto.gas.stiffness(0.0),
+        w2 * (pto.friction + generator_damping(pto)),
+        drag,
+    )?;
+    lin.mass += w2 * (pto.m_osc + ENGAGED_SHARE * m_fw);
+    if !(lin.mass.is_finite() && lin.stiffness.is_finite() && lin.stiffness > 0.0) {
+        return Err(Error::invalid(
+            "device.pto",
+            "the thesis PTO's linear heave model (for planned releases) needs a finite mass and \
+             a positive stiffness",
+        ));
+    }
+    Ok(lin)
+}
+
+/// Runs `strategy` on `device` driven by `exc` (controller context `ctx`), through the one
+/// run driver ([`crate::simulation::run::run`]); [`crate::simulation::Model::simulate`] calls
+/// it. The bound (`latch_optimal`) is polished on the thesis system itself.
+pub(crate) fn simulate(
+    device: &ThesisDevice,
+    exc: &Arc<WaveExcitation>,
+    strategy: &Strategy,
+    ctx: &crate::control::ControlContext,
+    sim: &SimulationConfig,
+    info: RunInfo,
+) -> Result<Response> {
+    let ctl = Controller::new(strategy, ctx)?;
+    if !matches!(strategy, Strategy::LatchOptimal { .. }) {
+        return run(device, exc, ctl, sim, info, None);
+    }
+    // Two seeds, each polished on the true system: the bound's own plan and perfect
+    // prediction's (module docs, "The bound").
+    let seed = Strategy::LatchPredictive {
+        predictor: PredictorKind::Perfect,
+        horizon_s: None,
+        order: None,
+        window_s: None,
+        damping_n_s_per_m: None,
+    };
+    let mut best: Option<Response> = None;
+    for c in [ctl, Controller::new(&seed, ctx)?] {
+        let dt = c.planner_settings().map_or(0.0, |s| s.dt_s);
+        let r = super::bound::polish(&mut |replay| run(device, exc, c, sim, info, replay), dt)?;
+        let better = best.as_ref().is_none_or(|b| {
+            b.summary.status != "finished"
+                || (r.summary.status == "finished"
+                    && r.summary.mean_power_mech_w > b.summary.mean_power_mech_w)
+        });
+        if better {
+            best = Some(r);
+        }
+    }
+    best.ok_or_else(|| Error::numerical("the bound ran no seed"))
+}
+
+/// One run of `device` under `ctl`, its planner (a planned controller's) replaying `replay`
+/// when given (the bound's polish pass). `Strategy::LinearDamping` turns the flywheels off and
+/// damps the oscillator [3.12]; the others run the converters.
+pub(crate) fn run(
+    device: &ThesisDevice,
+    exc: &Arc<WaveExcitation>,
+    ctl: Controller,
+    sim: &SimulationConfig,
+    info: RunInfo,
+    replay: Option<Replay>,
+) -> Result<Response> {
+    let damping_mode = matches!(ctl.strategy(), Strategy::LinearDamping { .. });
+    let owned;
+    let dev = if damping_mode && device.pto.flywheels {
+        let mut d = device.clone();
+        d.pto.flywheels = false;
+        owned = d;
+        &owned
+    } else {
+        device
+    };
+    let mu_damp = if damping_mode { ctl.damping() } else { 0.0 };
+    let planner = match ctl.planner_settings() {
+        Some(s) => {
+            let lin = linear_heave(dev, matches!(ctl.strategy(), Strategy::LatchOptimal { .. }))?;
+            // No work after the averaging window counts: the planner's horizon ends there.
+            let end = super::averaging_window(sim, info.regular_period)?.1;
+            let p = Planner::new(&lin, s)?.with_end(end);
+            Some(match replay {
+                Some(r) => p.with_replay(r),
+                None => p,
+            })
+        }
+        None => None,
+    };
+    let sys = ThesisSystem::new(dev, exc, ctl, mu_damp)?.with_planner(planner);
+    let y = sys.initial_state();
+    crate::simulation::run::run(sys, y, sim, info)
+}
