@@ -103,7 +103,7 @@ const FORM_GROUPS = [
     ] },
   ] },
   { legend: "Control", items: [
-    ["control.kind", "strategy", "", { sw: true, sel: [["none", "none"], ["linear_damping", "linear damping"], ["latch_threshold", "latching, threshold release"], ["latch_duration", "latching, fixed duration"], ["declutch_duration", "declutching, fixed duration (ideal PTO)"], ["latch_predictive", "latching, predictive (ideal PTO)"], ["latch_optimal", "latching bound, future known (ideal PTO)"]] }],
+    ["control.kind", "strategy", "", { sw: true, sel: [["none", "none"], ["linear_damping", "linear damping"], ["latch_threshold", "latching, threshold release"], ["latch_duration", "latching, fixed duration"], ["declutch_duration", "declutching, fixed duration (ideal PTO)"], ["latch_predictive", "latching, predictive"], ["latch_optimal", "latching bound, future known"]] }],
     { when: "control.kind=latch_threshold", items: [
       ["control.threshold_m", "threshold", "m", { empty: "the rule's" }],
       ["control.rule", "rule", "", { sel: [["thesis", "thesis [2.60]"], ["timing", "timing"]] }],
