@@ -27,7 +27,11 @@
 //! forced response P from rest over the horizon once per plan, the powers of the free and
 //! held transitions once per run, and a free stroke released at step r from x_r as
 //! x_{r+m} = P_{r+m} + Φᵐ(x_r − P_r) (plus the drag's kicks to the velocity, a scalar
-//! convolution): a step costs a d-long dot product instead of a d×d product. The AR model
+//! convolution): a step costs a d-long dot product instead of a d×d product. The numbers a
+//! stroke reads step by step lie side by side (the velocity rows of Φᵐ, and its velocity
+//! columns reversed, so that the drag's convolution is one dot product in four running sums):
+//! the bound's planned run took 813 → 695 million instructions on the bench's core case
+//! (`wecstudy bench predictive`; 15.4 → 13.5 threshold runs with its replays). The AR model
 //! is fitted on a fixed grid of the record's samples whose normal equations slide with the
 //! window ([`super::predictor::SlidingFit`]), so a refit costs O(p²) per new sample.
 //!
@@ -131,6 +135,13 @@ pub struct Planner {
     /// Powers Φ_fᵐ, m = 0 … steps (each row-major d×d): a free stroke is propagated in
     /// closed form from its release (module docs, "Cost").
     pow_f: Vec<f64>,
+    /// The velocity rows of those powers, (Φ_fᵐ)₁., m = 0 … steps, one after another: what
+    /// a free stroke reads at each step.
+    pow_v: Vec<f64>,
+    /// The velocity columns of those powers, reversed: for component i the steps + 1
+    /// numbers (Φ_f^{steps−j})ᵢ₁, j = 0 … steps, so that the drag's kicks δ_l are summed
+    /// with (Φ_f^{m−l})ᵢ₁ as one dot product of adjacent numbers.
+    col_rev: Vec<f64>,
     /// Powers of the held transition of z, Φ_hᵐ, m = 0 … steps (each n_r × n_r).
     pow_h: Vec<f64>,
     steps: usize,
@@ -175,6 +186,28 @@ fn matvec(phi: &[f64], x: &[f64], out: &mut [f64]) {
 #[inline]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(a, b)| a * b).sum()
+}
+
+/// aᵀb over the shorter of the two in four running sums, whose additions do not wait on
+/// each other's (the drag's sum over a stroke's kicks, up to a horizon long).
+#[inline]
+fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    let mut s = [0.0; 4];
+    for (x, y) in ca.zip(cb) {
+        s[0] += x[0] * y[0];
+        s[1] += x[1] * y[1];
+        s[2] += x[2] * y[2];
+        s[3] += x[3] * y[3];
+    }
+    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        t += x * y;
+    }
+    t
 }
 
 /// The powers Φ⁰ … Φ^`m` of the row-major n×n `phi`, one after another.
@@ -265,6 +298,16 @@ impl Planner {
         }
         let pow_f = powers(&phi_f, d, steps);
         let pow_h = powers(&phi_h, nr, steps);
+        let dd = d * d;
+        let pow_v: Vec<f64> = (0..=steps)
+            .flat_map(|m| pow_f[m * dd + d..m * dd + 2 * d].iter().copied())
+            .collect();
+        let mut col_rev = vec![0.0; d * (steps + 1)];
+        for i in 0..d {
+            for j in 0..=steps {
+                col_rev[i * (steps + 1) + steps - j] = pow_f[j * dd + i * d + 1];
+            }
+        }
         Ok(Planner {
             settings,
             d,
@@ -275,6 +318,8 @@ impl Planner {
             phi_f,
             gam_f,
             pow_f,
+            pow_v,
+            col_rev,
             pow_h,
             steps,
             forecast: vec![0.0; steps],
@@ -447,8 +492,8 @@ impl Planner {
     ///
     /// The stroke is propagated in closed form: with y = x_r − P_r (r the release step),
     /// x_{r+m} = P_{r+m} + Φᵐ y + Σ_{i ≤ m} Φ^{m−i} e₂ δ_i (δ_i the drag's kicks to the
-    /// velocity), so each step costs a d-long dot product for the velocity (and m products
-    /// for the drag).
+    /// velocity), so each step costs a d-long dot product for the velocity (and an m-long
+    /// one, of adjacent numbers, for the drag).
     fn stroke(
         &mut self,
         x: &mut [f64],
@@ -472,14 +517,17 @@ impl Planner {
         let mut dir = 0.0;
         let mut m = 0;
         let mut latched = None;
+        let s = self.steps;
+        let s1 = s + 1;
+        // (Φ_f^{s−j})₁₁, j = 0 … s: the kicks' effect on the velocity, reversed.
+        let h_rev = &self.col_rev[s1..2 * s1];
         while *k < n {
             m += 1;
             *k += 1;
-            let mut v = self.part[*k * d + 1] + dot(&self.pow_f[m * dd + d..m * dd + 2 * d], &y);
+            let mut v = self.part[*k * d + 1] + dot(&self.pow_v[m * d..(m + 1) * d], &y);
             if self.drag_step > 0.0 {
-                for (l, &dl) in kicks.iter().enumerate().skip(1) {
-                    v += self.pow_f[(m - l) * dd + d + 1] * dl;
-                }
+                // Σ_{l=1}^{m−1} (Φ_f^{m−l})₁₁ δ_l (kicks holds δ_0 = 0 … δ_{m−1}).
+                v += dot4(&h_rev[s1 - m..s], &kicks[1..m]);
                 let vk = v / (1.0 + self.drag_step * v.abs());
                 kicks.push(vk - v);
                 v = vk;
@@ -495,10 +543,13 @@ impl Planner {
         }
         if latched.is_some() || terminal {
             let pm = &self.pow_f[m * dd..(m + 1) * dd];
+            // δ_1 … δ_m (none without drag).
+            let dl = kicks.get(1..m + 1).unwrap_or(&[]);
             for i in 0..d {
                 let mut v = self.part[(r + m) * d + i] + dot(&pm[i * d..(i + 1) * d], &y);
-                for (l, &dl) in kicks.iter().enumerate().take(m + 1).skip(1) {
-                    v += self.pow_f[(m - l) * dd + i * d + 1] * dl;
+                if !dl.is_empty() {
+                    let c = &self.col_rev[i * (s + 1)..(i + 1) * (s + 1)];
+                    v += dot4(&c[s1 - dl.len()..], dl);
                 }
                 x[i] = v;
             }
