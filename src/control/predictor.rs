@@ -92,8 +92,15 @@ impl ArModel {
     /// The Kalman filter's forecast on this model: the state [x_k, …, x_{k−p+1}] (companion
     /// form, process noise the residual variance on its first component) is filtered
     /// through the measurements `measured` (oldest first) with measurement-noise variance
-    /// `r`, then propagated `steps` ahead without measurements. With r → 0 it is
+    /// `r`, from a broad prior (the measurements' mean square on every component), then
+    /// propagated `steps` ahead without measurements. With r → 0 it is
     /// [`ArModel::forecast`] of the measurements.
+    ///
+    /// O(p²) per measurement without allocation, by the companion form: with u = P a,
+    /// (F P Fᵀ)₀₀ = aᵀu, (F P Fᵀ)₀ₖ = u_{k−1} and (F P Fᵀ)ᵢₖ = P_{i−1,k−1} for i, k ≥ 1 (the
+    /// whole matrix moved by one row and one column: one shift of the row-major array by
+    /// p + 1), and the next u = P a summed row by row as the update forms P (tested against
+    /// the textbook filter on dense matrices).
     pub fn kalman_forecast(&self, measured: &[f64], r: f64, steps: usize) -> Vec<f64> {
         let p = self.order();
         let a = &self.coefficients;
@@ -101,15 +108,13 @@ impl ArModel {
         let mut x = vec![0.0; p];
         // A broad prior: the signal's own variance on every component.
         let var = measured.iter().map(|v| v * v).sum::<f64>() / measured.len().max(1) as f64;
-        // P (row-major p × p, symmetric) and its prediction F P Fᵀ, in O(p²) by the
-        // companion form: with u = P a, (F P Fᵀ)₀₀ = aᵀu, (F P Fᵀ)₀ₖ = u_{k−1} and
-        // (F P Fᵀ)ᵢₖ = P_{i−1,k−1} for i, k ≥ 1.
+        let var = var.max(1e-300);
         let mut pm = vec![0.0; p * p];
         for i in 0..p {
-            pm[i * p + i] = var.max(1e-300);
+            pm[i * p + i] = var;
         }
-        let mut next = vec![0.0; p * p];
-        let mut u = vec![0.0; p];
+        // u = P a of the prior.
+        let mut u: Vec<f64> = a.iter().map(|a| var * a).collect();
         let mut row0 = vec![0.0; p];
         let step = |x: &mut [f64]| {
             let x0: f64 = (0..p).map(|j| a[j] * x[j]).sum();
@@ -119,29 +124,36 @@ impl ArModel {
         for &z in measured {
             // predict
             step(&mut x);
-            for i in 0..p {
-                u[i] = (0..p).map(|j| pm[i * p + j] * a[j]).sum();
+            if p > 1 {
+                pm.copy_within(0..p * p - p - 1, p + 1);
             }
-            next[0] = (0..p).map(|j| a[j] * u[j]).sum::<f64>() + q;
+            pm[0] = a.iter().zip(&u).map(|(a, u)| a * u).sum::<f64>() + q;
             for k in 1..p {
-                next[k] = u[k - 1];
-                next[k * p] = u[k - 1];
+                pm[k] = u[k - 1];
+                pm[k * p] = u[k - 1];
             }
-            for i in 1..p {
-                let (dst, src) = (i * p + 1, (i - 1) * p);
-                next[dst..dst + p - 1].copy_from_slice(&pm[src..src + p - 1]);
-            }
-            std::mem::swap(&mut pm, &mut next);
-            // update with z = x₀ + v
+            // update with z = x₀ + v; P symmetric, so P a = Σ_j a_j P_j.
             let s = pm[0] + r;
+            u.fill(0.0);
             if s > 0.0 {
-                let innov = z - x[0];
                 row0.copy_from_slice(&pm[..p]);
-                for i in 0..p {
-                    let k = pm[i * p] / s;
-                    x[i] += k * innov;
-                    for j in 0..p {
-                        pm[i * p + j] -= k * row0[j];
+                let innov = z - x[0];
+                for ((row, xi), (r0i, aj)) in pm
+                    .chunks_exact_mut(p)
+                    .zip(x.iter_mut())
+                    .zip(row0.iter().zip(a))
+                {
+                    let g = r0i / s;
+                    *xi += g * innov;
+                    for ((v, r0), ui) in row.iter_mut().zip(&row0).zip(u.iter_mut()) {
+                        *v -= g * r0;
+                        *ui += aj * *v;
+                    }
+                }
+            } else {
+                for (row, aj) in pm.chunks_exact(p).zip(a) {
+                    for (ui, v) in u.iter_mut().zip(row) {
+                        *ui += aj * v;
                     }
                 }
             }
@@ -367,5 +379,71 @@ mod tests {
         }
         assert!(ArModel::fit(&x[..4], 2).is_none());
         assert_eq!(goodness_of_fit(&[1.0, 2.0], &[1.0, 2.0]), 1.0);
+    }
+
+    /// The textbook Kalman filter on dense matrices (F P Fᵀ + Q, K = P Hᵀ / (H P Hᵀ + r),
+    /// P ← (I − K H) P), the reference for the companion-form shortcuts.
+    fn dense_kalman(ar: &ArModel, measured: &[f64], r: f64, steps: usize) -> Vec<f64> {
+        let p = ar.order();
+        let mut f = DMatrix::<f64>::zeros(p, p);
+        for j in 0..p {
+            f[(0, j)] = ar.coefficients[j];
+        }
+        for i in 1..p {
+            f[(i, i - 1)] = 1.0;
+        }
+        let mut qm = DMatrix::<f64>::zeros(p, p);
+        qm[(0, 0)] = ar.residual_variance;
+        let var = measured.iter().map(|v| v * v).sum::<f64>() / measured.len() as f64;
+        let mut pm = DMatrix::<f64>::identity(p, p) * var;
+        let mut x = DVector::<f64>::zeros(p);
+        for &z in measured {
+            x = &f * &x;
+            pm = &f * &pm * f.transpose() + &qm;
+            let s = pm[(0, 0)] + r;
+            let k = pm.column(0) / s;
+            x += &k * (z - x[0]);
+            let hp = pm.row(0).clone_owned();
+            pm -= &k * hp;
+        }
+        (0..steps)
+            .map(|_| {
+                x = &f * &x;
+                x[0]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_companion_form_kalman_filter_forecasts_as_the_textbook_filter() {
+        // A two-peaked sea-like signal with a little noise, AR(12) on it as the planner fits.
+        let mut s: u64 = 99;
+        let x: Vec<f64> = (0..900)
+            .map(|k| {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let e = ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
+                let t = k as f64 * 0.6667;
+                1e5 * ((0.785 * t).sin() + 0.5 * (0.93 * t + 1.0).sin() + 0.3 * (0.6 * t).cos())
+                    + 2e3 * e
+            })
+            .collect();
+        let ar = ArModel::fit(&x[..600], 12).unwrap();
+        let ms = x[..600].iter().map(|v| v * v).sum::<f64>() / 600.0;
+        for (tail, noise) in [(48, 1e-3), (400, 1e-3), (48, 1e-1), (48, 1e-6)] {
+            let past = &x[600 - tail..600];
+            let fast = ar.kalman_forecast(past, noise * ms, 40);
+            let dense = dense_kalman(&ar, past, noise * ms, 40);
+            let scale = dense.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let worst = fast
+                .iter()
+                .zip(&dense)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(
+                worst <= 1e-9 * scale,
+                "tail {tail}, noise {noise}: {worst} of {scale}"
+            );
+        }
     }
 }
