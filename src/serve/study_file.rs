@@ -56,8 +56,8 @@ fn table(v: std::result::Result<Value, toml::ser::Error>, what: &str) -> Result<
 /// The study file (TOML text) of one case: `[device]` and `[simulation]` as the case has them
 /// (every key written out, the seed moved to `[waves] seeds`), one grid of one sea state and
 /// one strategy with the case's fixed parameter (a planned kind's predictor, order, window,
-/// planning steps and horizon, its default horizon written out). A strategy's own damping while engaged
-/// becomes the ideal PTO's damping (a study's latching strategies use the PTO's); a sea the
+/// planning steps and horizon, its default horizon written out). A strategy's own damping
+/// while engaged becomes the ideal PTO's damping (a study's latching strategies use the PTO's); a sea the
 /// study schema cannot state (a measured record, a spectrum other than JONSWAP with its
 /// default σ or Pierson–Moskowitz) is refused, naming the field.
 pub fn study_file(case: &Case, sea: &SeaState, label: &str) -> Result<String> {
