@@ -57,9 +57,9 @@ fn table(v: std::result::Result<Value, toml::ser::Error>, what: &str) -> Result<
 /// (every key written out, the seed moved to `[waves] seeds`), one grid of one sea state and
 /// one strategy with the case's fixed parameter (a planned kind's predictor, order, window,
 /// planning steps and horizon, its default horizon written out). A strategy's own damping
-/// while engaged becomes the ideal PTO's damping (a study's latching strategies use the PTO's); a sea the
-/// study schema cannot state (a measured record, a spectrum other than JONSWAP with its
-/// default σ or Pierson–Moskowitz) is refused, naming the field.
+/// while engaged becomes the ideal PTO's damping (a study's latching strategies use the
+/// PTO's); a sea the study schema cannot state (a measured record, a spectrum other than
+/// JONSWAP with its default σ or Pierson–Moskowitz) is refused, naming the field.
 pub fn study_file(case: &Case, sea: &SeaState, label: &str) -> Result<String> {
     let name = study_name(label);
     let mut device = table(Value::try_from(&case.device), "device")?;
