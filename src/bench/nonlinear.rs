@@ -6,8 +6,14 @@
 //! also timed in the thread's CPU time (Linux: /proc/thread-self/schedstat), which a loaded
 //! machine's waits for a core do not inflate.
 //!
+//! [`run_once`] (`wecstudy bench nonlinear-once`) runs each integration once, in the functions
+//! [`integrate_linear`] and [`integrate_nonlinear`], for an instruction count that does not
+//! depend on the machine's load: `valgrind --tool=callgrind wecstudy bench nonlinear-once`,
+//! then the two functions' inclusive counts (`callgrind_annotate --inclusive=yes`).
+//!
 //! ```no_run
 //! wecstudy::bench::nonlinear::run().unwrap();
+//! wecstudy::bench::nonlinear::run_once().unwrap();
 //! ```
 
 use std::sync::Arc;
@@ -87,6 +93,68 @@ pub fn run() -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// The benchmark's two seas, each integrated once linear and once nonlinear (module docs).
+pub fn run_once() -> anyhow::Result<()> {
+    let lin = Model::load(&DeviceConfig::default())?;
+    let nl = Model::load(&DeviceConfig {
+        hydrostatics: Hydrostatics::Nonlinear,
+        ..DeviceConfig::default()
+    })?;
+    let cfg = SimulationConfig {
+        duration_s: 1200.0,
+        keep_series: false,
+        ..SimulationConfig::default()
+    };
+    for (hs, te) in [(2.26, 8.0), (5.0, 9.0)] {
+        let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), hs, te);
+        let comps = lin.components(&sea, &cfg)?;
+        let el = Arc::new(lin.excitation(&comps.components, &cfg)?);
+        let en = Arc::new(nl.excitation(&comps.components, &cfg)?);
+        let a = integrate_linear(&lin, &el, hs, te, &cfg)?;
+        let b = integrate_nonlinear(&nl, &en, hs, te, &cfg)?;
+        println!(
+            "nonlinear-once: Hs {hs} m Te {te} s: linear {} steps {:.3} kW, nonlinear {} steps {:.3} kW",
+            a.steps,
+            a.mean_power_mech_w / 1e3,
+            b.steps,
+            b.mean_power_mech_w / 1e3
+        );
+    }
+    Ok(())
+}
+
+/// One linear 1200 s integration (its own function, for a profiler's inclusive count).
+#[inline(never)]
+pub fn integrate_linear(
+    m: &Model,
+    exc: &Arc<crate::waves::WaveExcitation>,
+    hs: f64,
+    te: f64,
+    cfg: &SimulationConfig,
+) -> anyhow::Result<crate::simulation::Summary> {
+    anyhow::ensure!(!exc.has_froude_krylov(), "a nonlinear record");
+    Ok(
+        m.simulate_excitation(exc, hs, te, None, &Strategy::default(), cfg)?
+            .summary,
+    )
+}
+
+/// One nonlinear 1200 s integration (as [`integrate_linear`]).
+#[inline(never)]
+pub fn integrate_nonlinear(
+    m: &Model,
+    exc: &Arc<crate::waves::WaveExcitation>,
+    hs: f64,
+    te: f64,
+    cfg: &SimulationConfig,
+) -> anyhow::Result<crate::simulation::Summary> {
+    anyhow::ensure!(exc.has_froude_krylov(), "a linear record");
+    Ok(
+        m.simulate_excitation(exc, hs, te, None, &Strategy::default(), cfg)?
+            .summary,
+    )
 }
 
 /// The calling thread's CPU time so far, s (None where the kernel does not say).

@@ -30,11 +30,14 @@
 //! Fully submerged the buoyancy is ρ g V (the whole hull); out of the water it is 0.
 
 use crate::geometry::profile::HullProfile;
+use crate::geometry::volume_table::VolumeTable;
 
 /// The still-water and surface parts of the nonlinear heave force (module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct NonlinearHydrostatics {
     profile: HullProfile,
+    /// The profile's V and A as a cubic per piece: the right-hand side's lookups.
+    table: VolumeTable,
     rho_g: f64,
     /// V₀ = V(0), m³.
     v0: f64,
@@ -45,9 +48,12 @@ pub struct NonlinearHydrostatics {
 impl NonlinearHydrostatics {
     /// The hydrostatics of `profile` in water of density `rho`, gravity `g`.
     pub fn new(profile: HullProfile, rho: f64, g: f64) -> NonlinearHydrostatics {
-        let v0 = profile.volume_below(0.0);
+        let table = VolumeTable::new(&profile);
+        // From the table the forces use, so that the still-water force is 0 at rest exactly.
+        let v0 = table.volume_below(0.0);
         let w0 = profile.volume_integral(0.0);
         NonlinearHydrostatics {
+            table,
             profile,
             rho_g: rho * g,
             v0,
@@ -93,7 +99,7 @@ impl NonlinearHydrostatics {
     /// F_still(q₃) = ρ g [V(−q₃) − V₀], N (module docs).
     #[inline]
     pub fn still_water_force(&self, q3: f64) -> f64 {
-        self.rho_g * (self.profile.volume_below(-q3) - self.v0)
+        self.rho_g * (self.table.volume_below(-q3) - self.v0)
     }
 
     /// U(q₃) = ρ g [W(−q₃) − W(0) + V₀ q₃], J: the potential of [`Self::still_water_force`].
@@ -114,9 +120,8 @@ impl NonlinearHydrostatics {
     #[inline]
     pub fn forces(&self, q3: f64, eta: f64) -> (f64, f64) {
         let s = eta - q3;
-        let p = &self.profile;
-        let v_still = p.volume_below(-q3);
-        let (v_s, a_s) = p.volume_and_area(s);
+        let v_still = self.table.volume_below(-q3);
+        let (v_s, a_s) = self.table.volume_and_area(s);
         (
             self.rho_g * (v_still - self.v0),
             self.rho_g * (v_s - eta * a_s - v_still),

@@ -3,7 +3,7 @@
 /// Arguments of `wecstudy bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Which benchmark: `waves`, `core`, `nonlinear`, `panel`, `pto`, `sweep`, `predictive`.
+    /// Which benchmark: `waves`, `core`, `nonlinear` (`nonlinear-once`: each integration once, for an instruction count), `panel`, `pto`, `sweep`, `predictive`.
     pub name: String,
 }
 
@@ -13,6 +13,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "waves" => crate::bench::waves::run(),
         "core" => crate::bench::core::run(),
         "nonlinear" => crate::bench::nonlinear::run(),
+        "nonlinear-once" => crate::bench::nonlinear::run_once(),
         "panel" => crate::bench::panel::run(),
         "pto" => crate::bench::pto::run(),
         "sweep" => crate::bench::sweep::run(),

@@ -23,6 +23,8 @@
 //!   surface height (the fast path).
 //! - [`mesh`]: the [`mesh::Mesh`] of panels, surfaces of revolution, the hydrostatics below z = 0.
 //! - [`mesh_io`]: WAMIT GDF, NEMOH and STL meshes read into a [`mesh::Mesh`].
+//! - [`volume_table`]: V(s) and A(s) of a profile as a cubic per piece (the right-hand
+//!   side's lookups).
 //! - [`panel`]: the reference integration of −∫ p n dS over the part below the incident
 //!   free surface, and the linear Froude–Krylov force on the mean wetted surface.
 
@@ -31,3 +33,4 @@ pub mod mesh;
 pub mod mesh_io;
 pub mod panel;
 pub mod profile;
+pub mod volume_table;
