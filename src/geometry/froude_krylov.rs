@@ -52,10 +52,71 @@ const OMEGA_POINTS_PER_RAD_S: f64 = 100.0;
 /// A node of the s-table: its height and, where the integral jumps or kinks there (a
 /// generator corner, a flat top), which side's limit it holds.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Node {
-    s: f64,
+pub(super) struct Node {
+    pub(super) s: f64,
     /// true: the limit from below (the last node of an interval), false: from above.
-    below: bool,
+    pub(super) below: bool,
+}
+
+/// Columns of a table on a uniform ω grid from 0 (three points past the highest frequency),
+/// interpolated by 4-point Lagrange: the heave and the surge tables' frequency axis.
+#[derive(Debug, Clone)]
+pub(super) struct OmegaGrid {
+    d_omega: f64,
+    n_omega: usize,
+    stride: usize,
+    /// Per ω point, `stride` columns.
+    table: Vec<f64>,
+}
+
+impl OmegaGrid {
+    /// The table of 0 ≤ ω ≤ `omega_max`, each ω point's `stride` columns pushed by `row`.
+    pub(super) fn tabulate(
+        omega_max: f64,
+        stride: usize,
+        mut row: impl FnMut(f64, &mut Vec<f64>),
+    ) -> Result<OmegaGrid> {
+        if !(omega_max.is_finite() && omega_max > 0.0 && omega_max < 1e3) {
+            return Err(Error::invalid(
+                "omega",
+                format!(
+                    "the highest frequency must be finite and in (0, 1000) rad/s, got {omega_max}"
+                ),
+            ));
+        }
+        let n_omega = ((omega_max * OMEGA_POINTS_PER_RAD_S).ceil() as usize).max(8) + 3;
+        let d_omega = omega_max / (n_omega - 3) as f64;
+        let mut table = Vec::with_capacity(n_omega * stride);
+        for i in 0..n_omega {
+            row(i as f64 * d_omega, &mut table);
+            if table.len() != (i + 1) * stride {
+                return Err(Error::numerical(
+                    "a frequency table's row has the wrong length",
+                ));
+            }
+        }
+        Ok(OmegaGrid {
+            d_omega,
+            n_omega,
+            stride,
+            table,
+        })
+    }
+
+    /// Column `c` at ω by 4-point Lagrange interpolation on the uniform grid.
+    pub(super) fn interpolate(&self, omega: f64, c: usize) -> f64 {
+        let x = (omega / self.d_omega).clamp(0.0, (self.n_omega - 1) as f64);
+        let i = (x.floor() as usize).clamp(1, self.n_omega - 3);
+        let u = x - i as f64;
+        let f = |j: usize| self.table[j * self.stride + c];
+        let (a, b, cc, d) = (f(i - 1), f(i), f(i + 1), f(i + 2));
+        // Lagrange weights on the nodes −1, 0, 1, 2.
+        let wa = -u * (u - 1.0) * (u - 2.0) / 6.0;
+        let wb = (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0;
+        let wc = -(u + 1.0) * u * (u - 2.0) / 2.0;
+        let wd = (u + 1.0) * u * (u - 1.0) / 6.0;
+        wa * a + wb * b + wc * cc + wd * d
+    }
 }
 
 /// G(ω, s) and dG/ds of a hull (module docs) on a uniform frequency grid, with the linear FK
@@ -65,10 +126,8 @@ pub struct HullTransfer {
     nodes: Vec<Node>,
     /// Node heights, ascending (a height repeated where the integral is discontinuous).
     heights: Vec<f64>,
-    d_omega: f64,
-    n_omega: usize,
     /// Per ω point: [G(s₀), G′(s₀), G(s₁), G′(s₁), …, G(0)] (stride 2 n_nodes + 1).
-    table: Vec<f64>,
+    grid: OmegaGrid,
     rho_g: f64,
 }
 
@@ -82,14 +141,6 @@ impl HullTransfer {
         g: f64,
         depth: Option<f64>,
     ) -> Result<HullTransfer> {
-        if !(omega_max.is_finite() && omega_max > 0.0 && omega_max < 1e3) {
-            return Err(Error::invalid(
-                "omega",
-                format!(
-                    "the highest frequency must be finite and in (0, 1000) rad/s, got {omega_max}"
-                ),
-            ));
-        }
         if let Some(h) = depth
             && !(h.is_finite() && h > -profile.z_bottom())
         {
@@ -102,46 +153,23 @@ impl HullTransfer {
             ));
         }
         let nodes = node_heights(profile);
-        let n_omega = ((omega_max * OMEGA_POINTS_PER_RAD_S).ceil() as usize).max(8) + 3;
-        let d_omega = omega_max / (n_omega - 3) as f64;
         let (xg, wg) = gauss_legendre(GAUSS_POINTS);
-        let stride = 2 * nodes.len() + 1;
-        let mut table = Vec::with_capacity(n_omega * stride);
-        for i in 0..n_omega {
-            let w = i as f64 * d_omega;
+        let grid = OmegaGrid::tabulate(omega_max, 2 * nodes.len() + 1, |w, row| {
             let k = wave_number(w, g, depth);
-            let z = Profile { k, depth };
+            let z = DepthProfile { k, depth };
             for node in &nodes {
                 let (gv, gd) = integrals(profile, &z, node.s, node.below, &xg, &wg);
-                table.push(gv);
-                table.push(gd);
+                row.push(gv);
+                row.push(gd);
             }
-            table.push(integrals(profile, &z, 0.0, false, &xg, &wg).0);
-        }
+            row.push(integrals(profile, &z, 0.0, false, &xg, &wg).0);
+        })?;
         Ok(HullTransfer {
             heights: nodes.iter().map(|n| n.s).collect(),
             nodes,
-            d_omega,
-            n_omega,
-            table,
+            grid,
             rho_g: rho * g,
         })
-    }
-
-    /// Column `c` of the table at ω by 4-point Lagrange interpolation on the uniform grid.
-    fn interpolate(&self, omega: f64, c: usize) -> f64 {
-        let stride = 2 * self.nodes.len() + 1;
-        let x = (omega / self.d_omega).clamp(0.0, (self.n_omega - 1) as f64);
-        let i = (x.floor() as usize).clamp(1, self.n_omega - 3);
-        let u = x - i as f64;
-        let f = |j: usize| self.table[j * stride + c];
-        let (a, b, cc, d) = (f(i - 1), f(i), f(i + 1), f(i + 2));
-        // Lagrange weights on the nodes −1, 0, 1, 2.
-        let wa = -u * (u - 1.0) * (u - 2.0) / 6.0;
-        let wb = (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0;
-        let wc = -(u + 1.0) * u * (u - 2.0) / 2.0;
-        let wd = (u + 1.0) * u * (u - 1.0) / 6.0;
-        wa * a + wb * b + wc * cc + wd * d
     }
 }
 
@@ -154,27 +182,27 @@ impl FroudeKrylovTransfer for HullTransfer {
     /// ρ g G(ω, 0), N/m: the linear FK heave force on the mean wetted surface.
     fn linear_heave(&self, omega: f64) -> f64 {
         let stride = 2 * self.nodes.len() + 1;
-        self.rho_g * self.interpolate(omega, stride - 1)
+        self.rho_g * self.grid.interpolate(omega, stride - 1)
     }
 
     /// ρ g G(ω, s_m) and ρ g dG/ds(ω, s_m) for every node m.
     fn node_values(&self, omega: f64, out: &mut [f64]) {
         for (c, o) in out.iter_mut().enumerate() {
-            *o = self.rho_g * self.interpolate(omega, c);
+            *o = self.rho_g * self.grid.interpolate(omega, c);
         }
     }
 }
 
 /// The depth profile Z(u) of the pressure at u ≤ 0 below the local surface, and Z′(u).
-struct Profile {
-    k: f64,
-    depth: Option<f64>,
+pub(super) struct DepthProfile {
+    pub(super) k: f64,
+    pub(super) depth: Option<f64>,
 }
 
-impl Profile {
+impl DepthProfile {
     /// (Z(u), dZ/du).
     #[inline]
-    fn eval(&self, u: f64) -> (f64, f64) {
+    pub(super) fn eval(&self, u: f64) -> (f64, f64) {
         let k = self.k;
         match self.depth {
             None => {
@@ -212,7 +240,7 @@ fn disc_moment(k: f64, r: f64) -> f64 {
 /// `below` picks the limit from below (the flat piece at s and the slope above excluded).
 fn integrals(
     profile: &HullProfile,
-    z: &Profile,
+    z: &DepthProfile,
     s: f64,
     below: bool,
     xg: &[f64],
@@ -257,7 +285,7 @@ fn integrals(
 /// The node heights of `profile`'s s-table: its breakpoints (both limits where the
 /// integral may jump or kink), 0 (so that the still-water wetted surface is a node), at most
 /// [`NODE_SPACING_M`] apart between them, and [`ABOVE_TOP_M`] above the top.
-fn node_heights(profile: &HullProfile) -> Vec<Node> {
+pub(super) fn node_heights(profile: &HullProfile) -> Vec<Node> {
     let mut b = profile.breakpoints();
     let (zb, zt) = (profile.z_bottom(), profile.z_top());
     if 0.0 > zb && 0.0 < zt && !b.contains(&0.0) {
@@ -294,7 +322,7 @@ fn node_heights(profile: &HullProfile) -> Vec<Node> {
 }
 
 /// Gauss–Legendre points and weights on [−1, 1] (Newton on Pₙ from Chebyshev guesses).
-fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+pub(super) fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     let (mut x, mut w) = (vec![0.0; n], vec![0.0; n]);
     for i in 0..n {
         let mut t = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
@@ -354,7 +382,7 @@ mod tests {
         let hull = HullProfile::builtin();
         let (xg, wg) = gauss_legendre(GAUSS_POINTS);
         for depth in [None, Some(30.0)] {
-            let z = Profile {
+            let z = DepthProfile {
                 k: wave_number(0.9, 9.81, depth),
                 depth,
             };

@@ -21,6 +21,8 @@
 //! - [`profile`]: an axisymmetric generator r(z), its volumes in closed form.
 //! - [`froude_krylov`]: the incident pressure integrated over a profile per frequency and
 //!   surface height (the fast path).
+//! - [`froude_krylov_surge`]: the same for the horizontal force on an upright hull (J₁
+//!   integrals over the profile: the surge table of the fast path).
 //! - [`mesh`]: the [`mesh::Mesh`] of panels, surfaces of revolution, the hydrostatics below z = 0.
 //! - [`mesh_io`]: WAMIT GDF, NEMOH and STL meshes read into a [`mesh::Mesh`].
 //! - [`volume_table`]: V(s) and A(s) of a profile as a cubic per piece (the right-hand
@@ -29,6 +31,7 @@
 //!   free surface, and the linear Froude–Krylov force on the mean wetted surface.
 
 pub mod froude_krylov;
+pub mod froude_krylov_surge;
 pub mod mesh;
 pub mod mesh_io;
 pub mod panel;
