@@ -121,6 +121,7 @@ fn synthetic_records() -> Vec<CellRecord> {
                     damping_n_s_per_m: Some(2e5),
                     latch_threshold_m: None,
                     latch_duration_s: None,
+                    horizon_s: None,
                     metrics: p.map(|w| CellMetrics {
                         mean_power_mech_w: w,
                         max_stroke_m: 1.0,
