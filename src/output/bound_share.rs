@@ -111,20 +111,7 @@ pub fn share_matrices(power: &[Matrix], bound: &str) -> Vec<Matrix> {
             .iter()
             .filter(|m| m.grid == b.grid && m.strategy != bound)
         {
-            let values = p
-                .values
-                .iter()
-                .zip(&b.values)
-                .map(|(rp, rb)| {
-                    rp.iter()
-                        .zip(rb)
-                        .map(|(x, y)| match (x, y) {
-                            (Some(x), Some(y)) if *y > 0.0 => Some(x / y),
-                            _ => None,
-                        })
-                        .collect()
-                })
-                .collect();
+            let values = p.quotient(b);
             out.push(Matrix {
                 quantity: QUANTITY.into(),
                 values,

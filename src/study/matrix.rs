@@ -36,6 +36,24 @@ pub struct Matrix {
 }
 
 impl Matrix {
+    /// `self`'s values over `other`'s, cell by cell (same grid): empty where either is, or
+    /// where `other`'s is not positive (a ratio of powers, or a share of the bound's).
+    pub fn quotient(&self, other: &Matrix) -> Vec<Vec<Option<f64>>> {
+        self.values
+            .iter()
+            .zip(&other.values)
+            .map(|(ra, rb)| {
+                ra.iter()
+                    .zip(rb)
+                    .map(|(x, y)| match (x, y) {
+                        (Some(x), Some(y)) if *y > 0.0 => Some(x / y),
+                        _ => None,
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
     /// P × occurrence × hours per year, Wh/yr, of a power matrix: each sea state's share of
     /// the AEP (the AEP of [`Matrices::build`] is the sum of this matrix).
     pub fn aep_contribution(&self, occ: &Matrix, hours: f64) -> Matrix {
@@ -151,20 +169,7 @@ impl Matrices {
         if let Some((a, b)) = study.ratio {
             for g in 0..study.grids.len() {
                 let (pa, pb) = (&power[g * ns + a], &power[g * ns + b]);
-                let values = pa
-                    .values
-                    .iter()
-                    .zip(&pb.values)
-                    .map(|(ra, rb)| {
-                        ra.iter()
-                            .zip(rb)
-                            .map(|(x, y)| match (x, y) {
-                                (Some(x), Some(y)) if *y > 0.0 => Some(x / y),
-                                _ => None,
-                            })
-                            .collect()
-                    })
-                    .collect();
+                let values = pa.quotient(pb);
                 ratio.push(Matrix {
                     quantity: "ratio".into(),
                     strategy: format!(

@@ -18,7 +18,7 @@ fn model() -> Model {
 }
 
 /// Mean mechanical power of a run, W, after checking its energy balance closes below 1e-4.
-fn power(
+pub(crate) fn power(
     model: &Model,
     exc: &Arc<WaveExcitation>,
     sea: (f64, f64, Option<f64>),
@@ -37,7 +37,7 @@ fn power(
     r.summary.mean_power_mech_w
 }
 
-fn predictive(p: PredictorKind) -> Strategy {
+pub(crate) fn predictive(p: PredictorKind) -> Strategy {
     Strategy::LatchPredictive {
         predictor: p,
         horizon_s: None,
@@ -47,7 +47,7 @@ fn predictive(p: PredictorKind) -> Strategy {
     }
 }
 
-fn optimal(horizon_s: Option<f64>, steps: Option<f64>) -> Strategy {
+pub(crate) fn optimal(horizon_s: Option<f64>, steps: Option<f64>) -> Strategy {
     Strategy::LatchOptimal {
         horizon_s,
         steps_per_period: steps,
@@ -55,20 +55,22 @@ fn optimal(horizon_s: Option<f64>, steps: Option<f64>) -> Strategy {
     }
 }
 
-fn duration(d: f64) -> Strategy {
+pub(crate) fn duration(d: f64) -> Strategy {
     Strategy::LatchDuration {
         duration_s: d,
         damping_n_s_per_m: None,
     }
 }
 
-/// The best fixed-duration latch: a scan of 13 durations over [0, 0.6 T], then golden
-/// section around the best to 1e-3 s.
-fn best_duration(f: &mut dyn FnMut(f64) -> f64, t: f64) -> (f64, f64) {
-    let xs: Vec<f64> = (0..13).map(|i| 0.05 * t * i as f64).collect();
+/// The best fixed-duration latch: a scan of `n` durations over [0, 0.6 T], then golden
+/// section around the best to 1e-3 s. Returns (duration, power).
+pub(crate) fn best_duration(f: &mut dyn FnMut(f64) -> f64, t: f64, n: usize) -> (f64, f64) {
+    let xs: Vec<f64> = (0..n)
+        .map(|i| 0.6 * t * i as f64 / (n - 1) as f64)
+        .collect();
     let ys: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
-    let i = (0..13).max_by(|&a, &b| ys[a].total_cmp(&ys[b])).unwrap();
-    let (mut a, mut b) = (xs[i.saturating_sub(1)], xs[(i + 1).min(12)]);
+    let i = (0..n).max_by(|&a, &b| ys[a].total_cmp(&ys[b])).unwrap();
+    let (mut a, mut b) = (xs[i.saturating_sub(1)], xs[(i + 1).min(n - 1)]);
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
     let (mut fc, mut fd) = (f(c), f(d));
@@ -126,7 +128,7 @@ fn regular_cases(cases: &[(f64, f64)]) {
         let comps = m.components(&sea, &cfg).unwrap().components;
         let exc = Arc::new(m.excitation(&comps, &cfg).unwrap());
         let at = (h, t, Some(t));
-        let (d, best) = best_duration(&mut |d| power(&m, &exc, at, &duration(d), &cfg), t);
+        let (d, best) = best_duration(&mut |d| power(&m, &exc, at, &duration(d), &cfg), t, 13);
         let bound = power(&m, &exc, at, &optimal(None, None), &cfg);
         let perfect = power(&m, &exc, at, &predictive(PredictorKind::Perfect), &cfg);
         let run = |s: &Strategy| {

@@ -7,88 +7,18 @@
 
 use std::sync::Arc;
 
+use crate::predictive_latching::{best_duration, duration, optimal, power, predictive};
+
 use wecstudy::control::Strategy;
 use wecstudy::control::predictor::PredictorKind;
 use wecstudy::simulation::Model;
 use wecstudy::simulation::config::{DeviceConfig, SimulationConfig};
-use wecstudy::waves::{Normalisation, SeaState, SpectrumShape, WaveExcitation};
+use wecstudy::waves::{Normalisation, SeaState, SpectrumShape};
 
 fn model() -> Model {
     let device: DeviceConfig = toml::from_str("dofs = [\"heave\"]\n[pto]\nkind = \"thesis\"\n")
         .expect("a thesis-PTO device");
     Model::load(&device).unwrap()
-}
-
-/// Mean mechanical power of a thesis run, W, after checking that it finished and that its
-/// energy balance closes below 1e-4 of the PTO's work.
-fn power(
-    model: &Model,
-    exc: &Arc<WaveExcitation>,
-    sea: (f64, f64, Option<f64>),
-    s: &Strategy,
-    cfg: &SimulationConfig,
-) -> f64 {
-    let r = model
-        .simulate_excitation(exc, sea.0, sea.1, sea.2, s, cfg)
-        .unwrap();
-    assert_eq!(r.summary.status, "finished", "{s:?}");
-    assert!(
-        r.summary.energy_residual.abs() < 1e-4,
-        "{s:?}: energy residual {:.2e}",
-        r.summary.energy_residual
-    );
-    r.summary.mean_power_mech_w
-}
-
-fn predictive(p: PredictorKind) -> Strategy {
-    Strategy::LatchPredictive {
-        predictor: p,
-        horizon_s: None,
-        order: None,
-        window_s: None,
-        damping_n_s_per_m: None,
-    }
-}
-
-fn optimal() -> Strategy {
-    Strategy::LatchOptimal {
-        horizon_s: None,
-        steps_per_period: None,
-        damping_n_s_per_m: None,
-    }
-}
-
-fn duration(d: f64) -> Strategy {
-    Strategy::LatchDuration {
-        duration_s: d,
-        damping_n_s_per_m: None,
-    }
-}
-
-/// The best fixed-duration latch: a scan of 25 durations over [0, 0.6 T] (the thesis
-/// system's fixed-duration power is peaked about 0.1 s wide), then golden section around the
-/// best to 1e-3 s. Returns (duration, power).
-fn best_duration(f: &mut dyn FnMut(f64) -> f64, t: f64) -> (f64, f64) {
-    let xs: Vec<f64> = (0..25).map(|i| 0.025 * t * i as f64).collect();
-    let ys: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
-    let i = (0..25).max_by(|&a, &b| ys[a].total_cmp(&ys[b])).unwrap();
-    let (mut a, mut b) = (xs[i.saturating_sub(1)], xs[(i + 1).min(24)]);
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (f(c), f(d));
-    while b - a > 1e-3 {
-        if fc > fd {
-            (b, d, fd) = (d, c, fc);
-            c = b - g * (b - a);
-            fc = f(c);
-        } else {
-            (a, c, fc) = (c, d, fd);
-            d = a + g * (b - a);
-            fd = f(d);
-        }
-    }
-    let (x, y) = if fc > fd { (c, fc) } else { (d, fd) };
-    if y >= ys[i] { (x, y) } else { (xs[i], ys[i]) }
 }
 
 const REGULAR: [(f64, f64); 3] = [(1.0, 6.0), (2.26, 8.0), (3.0, 10.0)];
@@ -112,8 +42,9 @@ fn regular_case(m: &Model, h: f64, t: f64) -> (f64, f64, f64, f64) {
     let comps = m.components(&sea, &cfg).unwrap().components;
     let exc = Arc::new(m.excitation(&comps, &cfg).unwrap());
     let at = (h, t, Some(t));
-    let (d, best) = best_duration(&mut |d| power(m, &exc, at, &duration(d), &cfg), t);
-    let bound = power(m, &exc, at, &optimal(), &cfg);
+    // 25 points: the thesis system's fixed-duration power is peaked about 0.1 s wide.
+    let (d, best) = best_duration(&mut |d| power(m, &exc, at, &duration(d), &cfg), t, 25);
+    let bound = power(m, &exc, at, &optimal(None, None), &cfg);
     let perfect = power(m, &exc, at, &predictive(PredictorKind::Perfect), &cfg);
     println!(
         "thesis PTO, H {h} T {t}: best duration {d:.3} s {:.3} kW, bound {:.3} kW ({:+.3} %), perfect {:.3} kW ({:+.3} % of the bound)",
@@ -191,7 +122,7 @@ fn irregular_record(m: &Model, hs: f64, te: f64, seed: u64) {
     let exc = Arc::new(m.excitation(&comps, &cfg).unwrap());
     let at = (hs, te, None);
     let p = |s: &Strategy| power(m, &exc, at, s, &cfg);
-    let bound = p(&optimal());
+    let bound = p(&optimal(None, None));
     let threshold = p(&Strategy::default());
     let perfect = p(&predictive(PredictorKind::Perfect));
     let ar = p(&predictive(PredictorKind::Ar));
