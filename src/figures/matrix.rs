@@ -151,14 +151,7 @@ pub fn plot_matrices(
             .decimals(2)
             .save(dir, &format!("{}_ratio_{}", slug(grid), slug(s)))?,
         );
-        let finite: Vec<f64> = v
-            .iter()
-            .flatten()
-            .copied()
-            .filter(|v| v.is_finite())
-            .collect();
-        let min = finite.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let (min, max) = finite_range(&v);
         report
             .lines
             .push(format!("{grid} / ratio {words}: {min:.2} … {max:.2}"));
@@ -175,17 +168,22 @@ pub fn plot_matrices(
             )
             .save(dir, &format!("{}_{}_share_of_bound", slug(grid), slug(s)))?,
         );
-        let finite: Vec<f64> = v
-            .iter()
-            .flatten()
-            .copied()
-            .filter(|v| v.is_finite())
-            .collect();
-        let min = finite.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let (min, max) = finite_range(&v);
         report.lines.push(format!(
             "{grid} / {s}: share of the bound {min:.1} … {max:.1} %"
         ));
     }
     Ok(report)
+}
+
+/// The least and greatest finite values of a dense matrix (∞, −∞ when it has none): what
+/// `plot` prints of a ratio or share map.
+fn finite_range(v: &[Vec<f64>]) -> (f64, f64) {
+    v.iter()
+        .flatten()
+        .copied()
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        })
 }
