@@ -194,6 +194,7 @@ pub fn cell_json(r: &StudyResults, grid: &str, strategy: &str, i: usize, j: usiz
                 "damping_n_s_per_m": c.damping_n_s_per_m,
                 "latch_threshold_m": c.latch_threshold_m,
                 "latch_duration_s": c.latch_duration_s,
+                "horizon_s": c.horizon_s,
                 "mean_power_mech_w": m.map(|m| m.mean_power_mech_w),
                 "mean_power_elec_w": m.and_then(|m| m.mean_power_elec_w),
                 "max_stroke_m": m.map(|m| m.max_stroke_m),

@@ -68,6 +68,17 @@ fn a_planned_cell_opened_as_a_case_runs_to_the_cells_power() {
             "no cell records",
             "document.body.innerText.slice(0, 300)",
         );
+        // The records table shows the horizon the cell ran (4 significant digits).
+        let shown = tab.eval("document.querySelector('#cell-detail td.horizon').textContent");
+        let shown: f64 = shown
+            .as_str()
+            .and_then(|x| x.parse().ok())
+            .unwrap_or_else(|| panic!("{strategy}: the table's horizon {shown}"));
+        let h = rec.horizon_s.expect("a planned cell's horizon");
+        assert!(
+            (shown - h).abs() <= 5e-4 * h,
+            "{strategy}: the table shows horizon {shown} s, the cell ran {h} s"
+        );
         tab.eval("document.querySelector('#cell-detail .open-case').click(); true");
         tab.wait(
             "!!document.body && document.body.dataset.page === 'run' && document.body.dataset.state === 'opened'",
