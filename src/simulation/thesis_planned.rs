@@ -35,11 +35,26 @@
 //! the buoy; the slack wire and the flywheel's speed limit are not in it either. The model is an
 //! approximation for choosing release times; what is measured is always the true system.
 //!
+//! # The planning grid
+//! Predictive latching on the thesis PTO plans on a grid of T/[`STEPS_PER_PERIOD`] = T/128,
+//! four times finer than on the ideal PTO (T/32). The planner knows the value of a hold at
+//! its grid points only: the best is refined by a parabola through it and its neighbours,
+//! and the later holds of its continuation are rounded to the grid. The ideal PTO's power
+//! is flat about its best hold (perfect prediction is within 1 % of its bound on T/32); the
+//! thesis system's fixed-duration power is peaked about 0.1 s wide (−2 % at ±20 ms at
+//! (1 m, 6 s)), and on T/32 (0.19–0.31 s at T = 6–10 s) perfect prediction's releases missed
+//! the best duration by 15–30 ms, early or late by wave: −1.49 % of the bound at (1 m, 6 s),
+//! −1.69 % at (2.26 m, 8 s), −3.62 % at (2 m, 7 s). Not the model: with the same flywheel
+//! share ½ the releases planned on T/128 land within 20 ms of the best duration, and perfect
+//! prediction is then within 0.3 % of the bound in every regular wave tested
+//! (docs/predictive-latching.md). A plan costs about the square of its steps: a
+//! perfect-prediction run went from 1.1× to 1.95× a threshold run.
+//!
 //! # The bound
 //! `latch_optimal` on the thesis PTO polishes two seeds on the true system
 //! ([`crate::simulation::bound::polish`]) and takes the better: the bound's own plan (its
-//! horizon, grid and the drag in its model) and perfect prediction's plan (one period, T/32,
-//! no drag). On the thesis PTO the linear model is rough, and the bound's finer plan was not
+//! horizon, grid and the drag in its model) and perfect prediction's plan (one period, T/128,
+//! no drag). On the thesis PTO the linear model is rough, and the bound's own plan was not
 //! always the better (JONSWAP Hs 3.5 m, Te 10 s, seed 3: 174.9 kW against perfect
 //! prediction's 178.9 kW). With both seeds the bound is never below perfect prediction by
 //! construction (its run is the second seed's c = 0), at twice the cost.
@@ -68,7 +83,7 @@ use std::sync::Arc;
 
 use super::thesis_pto::{ThesisDevice, ThesisSystem};
 use super::{Response, RunInfo};
-use crate::control::predictive::{LinearHeave, Planner, Replay};
+use crate::control::predictive::{LinearHeave, PREDICTIVE_STEPS_PER_PERIOD, Planner, Replay};
 use crate::control::predictor::PredictorKind;
 use crate::control::{Controller, Strategy};
 use crate::pto::thesis::ThesisPto;
@@ -81,6 +96,13 @@ use crate::{Error, Result};
 /// flywheel on the way to the stroke's peak speed until the flywheel overruns just past it
 /// (module docs; the measured effect of the choice is in docs/predictive-latching.md).
 pub const ENGAGED_SHARE: f64 = 0.5;
+
+/// Planning grid steps per wave period of predictive latching on the thesis PTO (the ideal
+/// PTO's is [`PREDICTIVE_STEPS_PER_PERIOD`], 32): the thesis system's fixed-duration power is
+/// peaked about 0.1 s wide, and the planner knows its value at grid points only (the best hold
+/// refined by a parabola, later holds rounded to the grid), so on T/32 (0.19–0.31 s at
+/// T = 6–10 s) its release missed the peak by 15–30 ms (module docs, "The planning grid").
+pub const STEPS_PER_PERIOD: f64 = 128.0;
 
 /// The generators' equivalent damping on the oscillator, c_gen = (u/r)² T(ω_r)/ω_r, N·s/m
 /// (module docs; the mean of the two converters; 0 with the flywheels off).
@@ -190,7 +212,10 @@ pub(crate) fn run(
     };
     let mu_damp = if damping_mode { ctl.damping() } else { 0.0 };
     let planner = match ctl.planner_settings() {
-        Some(s) => {
+        Some(mut s) => {
+            if matches!(ctl.strategy(), Strategy::LatchPredictive { .. }) {
+                s.dt_s *= PREDICTIVE_STEPS_PER_PERIOD / STEPS_PER_PERIOD;
+            }
             let lin = linear_heave(dev, matches!(ctl.strategy(), Strategy::LatchOptimal { .. }))?;
             // No work after the averaging window counts: the planner's horizon ends there.
             let end = super::averaging_window(sim, info.regular_period)?.1;

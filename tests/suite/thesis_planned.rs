@@ -1,9 +1,8 @@
-//! The planned strategies with the thesis PTO (issue 28): the bound (`latch_optimal`) in
-//! regular waves is never below the best fixed-duration latch of the thesis system; on an
-//! irregular record the [2.60] threshold ≤ predictive(perfect) ≤ the bound and AR ≤ perfect;
-//! every run closes the thesis system's energy balance. Perfect prediction within 1 % of the
-//! bound in regular waves does not hold on the planner's linear model of the thesis PTO: that
-//! test is ignored, with the numbers it measures (docs/predictive-latching.md).
+//! The planned strategies with the thesis PTO (issue 28): in regular waves the bound
+//! (`latch_optimal`) is never below the best fixed-duration latch of the thesis system and
+//! perfect prediction reaches the bound within 1 %; on an irregular record the [2.60]
+//! threshold ≤ predictive(perfect) ≤ the bound and AR ≤ perfect; every run closes the thesis
+//! system's energy balance.
 
 use std::sync::Arc;
 
@@ -21,7 +20,7 @@ fn model() -> Model {
     Model::load(&device).unwrap()
 }
 
-const REGULAR: [(f64, f64); 3] = [(1.0, 6.0), (2.26, 8.0), (3.0, 10.0)];
+const REGULAR: [(f64, f64); 4] = [(1.0, 6.0), (2.26, 8.0), (3.0, 10.0), (2.0, 7.0)];
 
 fn regular_config() -> SimulationConfig {
     SimulationConfig {
@@ -57,7 +56,7 @@ fn regular_case(m: &Model, h: f64, t: f64) -> (f64, f64, f64, f64) {
     (d, best, bound, perfect)
 }
 
-/// In regular waves (three H, T) the thesis system's bound is no more than 0.2 % below its
+/// In regular waves (four H, T) the thesis system's bound is no more than 0.2 % below its
 /// best fixed-duration latch (scan + golden section): the polish pass on the true system
 /// removes the linear model's hold bias.
 #[test]
@@ -72,12 +71,12 @@ fn with_the_thesis_pto_the_bound_is_never_below_the_best_fixed_duration_latch() 
     }
 }
 
-/// The must-show "perfect prediction within 1 % of the bound" with the thesis PTO. It does not
-/// hold on the planner's linear model (measured 25 Dec 2026: −1.49 % at (1 m, 6 s), −1.69 %
-/// at (2.26 m, 8 s), −0.21 % at (3 m, 10 s)): the clutched flywheels make the true stroke unlike any one linear
-/// model's, and perfect prediction, unlike the bound, has no polish on the true system.
+/// The must-show "perfect prediction within 1 % of the bound" with the thesis PTO, in four
+/// regular waves. It fails on the planner's old T/32 grid (−1.49 % at (1 m, 6 s), −1.69 % at
+/// (2.26 m, 8 s), −3.62 % at (2 m, 7 s): releases 15–30 ms off a peak about 0.1 s wide); on
+/// the thesis PTO's T/128 grid (`simulation::thesis_planned::STEPS_PER_PERIOD`) it measured
+/// −0.18, 0.00, −0.09 and 0.00 % (25 Dec 2026).
 #[test]
-#[ignore = "issue 28: perfect prediction on the thesis PTO's linear planner model misses the bound by 1.5–2 % (docs/predictive-latching.md)"]
 fn with_the_thesis_pto_perfect_prediction_reaches_the_bound_within_one_percent() {
     let m = model();
     for (h, t) in REGULAR {
