@@ -10,6 +10,17 @@
 //! bound. Every candidate is a complete simulation of the true system, so the bound is the
 //! mean power of a schedule the system really achieves, and never below the planner's own.
 //!
+//! # Starts ([`best_start`], both PTOs)
+//! The planner's schedule depends on its horizon and grid by more than the bound's 0.2 %
+//! in large seas: at Hs 3.5 m, Te 11 s (900 s, seeds 2 and 3) perfect prediction's plan
+//! (one period, Te/32, no drag) took 182.3 and 190.4 kW where the bound's own (Te/64, drag,
+//! 12–24 s) took 179.8–181.7 and 188.0–190.1 kW, and a finer grid was not better (Te/64
+//! below Te/32 on all six records there). So the bound plans from several starts, its own
+//! plan and perfect prediction's at [`PERFECT_START_PERIODS`] wave periods (with the bound's
+//! damping), runs each on the true system and polishes the best planned run. Each start's
+//! planned run is a run of that strategy itself, so the bound is never below perfect
+//! prediction at those horizons, by construction.
+//!
 //! ```
 //! use wecstudy::simulation::bound::parabolic_max;
 //! // The maximum of a quartic peaked at 0.3 on [−1, 1], from f(0) = known, to 1e-3.
@@ -21,8 +32,15 @@
 //! ```
 
 use crate::Result;
-use crate::control::predictive::Replay;
+use crate::control::Strategy;
+use crate::control::predictive::{Replay, resolve};
+use crate::control::predictor::PredictorKind;
 use crate::simulation::Response;
+
+/// The horizons, in wave periods, of the perfect-prediction plans the bound also starts
+/// from (module docs, "Starts"): perfect prediction's default (one period) and a quarter
+/// period more, where its power peaked on the large-sea records it beat the bound's own on.
+pub const PERFECT_START_PERIODS: [f64; 2] = [1.0, 1.25];
 
 /// The polish pass stops when its next offset is this close to one it ran, s.
 pub const OFFSET_TOL_S: f64 = 2e-3;
@@ -94,13 +112,66 @@ pub fn parabolic_max(
     Ok((best.0, best.1, evals))
 }
 
-/// The bound: `run(None)` is the planned run, `run(Some(replay))` a replay of its schedule;
-/// `dt` the planning step, s. Returns the best finished run (module docs).
+/// The bound's starts for `strategy` (a `latch_optimal`) in a sea of period `t`: the
+/// strategy itself, then perfect prediction at each of [`PERFECT_START_PERIODS`] × `t`
+/// with the bound's damping (module docs, "Starts").
+pub fn starts(strategy: &Strategy, t: f64) -> Vec<Strategy> {
+    let damping_n_s_per_m = match *strategy {
+        Strategy::LatchOptimal {
+            damping_n_s_per_m, ..
+        } => damping_n_s_per_m,
+        _ => return vec![*strategy],
+    };
+    let mut all = vec![*strategy];
+    all.extend(
+        PERFECT_START_PERIODS
+            .iter()
+            .map(|k| Strategy::LatchPredictive {
+                predictor: PredictorKind::Perfect,
+                horizon_s: Some(k * t),
+                order: None,
+                window_s: None,
+                damping_n_s_per_m,
+            }),
+    );
+    all
+}
+
+/// The bound `strategy` (a `latch_optimal`) in a sea of period `t`: `run(s, None)` is the
+/// planned run of start `s`, `run(s, Some(replay))` a replay of its schedule. Runs every
+/// start of [`starts`], polishes the best finished one ([`polish`]) and returns the best run.
+pub fn best_start(
+    run: &mut dyn FnMut(&Strategy, Option<Replay>) -> Result<Response>,
+    strategy: &Strategy,
+    t: f64,
+) -> Result<Response> {
+    let mut best: Option<(Strategy, Response)> = None;
+    for s in starts(strategy, t) {
+        let r = run(&s, None)?;
+        let better = best.as_ref().is_none_or(|(_, b)| {
+            b.summary.status != "finished"
+                || (r.summary.status == "finished"
+                    && r.summary.mean_power_mech_w > b.summary.mean_power_mech_w)
+        });
+        if better {
+            best = Some((s, r));
+        }
+    }
+    let Some((s, planned)) = best else {
+        return Err(crate::Error::numerical("the bound ran no start"));
+    };
+    let dt = resolve(&s, t).dt_s;
+    polish(planned, &mut |replay| run(&s, Some(replay)), dt)
+}
+
+/// The polish pass on `planned`, a finished planned run (else returned as it is):
+/// `replay(r)` runs its schedule replayed as `r`; `dt` the planning step, s. Returns the best
+/// finished run (module docs).
 pub fn polish(
-    run: &mut dyn FnMut(Option<Replay>) -> Result<Response>,
+    planned: Response,
+    replay: &mut dyn FnMut(Replay) -> Result<Response>,
     dt: f64,
 ) -> Result<Response> {
-    let planned = run(None)?;
     if planned.summary.status != "finished" || planned.latches.is_empty() {
         return Ok(planned);
     }
@@ -122,12 +193,12 @@ pub fn polish(
     let f0 = planned.summary.mean_power_mech_w;
     let mut best = planned;
     let mut f = |c: f64| -> Result<f64> {
-        let r = run(Some(Replay {
+        let r = replay(Replay {
             starts: starts.clone(),
             holds: holds.clone(),
             offset: c,
             tol,
-        }))?;
+        })?;
         let p = r.summary.mean_power_mech_w;
         if r.summary.status == "finished" && p > best.summary.mean_power_mech_w {
             best = r;

@@ -378,20 +378,12 @@ impl Model {
         }
         let exc: Arc<dyn Excitation> = exc.clone();
         if matches!(strategy, Strategy::LatchOptimal { .. }) {
-            let dt = crate::control::predictive::resolve(strategy, t).dt_s;
-            return super::bound::polish(
-                &mut |replay| {
-                    self.run_with(
-                        exc.clone(),
-                        (h, t),
-                        regular_period,
-                        strategy,
-                        config,
-                        None,
-                        replay,
-                    )
+            return super::bound::best_start(
+                &mut |s, replay| {
+                    self.run_with(exc.clone(), (h, t), regular_period, s, config, None, replay)
                 },
-                dt,
+                strategy,
+                t,
             );
         }
         self.run(exc, h, t, regular_period, strategy, config, None)

@@ -36,13 +36,13 @@
 //! approximation for choosing release times; what is measured is always the true system.
 //!
 //! # The bound
-//! `latch_optimal` on the thesis PTO polishes two seeds on the true system
-//! ([`crate::simulation::bound::polish`]) and takes the better: the bound's own plan (its
-//! horizon, grid and the drag in its model) and perfect prediction's plan (one period, T/32,
-//! no drag). On the thesis PTO the linear model is rough, and the bound's finer plan was not
-//! always the better (JONSWAP Hs 3.5 m, Te 10 s, seed 3: 174.9 kW against perfect
-//! prediction's 178.9 kW). With both seeds the bound is never below perfect prediction by
-//! construction (its run is the second seed's c = 0), at twice the cost.
+//! `latch_optimal` on the thesis PTO runs the bound's starts on the true system and polishes
+//! the best ([`crate::simulation::bound::best_start`], the ideal PTO's path too): the bound's
+//! own plan (its horizon, grid and the drag in its model) and perfect prediction's plans. On
+//! the thesis PTO the linear model is rough, and the bound's finer plan was not always the
+//! better (JONSWAP Hs 3.5 m, Te 10 s, seed 3: 174.9 kW against perfect prediction's
+//! 178.9 kW). With these starts the bound is never below perfect prediction at their
+//! horizons by construction.
 //!
 //! The thesis's latching strategies tune only their release (the generators' load is the
 //! device's generator controller, `device.pto.free_decay_s`, not a strategy's damping), so
@@ -69,7 +69,6 @@ use std::sync::Arc;
 use super::thesis_pto::{ThesisDevice, ThesisSystem};
 use super::{Response, RunInfo};
 use crate::control::predictive::{LinearHeave, Planner, Replay};
-use crate::control::predictor::PredictorKind;
 use crate::control::{Controller, Strategy};
 use crate::pto::thesis::ThesisPto;
 use crate::simulation::config::SimulationConfig;
@@ -138,33 +137,22 @@ pub(crate) fn simulate(
     sim: &SimulationConfig,
     info: RunInfo,
 ) -> Result<Response> {
-    let ctl = Controller::new(strategy, ctx)?;
     if !matches!(strategy, Strategy::LatchOptimal { .. }) {
-        return run(device, exc, ctl, sim, info, None);
+        return run(
+            device,
+            exc,
+            Controller::new(strategy, ctx)?,
+            sim,
+            info,
+            None,
+        );
     }
-    // Two seeds, each polished on the true system: the bound's own plan and perfect
-    // prediction's (module docs, "The bound").
-    let seed = Strategy::LatchPredictive {
-        predictor: PredictorKind::Perfect,
-        horizon_s: None,
-        order: None,
-        window_s: None,
-        damping_n_s_per_m: None,
-    };
-    let mut best: Option<Response> = None;
-    for c in [ctl, Controller::new(&seed, ctx)?] {
-        let dt = c.planner_settings().map_or(0.0, |s| s.dt_s);
-        let r = super::bound::polish(&mut |replay| run(device, exc, c, sim, info, replay), dt)?;
-        let better = best.as_ref().is_none_or(|b| {
-            b.summary.status != "finished"
-                || (r.summary.status == "finished"
-                    && r.summary.mean_power_mech_w > b.summary.mean_power_mech_w)
-        });
-        if better {
-            best = Some(r);
-        }
-    }
-    best.ok_or_else(|| Error::numerical("the bound ran no seed"))
+    // The bound's starts, the best polished on the true system (module docs, "The bound").
+    super::bound::best_start(
+        &mut |s, replay| run(device, exc, Controller::new(s, ctx)?, sim, info, replay),
+        strategy,
+        ctx.wave_period_s,
+    )
 }
 
 /// One run of `device` under `ctl`, its planner (a planned controller's) replaying `replay`

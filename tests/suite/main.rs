@@ -7,6 +7,7 @@ mod common;
 mod bem_users;
 mod bemio;
 mod bound_share;
+mod bound_starts;
 mod browser;
 mod capytaine;
 mod cdp;
