@@ -76,7 +76,7 @@ pub struct Body {
     /// Height of the hull's top above the waterline at rest, m.
     pub freeboard_m: f64,
     /// Heave's hydrostatics on the instantaneous wetted surface instead of −C q
-    /// (`device.hydrostatics = "nonlinear"`, the fast evaluation; heave-only bodies).
+    /// (`device.hydrostatics = "nonlinear"`, the fast evaluation; heave or surge + heave).
     pub nonlinear: Option<NonlinearHydrostatics>,
     /// The same by the panel evaluation of a mesh (`device.hull.evaluation = "panel"`), in
     /// every DOF modelled.
@@ -148,16 +148,21 @@ impl Body {
         })
     }
 
-    /// The same body with heave's hydrostatics on its instantaneous wetted surface
-    /// ([`hydrostatics`]); the fast axisymmetric evaluation models heave alone, and the hull's
-    /// draft and freeboard become the profile's.
+    /// The same body with its hydrostatics on its instantaneous wetted surface
+    /// ([`hydrostatics`]); the fast axisymmetric evaluation models heave, or surge + heave
+    /// (docs/nonlinear-hydrostatics.md [NL-4]: the upright hull's still water has no surge
+    /// part), and the hull's draft and freeboard become the profile's.
     pub fn with_nonlinear_hydrostatics(mut self, nl: NonlinearHydrostatics) -> Result<Body> {
-        if self.dofs != [Dof::Heave] {
+        if self
+            .dofs
+            .iter()
+            .any(|d| !matches!(d, Dof::Surge | Dof::Heave))
+        {
             return Err(Error::invalid(
                 "device.hydrostatics",
                 format!(
-                    "the fast evaluation of nonlinear hydrostatics models heave alone; the device models {:?}: \
-                     set device.hull.evaluation = \"panel\" (surge, heave and pitch), or dofs = [\"heave\"]",
+                    "the fast evaluation of nonlinear hydrostatics models heave and surge + heave; the device models {:?}: \
+                     set device.hull.evaluation = \"panel\" (surge, heave and pitch), or dofs = [\"surge\", \"heave\"]",
                     self.dofs.iter().map(|d| d.name()).collect::<Vec<_>>()
                 ),
             ));
@@ -209,6 +214,8 @@ impl Body {
     #[inline]
     pub fn hydrostatic_force(&self, q: &[f64], f: &mut [f64]) {
         if let Some(nl) = &self.nonlinear {
+            // No still-water surge force on the upright hull [NL-4].
+            f[..self.dofs.len()].fill(0.0);
             f[self.heave] = nl.still_water_force(q[self.heave]);
             return;
         }

@@ -23,6 +23,8 @@
 //!   surface height (the fast path).
 //! - [`froude_krylov_surge`]: the same for the horizontal force on an upright hull (J₁
 //!   integrals over the profile: the surge table of the fast path).
+//! - [`fast_transfer`]: the two tables a run of the fast path needs (heave's, and surge's for
+//!   a device that surges), as one transfer a record is built with.
 //! - [`mesh`]: the [`mesh::Mesh`] of panels, surfaces of revolution, the hydrostatics below z = 0.
 //! - [`mesh_io`]: WAMIT GDF, NEMOH and STL meshes read into a [`mesh::Mesh`].
 //! - [`volume_table`]: V(s) and A(s) of a profile as a cubic per piece (the right-hand
@@ -32,6 +34,7 @@
 
 pub mod froude_krylov;
 pub mod froude_krylov_surge;
+pub mod fast_transfer;
 pub mod mesh;
 pub mod mesh_io;
 pub mod panel;

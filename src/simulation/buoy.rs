@@ -183,6 +183,11 @@ pub struct Buoy {
     last_eta: (f64, f64),
     /// The node interval of the last Froude–Krylov lookup (`WaveExcitation::eval_with_froude_krylov`).
     fk_hint: usize,
+    /// Surge's position among the DOFs where the fast evaluation runs surge + heave (the
+    /// record's per-component force, [`fast_surge`]), and the surge of the last right-hand
+    /// side (with `last_eta`, η on the displaced axis).
+    plane_surge: Option<usize>,
+    last_x: f64,
     /// The body's panel evaluation, with its own scratch (the right-hand side's).
     panel: Option<crate::body::panel_hydrostatics::PanelHydrostatics>,
 }
@@ -288,7 +293,10 @@ impl Buoy {
             .map(|nl| nl.wetting_levels())
             .unwrap_or_default();
         let panel = body.panel.clone();
+        let plane_surge = fast_surge::surge_position(&body, grid.as_deref(), calm)?;
         Ok(Buoy {
+            plane_surge,
+            last_x: f64::NAN,
             panel,
             body,
             radiation,
@@ -350,10 +358,10 @@ impl Buoy {
         if self.wetting.is_empty() {
             return;
         }
-        let eta = if t == self.last_eta.0 {
-            self.last_eta.1
-        } else {
-            self.elevation(t)
+        let eta = match self.plane_surge {
+            Some(x) => self.displaced_elevation(t, y[x]),
+            None if t == self.last_eta.0 => self.last_eta.1,
+            None => self.elevation(t),
         };
         let s = eta - y[self.body.heave];
         for (g, z) in g.iter_mut().zip(&self.wetting) {
@@ -363,16 +371,24 @@ impl Buoy {
 
     /// Wetting switch `i` alone (as [`Buoy::wetting_switches`]).
     pub fn wetting_switch(&self, i: usize, t: f64, y: &[f64]) -> f64 {
-        self.elevation(t) - y[self.body.heave] - self.wetting[i]
+        let eta = match self.plane_surge {
+            Some(x) => self.displaced_elevation(t, y[x]),
+            None => self.elevation(t),
+        };
+        eta - y[self.body.heave] - self.wetting[i]
     }
 
-    /// The rates dgᵢ/dt = η̇ − q̇₃ of [`Buoy::wetting_switches`], from the state's
-    /// derivative `dy`.
-    pub fn wetting_switch_rates(&self, t: f64, dy: &[f64], dg: &mut [f64]) {
+    /// The rates dgᵢ/dt = η̇ − q̇₃ of [`Buoy::wetting_switches`] at (t, `y`), from the state's
+    /// derivative `dy` (with surge, η̇ along the body's surge motion).
+    pub fn wetting_switch_rates(&self, t: f64, y: &[f64], dy: &[f64], dg: &mut [f64]) {
         if self.wetting.is_empty() {
             return;
         }
-        let rate = self.elevation_rate(t) - dy[self.body.heave];
+        let eta_rate = match self.plane_surge {
+            Some(x) => self.displaced_elevation_rate(t, y[x], dy[x]),
+            None => self.elevation_rate(t),
+        };
+        let rate = eta_rate - dy[self.body.heave];
         dg[..self.wetting.len()].fill(rate);
     }
 
@@ -491,7 +507,7 @@ impl Buoy {
         let (v, z) = rest.split_at(n);
         let z = &z[..nr];
         let p = &mut self.parts;
-        let (eta, fk) = match (&self.grid, &self.body.nonlinear) {
+        let (mut eta, fk) = match (&self.grid, &self.body.nonlinear) {
             (Some(w), Some(_)) => {
                 let r = w.eval_with_froude_krylov(
                     t,
@@ -510,9 +526,28 @@ impl Buoy {
             // surface with the excitation (body::hydrostatics).
             let h = self.body.heave;
             let q3 = q[h];
-            let (still, surface) = nl.forces(q3, eta);
-            p.hydrostatic[h] = still;
-            p.excitation[h] += surface + fk;
+            let plane = match (self.plane_surge, &self.grid) {
+                (Some(x), Some(w)) if N != 1 => w.plane_froude_krylov().map(|f| (x, f)),
+                _ => None,
+            };
+            if let Some((x, f)) = plane {
+                // Surge + heave: the FK force and η on the displaced axis summed per
+                // component [NL-3, NL-5, NL-8]; the record's τexc is the diffraction force in
+                // both DOFs; the still water has no surge part [NL-4] (fast_surge).
+                let r = f.eval(t, q[x], q3, &mut self.fk_hint);
+                eta = r.eta;
+                self.last_eta = (t, eta);
+                self.last_x = q[x];
+                let (still, surface) = nl.forces(q3, eta);
+                p.hydrostatic[h] = still;
+                p.hydrostatic[x] = 0.0;
+                p.excitation[h] += surface + r.heave;
+                p.excitation[x] += r.surge;
+            } else {
+                let (still, surface) = nl.forces(q3, eta);
+                p.hydrostatic[h] = still;
+                p.excitation[h] += surface + fk;
+            }
         } else if let Some(ph) = &mut self.panel {
             // The same split by the panel evaluation (body::panel_hydrostatics); in calm
             // water (free decay) the still water's pressure.
@@ -679,5 +714,6 @@ impl Buoy {
     }
 }
 
+mod fast_surge;
 #[cfg(test)]
 mod tests;

@@ -297,11 +297,11 @@ impl HybridSystem for IdealSystem {
         }
     }
 
-    fn switch_rates(&mut self, t: f64, _y: &[f64], dy: &[f64], dg: &mut [f64]) -> bool {
+    fn switch_rates(&mut self, t: f64, y: &[f64], dy: &[f64], dg: &mut [f64]) -> bool {
         let n = self.buoy.n_dofs();
         let h = self.buoy.heave();
         let w = self.first_wetting_switch();
-        self.buoy.wetting_switch_rates(t, dy, &mut dg[w..]);
+        self.buoy.wetting_switch_rates(t, y, dy, &mut dg[w..]);
         if let Some(k) = self.sample_switch() {
             dg[k] = 1.0;
         }

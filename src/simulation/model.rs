@@ -27,7 +27,7 @@ use super::{Calm, Response, RunInfo, prepare_hydro, run_ideal_planned};
 use crate::body::Body;
 use crate::control::predictive::Planner;
 use crate::control::{ControlContext, Controller, Strategy};
-use crate::geometry::froude_krylov::HullTransfer;
+use crate::geometry::fast_transfer::FastTransfer;
 use crate::hydro::{HydroData, LoadOptions};
 use crate::radiation::{Convolution, FitOptions, KernelOptions, RadiationFit, RadiationModel, fit};
 use crate::waves::{Discretisation, Discretised, Ramp, SeaState, WaveComponents, WaveExcitation};
@@ -139,9 +139,10 @@ pub struct Model {
     /// The thesis's PTO assembled on the same data and radiation fit, when
     /// `device.pto.kind = "thesis"` (see [`super::thesis_pto`]).
     pub thesis: Option<Arc<super::thesis_pto::ThesisDevice>>,
-    /// The hull's Froude–Krylov transfer when `device.hydrostatics = "nonlinear"`: every record
-    /// of the device is built with it ([`Model::excitation`]).
-    pub froude_krylov: Option<Arc<HullTransfer>>,
+    /// The hull's Froude–Krylov tables when `device.hydrostatics = "nonlinear"` (heave's, and
+    /// surge's for a device that surges): every record of the device is built with them
+    /// ([`Model::excitation`]).
+    pub froude_krylov: Option<Arc<FastTransfer>>,
     /// With the panel evaluation (`device.hull.evaluation = "panel"`), the data whose
     /// excitation is the diffraction force alone
     /// ([`crate::body::panel_hydrostatics::diffraction_data`]): every record of the device is
@@ -212,12 +213,13 @@ impl Model {
             )?)),
         };
         let froude_krylov = match &body.nonlinear {
-            Some(nl) => Some(Arc::new(HullTransfer::new(
+            Some(nl) => Some(Arc::new(FastTransfer::new(
                 nl.profile(),
                 hydro.omega_range().1,
                 hydro.rho,
                 hydro.g,
                 hydro.depth,
+                body.dofs.contains(&crate::hydro::Dof::Surge),
             )?)),
             None => None,
         };

@@ -567,12 +567,13 @@ impl HybridSystem for ThesisSystem<'_> {
         self.switch_value(k, t, mode, &e)
     }
 
-    fn switch_rates(&mut self, t: f64, _y: &[f64], dy: &[f64], dg: &mut [f64]) -> bool {
+    fn switch_rates(&mut self, t: f64, y: &[f64], dy: &[f64], dg: &mut [f64]) -> bool {
         // Rates for the latch switch only (the release against the elevation, the
         // oscillator's velocity zero); the wire and clutch functions opt out.
         dg[..3].fill(f64::NAN);
         dg[S_LIMIT..N_SWITCHES].fill(f64::NAN);
-        self.buoy.wetting_switch_rates(t, dy, &mut dg[N_SWITCHES..]);
+        self.buoy
+            .wetting_switch_rates(t, y, dy, &mut dg[N_SWITCHES..]);
         dg[3] = if !self.ctl.latches() {
             0.0
         } else if let Some(l) = &self.latch {

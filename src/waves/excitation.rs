@@ -79,6 +79,9 @@ pub struct WaveExcitation {
     /// hydrostatics): that force on the mean wetted surface, per grid point [F, F']
     /// (unramped), and the heave DOF ([`WaveExcitation::linear_heave_excitation`]).
     linear_fk: Option<(usize, Vec<f64>)>,
+    /// With surge and a surge table: the Froude–Krylov force summed per component at run
+    /// time, in place of the node signals (see [`WaveExcitation::plane_froude_krylov`]).
+    plane: Option<super::fk_surge::PlaneFroudeKrylov>,
 }
 
 /// A hull's Froude–Krylov heave transfer per frequency and surface height (implemented by
@@ -94,6 +97,21 @@ pub trait FroudeKrylovTransfer {
     /// The linear FK heave force per metre of amplitude on the mean wetted surface, N/m
     /// (real: in phase with the elevation on the axis).
     fn linear_heave(&self, omega: f64) -> f64;
+    /// Whether the surge force is tabulated too ([`FroudeKrylovTransfer::surge_node_values`]):
+    /// a record of a device with surge is then built for the surge + heave evaluation
+    /// ([`super::fk_surge`]).
+    fn has_surge(&self) -> bool {
+        false
+    }
+    /// The surge force per metre of amplitude, waves along x, at every node and its
+    /// derivative in s, [ρ g G₁(s₀), ρ g G₁′(s₀), …] (docs/nonlinear-hydrostatics.md [NL-5],
+    /// [NL-7]), into `out` (length 2 × nodes); left as it is without a surge table.
+    fn surge_node_values(&self, _omega: f64, _out: &mut [f64]) {}
+    /// ρ g G₁(ω, 0), N/m: the linear FK surge force on the mean wetted surface is i cos β
+    /// times it per metre of amplitude [NL-6] (0 without a surge table).
+    fn linear_surge(&self, _omega: f64) -> f64 {
+        0.0
+    }
 }
 
 /// Per node height s_m of a [`FroudeKrylovTransfer`], the time signals ρ g Σₙ aₙ G(ωₙ, s_m) cos ψₙ(t)
@@ -164,6 +182,13 @@ impl WaveExcitation {
             Some(_) => Some(hydro.require_dof(crate::hydro::Dof::Heave)?),
             None => None,
         };
+        // Surge with a surge table: the surge + heave evaluation (fk_surge), whose τexc in
+        // surge is the diffraction force too, F̂exc,1 − i cos β ρ g G₁(ω, 0) [NL-6].
+        let surge = match transfer {
+            Some(t) if t.has_surge() => hydro.dof_index(crate::hydro::Dof::Surge),
+            _ => None,
+        };
+        let cos_beta = hydro.heading_deg.to_radians().cos();
         let n_c = components.len();
         let stride = 2 * (1 + nd);
         // cₙ per signal: η then each DOF, [3.5].
@@ -188,9 +213,15 @@ impl WaveExcitation {
                     (Some(t), Some(h)) if h == k => t.linear_heave(w),
                     _ => 0.0,
                 };
+                let fk_linear = match (transfer, surge) {
+                    (Some(t), Some(x)) if x == k => {
+                        Complex64::new(0.0, cos_beta * t.linear_surge(w))
+                    }
+                    _ => Complex64::from(fk_linear),
+                };
                 coef.push((fexc[k] - fk_linear) * c);
                 if heave == Some(k) {
-                    fk_coef.push(fk_linear * c);
+                    fk_coef.push(fk_linear.re * c);
                 }
             }
         }
@@ -201,9 +232,10 @@ impl WaveExcitation {
         // Grid values err by ≤ ε Σ|cₙ| and derivatives by ≤ ε ω_max Σ|cₙ|; the Hermite weights
         // carry them with |h00| + |h01| = 1 and (|h10| + |h11|)/Δt ≤ 1/4.
         let rel_bound = (w_max * dt).powi(4) / 384.0 + eps * (1.0 + 0.25 * w_max * dt);
-        let froude_krylov = match (transfer, heave) {
-            (Some(t), Some(h)) => Some(fk_signals(components, t, h, dt, n_points)?),
-            _ => None,
+        let (froude_krylov, plane) = match (transfer, heave, surge) {
+            (Some(t), Some(_), Some(_)) => (None, Some(plane_tables(components, t, hydro, ramp)?)),
+            (Some(t), Some(h), None) => (Some(fk_signals(components, t, h, dt, n_points)?), None),
+            _ => (None, None),
         };
         let linear_fk = heave.map(|h| (h, heave_signal(&components.omega, &fk_coef, dt, n_points)));
         Ok(WaveExcitation {
@@ -219,6 +251,7 @@ impl WaveExcitation {
             froude_krylov,
             incident: None,
             linear_fk,
+            plane,
         })
     }
 
@@ -282,9 +315,17 @@ impl WaveExcitation {
         self.incident.as_deref()
     }
 
-    /// Whether the record carries the nonlinear Froude–Krylov signals of a hull.
+    /// Whether the record carries the nonlinear Froude–Krylov force of a hull (heave's node
+    /// signals or the surge + heave per-component tables).
     pub fn has_froude_krylov(&self) -> bool {
-        self.froude_krylov.is_some()
+        self.froude_krylov.is_some() || self.plane.is_some()
+    }
+
+    /// The surge + heave Froude–Krylov force of a record built with a surge table for a
+    /// device with surge ([`super::fk_surge`]); the record's surge and heave τexc are then the
+    /// diffraction forces alone.
+    pub fn plane_froude_krylov(&self) -> Option<&super::fk_surge::PlaneFroudeKrylov> {
+        self.plane.as_ref()
     }
 
     /// The incident wave's pressure force on the hull's wetted surface up to the local free
@@ -608,7 +649,43 @@ impl HeightIndex {
     }
 }
 
-/// The FK node signals of `components` on the grid (Δt `dt`, `n_points`).
+/// The surge + heave tables of `components` from `transfer` (both tables per component and
+/// node, [`super::fk_surge::PlaneFroudeKrylov::new`]) at the data's heading and depth.
+fn plane_tables(
+    components: &WaveComponents,
+    transfer: &dyn FroudeKrylovTransfer,
+    hydro: &HydroData,
+    ramp: Ramp,
+) -> Result<super::fk_surge::PlaneFroudeKrylov> {
+    let m = transfer.heights().len();
+    let (mut heave, mut surge) = (vec![0.0; 2 * m], vec![0.0; 2 * m]);
+    let mut values = Vec::with_capacity(components.len());
+    let mut k = Vec::with_capacity(components.len());
+    for &w in &components.omega {
+        transfer.node_values(w, &mut heave);
+        transfer.surge_node_values(w, &mut surge);
+        values.push(
+            (0..m)
+                .map(|j| {
+                    [
+                        heave[2 * j],
+                        heave[2 * j + 1],
+                        surge[2 * j],
+                        surge[2 * j + 1],
+                    ]
+                })
+                .collect(),
+        );
+        k.push(crate::hydro::dispersion::wave_number(
+            w,
+            hydro.g,
+            hydro.depth,
+        ));
+    }
+    let beta = hydro.heading_deg.to_radians();
+    super::fk_surge::PlaneFroudeKrylov::new(components, &k, beta, transfer.heights(), &values, ramp)
+}
+
 /// One signal Σₙ cₙ e^{iωₙ t} and its derivative on the grid, [F, F'] per point [3.5].
 fn heave_signal(omega: &[f64], coef: &[Complex64], dt: f64, n_points: usize) -> Vec<f64> {
     let mut data = vec![0.0; 2 * n_points];
@@ -616,6 +693,7 @@ fn heave_signal(omega: &[f64], coef: &[Complex64], dt: f64, n_points: usize) -> 
     data
 }
 
+/// The FK node signals of `components` on the grid (Δt `dt`, `n_points`).
 fn fk_signals(
     components: &WaveComponents,
     transfer: &dyn FroudeKrylovTransfer,

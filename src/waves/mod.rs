@@ -20,12 +20,15 @@
 //! - [`measured`]: a measured elevation record or a tabulated spectrum from CSV text.
 //! - [`flux`]: the wave power flux per metre of crest.
 //! - [`field`]: the incident field in space: η(x, y, t) and the pressure p(x, y, z, t).
+//! - [`fk_surge`]: the Froude–Krylov force on a surging and heaving axisymmetric hull, summed
+//!   per component at run time (the fast evaluation in surge + heave).
 //!
 //! Warnings (energy lost outside the BEM range, …) are returned as data in
 //! [`Discretised::warnings`]; nothing here prints.
 
 pub mod excitation;
 pub mod field;
+pub mod fk_surge;
 pub mod flux;
 pub mod measured;
 pub mod spectrum;

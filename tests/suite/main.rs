@@ -26,6 +26,7 @@ mod integrator;
 mod layers;
 mod multi_body;
 mod nemoh_aqwa;
+mod nonlinear_fast_surge;
 mod nonlinear_hydrostatics;
 mod nonlinear_panel;
 mod nonlinear_panel_dofs;

@@ -86,7 +86,7 @@ pub(crate) fn hydro_force(
 }
 
 /// RMS of a − b over the window (from `i0`), as a share of a's range there.
-fn rms_share(a: &[f64], b: &[f64], i0: usize) -> f64 {
+pub(crate) fn rms_share(a: &[f64], b: &[f64], i0: usize) -> f64 {
     let (lo, hi) = a[i0..]
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {

@@ -3,7 +3,7 @@
 //! restores surge and pitch): force and moment about the data's reference point from the
 //! pressure on the hull's wetted part at its instantaneous pose. Held true against the data's
 //! hydrostatic matrix at equilibrium, against the linear model in small waves, by the energy
-//! balance in a large wave, and by the fast path's refusal naming what runs.
+//! balance in a large wave, and by the fast path's refusal of pitch naming what runs.
 //!
 //! Cost: the panel path integrates the pressure over every wet triangle at every right-hand
 //! side (two passes, still water and wave, off heave alone), so the runs are short regular
@@ -20,7 +20,7 @@ use wecstudy::simulation::hull::{Evaluation, HullConfig, Hydrostatics};
 use wecstudy::simulation::{Calm, Model};
 use wecstudy::waves::SeaState;
 
-fn device(dofs: &[&str], h: Hydrostatics, sectors: usize) -> DeviceConfig {
+pub(crate) fn device(dofs: &[&str], h: Hydrostatics, sectors: usize) -> DeviceConfig {
     DeviceConfig {
         dofs: dofs.iter().map(|d| d.to_string()).collect(),
         hydrostatics: h,
@@ -37,7 +37,7 @@ fn device(dofs: &[&str], h: Hydrostatics, sectors: usize) -> DeviceConfig {
     }
 }
 
-fn latch() -> Strategy {
+pub(crate) fn latch() -> Strategy {
     Strategy::LatchThreshold {
         threshold_m: None,
         rule: ThresholdRule::default(),
@@ -95,7 +95,7 @@ fn at_equilibrium_the_panel_stiffness_in_surge_heave_and_pitch_is_the_datas_hydr
 
 /// Mean mechanical power and energy residual of phase control in a regular wave, and the
 /// half range of each DOF's motion over the averaging window (the model's DOF order).
-fn power(m: &Model, h: f64, t: f64, duration: f64) -> (f64, f64, Vec<f64>) {
+pub(crate) fn power(m: &Model, h: f64, t: f64, duration: f64) -> (f64, f64, Vec<f64>) {
     let cfg = SimulationConfig {
         duration_s: duration,
         transient_s: duration - 5.0 * t,
@@ -190,8 +190,10 @@ fn in_a_large_wave_the_pitching_panel_run_closes_its_energy_balance() {
 }
 
 #[test]
-fn the_fast_evaluation_refuses_surge_and_pitch_naming_the_panel_evaluation() {
-    let mut dev = device(&["surge", "heave"], Hydrostatics::Nonlinear, 64);
+fn the_fast_evaluation_refuses_pitch_naming_the_panel_evaluation() {
+    // Surge + heave runs fast (nonlinear_fast_surge.rs); a pitching hull tilts, which the
+    // tables in s alone do not model ([NL-9]).
+    let mut dev = device(&["surge", "heave", "pitch"], Hydrostatics::Nonlinear, 64);
     dev.hull = HullConfig::default();
     let e = Model::load(&dev).unwrap_err().to_string();
     assert!(

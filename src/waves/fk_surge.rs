@@ -1,0 +1,313 @@
+//! The incident wave's Froude–Krylov force on an upright axisymmetric hull that surges as well
+//! as heaves: the fast evaluation's surge + heave force, summed per wave component at run time
+//! (docs/nonlinear-hydrostatics.md, "Surge on the fast path", [NL-3], [NL-5], [NL-8]).
+//!
+//! ```
+//! use wecstudy::waves::{Ramp, WaveComponents};
+//! use wecstudy::waves::fk_surge::PlaneFroudeKrylov;
+//! # fn main() -> wecstudy::Result<()> {
+//! // One component, a 1 m³ "hull" whose tables are constant in s (two nodes, no slope).
+//! let c = WaveComponents { omega: vec![0.8], amplitude: vec![1.5], phase: vec![0.3] };
+//! let k = 0.8_f64 * 0.8 / 9.81;
+//! let nodes = [-6.0, 3.0];
+//! // Per component and node: [ρ g G, ρ g dG/ds, ρ g G₁, ρ g dG₁/ds].
+//! let values = vec![vec![[2.0e5, 0.0, 1.0e4, 0.0], [2.0e5, 0.0, 1.0e4, 0.0]]];
+//! let fk = PlaneFroudeKrylov::new(&c, &[k], 0.0, &nodes, &values, Ramp { duration: 0.0 })?;
+//! let (t, x) = (12.0, 7.9);
+//! let psi = 0.8 * t + 0.3 - k * x;
+//! let mut hint = 0;
+//! let f = fk.eval(t, x, 0.0, &mut hint);
+//! assert!((f.eta - 1.5 * psi.cos()).abs() < 1e-12);
+//! assert!((f.heave - 1.5 * 2.0e5 * psi.cos()).abs() < 1e-6);
+//! assert!((f.surge + 1.5 * 1.0e4 * psi.sin()).abs() < 1e-6);
+//! # Ok(()) }
+//! ```
+//!
+//! # Why per component
+//! With the body at surge X every component's pressure reaches the hull's axis with its own
+//! phase, ψₙ − kₙ X cos β [NL-8]. The heave-only record sums the components once into time
+//! signals per node height (one inverse FFT each), which fixes X = 0; here the sum is taken at
+//! each right-hand side instead, exactly in X: per component one sin/cos and the Hermite
+//! interpolation in s of its four tabulated values ([NL-3]'s G and [NL-5]'s G₁ with their
+//! s-derivatives) between the two nodes around the surface height s = η_X − q₃, η_X the
+//! elevation on the displaced axis. The interpolation in s is linear in the node values, so the
+//! components are summed per node and the interpolation applied once. Cost O(components) per
+//! right-hand side (docs: ~1 µs per 100 components), no memory beyond the tables.
+
+use super::{Ramp, WaveComponents};
+use crate::{Error, Result};
+
+/// The force of [`PlaneFroudeKrylov::eval`]: the elevation on the displaced axis and the FK
+/// force's two components (ramped).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlaneForce {
+    /// η_X = r(t) Σₙ aₙ cos(ψₙ − kₙ X cos β), m.
+    pub eta: f64,
+    /// F_z = r(t) Σₙ aₙ ρ g G(ωₙ, s) cos(ψₙ − kₙ X cos β) [NL-3], N.
+    pub heave: f64,
+    /// F_x = −r(t) cos β Σₙ aₙ ρ g G₁(ωₙ, s) sin(ψₙ − kₙ X cos β) [NL-5], N.
+    pub surge: f64,
+}
+
+/// The components and their tables on the node heights (module docs).
+#[derive(Debug, Clone)]
+pub struct PlaneFroudeKrylov {
+    /// ωₙ, rad/s.
+    omega: Vec<f64>,
+    /// θₙ, rad.
+    phase: Vec<f64>,
+    /// aₙ, m.
+    amplitude: Vec<f64>,
+    /// kₙ cos β, rad/m.
+    k_cos: Vec<f64>,
+    cos_beta: f64,
+    /// The node heights s_m, m, ascending (repeated where a table jumps or kinks).
+    heights: Vec<f64>,
+    /// Per component n, per node m: aₙ [ρ g G, ρ g dG/ds, ρ g G₁, ρ g dG₁/ds] at 4 (n M + m).
+    table: Vec<f64>,
+    ramp: Ramp,
+}
+
+/// The per-node sums of one interval: [ΣcG_m, ΣcG′_m, ΣsG₁_m, ΣsG₁′_m, the same at m + 1].
+type Sums = [f64; 8];
+
+impl PlaneFroudeKrylov {
+    /// The force of `components` with wave numbers `k` at heading `beta` (rad), from the
+    /// tables `values` (per component, per node of `heights`: [ρ g G, ρ g dG/ds, ρ g G₁,
+    /// ρ g dG₁/ds]); ramped by `ramp`. Errors: lengths that do not match, fewer than two
+    /// distinct node heights.
+    pub fn new(
+        components: &WaveComponents,
+        k: &[f64],
+        beta: f64,
+        heights: &[f64],
+        values: &[Vec<[f64; 4]>],
+        ramp: Ramp,
+    ) -> Result<PlaneFroudeKrylov> {
+        let n = components.len();
+        let m = heights.len();
+        if k.len() != n
+            || values.len() != n
+            || values.iter().any(|v| v.len() != m)
+            || m < 2
+            || heights[0] >= heights[m - 1]
+        {
+            return Err(Error::invalid(
+                "device.hull",
+                "the surge + heave Froude–Krylov tables do not match the wave components",
+            ));
+        }
+        let cos_beta = beta.cos();
+        let mut table = Vec::with_capacity(4 * n * m);
+        for (a, row) in components.amplitude.iter().zip(values) {
+            for v in row {
+                table.extend(v.iter().map(|g| a * g));
+            }
+        }
+        Ok(PlaneFroudeKrylov {
+            omega: components.omega.clone(),
+            phase: components.phase.clone(),
+            amplitude: components.amplitude.clone(),
+            k_cos: k.iter().map(|k| k * cos_beta).collect(),
+            cos_beta,
+            heights: heights.to_vec(),
+            table,
+            ramp,
+        })
+    }
+
+    /// The node heights, m.
+    pub fn heights(&self) -> &[f64] {
+        &self.heights
+    }
+
+    /// Number of wave components.
+    pub fn n_components(&self) -> usize {
+        self.omega.len()
+    }
+
+    /// The phase of component `n` on the axis at surge `x`: ψₙ(t) − kₙ x cos β [NL-8].
+    #[inline(always)]
+    fn phase_at(&self, n: usize, t: f64, x: f64) -> f64 {
+        self.omega[n] * t + self.phase[n] - self.k_cos[n] * x
+    }
+
+    /// η_X(t), m: the elevation on the axis displaced to surge `x` (ramped).
+    pub fn elevation(&self, t: f64, x: f64) -> f64 {
+        let mut e = 0.0;
+        for n in 0..self.omega.len() {
+            e += self.amplitude[n] * self.phase_at(n, t, x).cos();
+        }
+        self.ramp.factor(t) * e
+    }
+
+    /// dη_X/dt along the body's surge velocity `x_dot`, m/s: ∂η/∂t + ∂η/∂X Ẋ (the ramp's
+    /// rate included).
+    pub fn elevation_rate(&self, t: f64, x: f64, x_dot: f64) -> f64 {
+        let (mut e, mut d) = (0.0, 0.0);
+        for n in 0..self.omega.len() {
+            let (s, c) = self.phase_at(n, t, x).sin_cos();
+            let a = self.amplitude[n];
+            e += a * c;
+            d -= a * s * (self.omega[n] - self.k_cos[n] * x_dot);
+        }
+        self.ramp.factor(t) * d + self.ramp.rate(t) * e
+    }
+
+    /// η_X, F_z and F_x at time `t` for the body at surge `x` and heave `q3` (module docs),
+    /// ramped. `hint` is the node interval of the caller's last call (any value at the start):
+    /// the sums are taken for it in the same pass as η, and again only where the surface
+    /// height left it (the result does not depend on the hint beyond round-off of the order
+    /// of summation, which is the same either way). Allocation-free, O(components).
+    pub fn eval(&self, t: f64, x: f64, q3: f64, hint: &mut usize) -> PlaneForce {
+        let nodes = self.heights.len();
+        let m0 = (*hint).min(nodes - 2);
+        let (eta_u, mut sums) = self.sums(t, x, m0, true);
+        let r = self.ramp.factor(t);
+        let eta = r * eta_u;
+        let s = eta - q3;
+        let Some((m, u, len)) = super::excitation::locate_height(&self.heights, s) else {
+            // Below the keel: the hull is out of the water.
+            return PlaneForce {
+                eta,
+                ..PlaneForce::default()
+            };
+        };
+        if m != m0 {
+            sums = self.sums(t, x, m, false).1;
+            *hint = m;
+        }
+        let (u2, u3) = (u * u, u * u * u);
+        let w = [
+            2.0 * u3 - 3.0 * u2 + 1.0,
+            (u3 - 2.0 * u2 + u) * len,
+            -2.0 * u3 + 3.0 * u2,
+            (u3 - u2) * len,
+        ];
+        let heave = w[0] * sums[0] + w[1] * sums[1] + w[2] * sums[4] + w[3] * sums[5];
+        let surge = w[0] * sums[2] + w[1] * sums[3] + w[2] * sums[6] + w[3] * sums[7];
+        PlaneForce {
+            eta,
+            heave: r * heave,
+            surge: -r * self.cos_beta * surge,
+        }
+    }
+
+    /// Σₙ aₙ cos ψₙ,X (when `with_eta`, else 0) and the per-node sums of interval `m`
+    /// (unramped): Σₙ cos ψₙ,X × the heave columns and Σₙ sin ψₙ,X × the surge columns of
+    /// nodes m and m + 1.
+    #[inline(always)]
+    fn sums(&self, t: f64, x: f64, m: usize, with_eta: bool) -> (f64, Sums) {
+        let stride = 4 * self.heights.len();
+        let mut eta = 0.0;
+        let mut acc: Sums = [0.0; 8];
+        for n in 0..self.omega.len() {
+            let (s, c) = self.phase_at(n, t, x).sin_cos();
+            if with_eta {
+                eta += self.amplitude[n] * c;
+            }
+            let o = n * stride + 4 * m;
+            let v: &[f64; 8] = match self.table[o..o + 8].try_into() {
+                Ok(v) => v,
+                Err(_) => continue,
+            };
+            acc[0] += c * v[0];
+            acc[1] += c * v[1];
+            acc[2] += s * v[2];
+            acc[3] += s * v[3];
+            acc[4] += c * v[4];
+            acc[5] += c * v[5];
+            acc[6] += s * v[6];
+            acc[7] += s * v[7];
+        }
+        (eta, acc)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    #[allow(clippy::needless_range_loop)]
+    fn the_force_is_the_sum_of_each_components_interpolated_tables_at_the_shifted_phase() {
+        // Three components, three nodes with tables linear in s (Hermite reproduces them).
+        let c = WaveComponents {
+            omega: vec![0.5, 0.8, 1.3],
+            amplitude: vec![0.7, 1.1, 0.2],
+            phase: vec![0.1, 2.0, -1.0],
+        };
+        let k: Vec<f64> = c.omega.iter().map(|w| w * w / 9.81).collect();
+        let heights = [-6.0, 0.0, 3.0];
+        let line = |a: f64, b: f64, s: f64| [a + b * s, b];
+        let values: Vec<Vec<[f64; 4]>> = (0..3)
+            .map(|n| {
+                let (a, b) = (1e5 * (n + 1) as f64, 3e3 * n as f64);
+                heights
+                    .iter()
+                    .map(|&s| {
+                        let (g, g1) = (line(a, b, s), line(0.1 * a, -b, s));
+                        [g[0], g[1], g1[0], g1[1]]
+                    })
+                    .collect()
+            })
+            .collect();
+        let beta = 0.4_f64;
+        let ramp = Ramp { duration: 20.0 };
+        let fk = PlaneFroudeKrylov::new(&c, &k, beta, &heights, &values, ramp).unwrap();
+        for (t, x, q3) in [(5.0, 3.0, 0.2), (40.0, -7.9, -1.0), (63.0, 12.0, 2.5)] {
+            let r = ramp.factor(t);
+            let psi: Vec<f64> = (0..3)
+                .map(|n| c.omega[n] * t + c.phase[n] - k[n] * x * beta.cos())
+                .collect();
+            let eta: f64 = r * (0..3).map(|n| c.amplitude[n] * psi[n].cos()).sum::<f64>();
+            let s = eta - q3;
+            let (mut fz, mut fx) = (0.0, 0.0);
+            for n in 0..3 {
+                let (a, b) = (1e5 * (n + 1) as f64, 3e3 * n as f64);
+                fz += r * c.amplitude[n] * (a + b * s) * psi[n].cos();
+                fx -= r * beta.cos() * c.amplitude[n] * (0.1 * a - b * s) * psi[n].sin();
+            }
+            for start in [0, 1, 7] {
+                let mut hint = start;
+                let f = fk.eval(t, x, q3, &mut hint);
+                assert!((f.eta - eta).abs() < 1e-12, "t {t}");
+                assert!(
+                    (f.heave - fz).abs() < 1e-9 * 1e5,
+                    "t {t}: {} vs {fz}",
+                    f.heave
+                );
+                assert!(
+                    (f.surge - fx).abs() < 1e-9 * 1e5,
+                    "t {t}: {} vs {fx}",
+                    f.surge
+                );
+                assert!((fk.elevation(t, x) - eta).abs() < 1e-12);
+            }
+        }
+        // Out of the water (the surface below the keel): no force.
+        let f = fk.eval(30.0, 0.0, 20.0, &mut 0);
+        assert_eq!((f.heave, f.surge), (0.0, 0.0));
+    }
+
+    #[test]
+    fn the_elevation_rate_is_the_derivative_along_the_surge_motion() {
+        let c = WaveComponents {
+            omega: vec![0.6, 1.1],
+            amplitude: vec![1.0, 0.4],
+            phase: vec![0.3, 1.7],
+        };
+        let k: Vec<f64> = c.omega.iter().map(|w| w * w / 9.81).collect();
+        let values = vec![vec![[0.0; 4]; 2]; 2];
+        let ramp = Ramp { duration: 20.0 };
+        let fk = PlaneFroudeKrylov::new(&c, &k, 0.0, &[-1.0, 1.0], &values, ramp).unwrap();
+        let (x0, v) = (2.0, 1.3);
+        for t in [7.0, 31.0] {
+            let d = 1e-6;
+            let fd =
+                (fk.elevation(t + d, x0 + v * d) - fk.elevation(t - d, x0 - v * d)) / (2.0 * d);
+            let rate = fk.elevation_rate(t, x0, v);
+            assert!((fd - rate).abs() < 1e-7, "t {t}: {fd} vs {rate}");
+        }
+    }
+}
