@@ -1,7 +1,8 @@
 //! The planned-latching benchmark (issue 28): on the core case (1200 s, JONSWAP γ = 3.3,
 //! Hs = 2.26 m, Te = 8 s, seed 1, default tolerances, series off) the cost of the bound
 //! `latch_optimal` against 20 ordinary (threshold-latching) runs, target ≤ 1, and of
-//! predictive latching (AR, Kalman, perfect) against one threshold run, target ≤ 2×.
+//! predictive latching (AR, Kalman, perfect) against one threshold run, target ≤ 2×; then
+//! the same sea on the thesis PTO (threshold, AR, perfect, the bound).
 //!
 //! ```no_run
 //! wecstudy::bench::predictive::run().unwrap(); // prints the ratios and the load
@@ -42,9 +43,31 @@ fn load() -> String {
         .unwrap_or_else(|| "?".into())
 }
 
-/// Runs the benchmark and prints its figures (medians; the load before and after).
+/// Runs the benchmark and prints its figures (medians; the load before and after): the
+/// built-in buoy's ideal PTO with every predictor, then the thesis PTO (threshold, AR,
+/// perfect and the bound, whose polish pass starts from two plans on this PTO).
 pub fn run() -> anyhow::Result<()> {
-    let model = Model::load(&DeviceConfig::default())?;
+    let ideal = Model::load(&DeviceConfig::default())?;
+    case(
+        "predictive",
+        &ideal,
+        &[
+            PredictorKind::Ar,
+            PredictorKind::Kalman,
+            PredictorKind::Perfect,
+        ],
+    )?;
+    let device: DeviceConfig = toml::from_str("dofs = [\"heave\"]\n[pto]\nkind = \"thesis\"\n")?;
+    let thesis = Model::load(&device)?;
+    case(
+        "predictive, thesis PTO",
+        &thesis,
+        &[PredictorKind::Ar, PredictorKind::Perfect],
+    )
+}
+
+/// One model's figures, each line prefixed with `label`.
+fn case(label: &str, model: &Model, kinds: &[PredictorKind]) -> anyhow::Result<()> {
     let sea = SeaState::irregular(SpectrumShape::jonswap(3.3), 2.26, 8.0);
     let cfg = SimulationConfig {
         duration_s: 1200.0,
@@ -53,13 +76,9 @@ pub fn run() -> anyhow::Result<()> {
     };
     let comps = model.components(&sea, &cfg)?.components;
     let exc = Arc::new(model.excitation(&comps, &cfg)?);
-    println!("predictive: load before {}", load());
+    println!("{label}: load before {}", load());
     let mut runs = vec![("threshold [2.60]", Strategy::default())];
-    for kind in [
-        PredictorKind::Ar,
-        PredictorKind::Kalman,
-        PredictorKind::Perfect,
-    ] {
+    for &kind in kinds {
         let name = match kind {
             PredictorKind::Ar => "latch_predictive ar",
             PredictorKind::Kalman => "latch_predictive kalman",
@@ -93,7 +112,7 @@ pub fn run() -> anyhow::Result<()> {
     for _ in 0..ROUNDS {
         let mut base = f64::NAN;
         for (i, (_, s)) in runs.iter().enumerate() {
-            let (w, p) = time(&model, &exc, s, &cfg)?;
+            let (w, p) = time(model, &exc, s, &cfg)?;
             if i == 0 {
                 base = w;
             }
@@ -110,15 +129,15 @@ pub fn run() -> anyhow::Result<()> {
             _ => " (target ≤ 2×)".into(),
         };
         println!(
-            "predictive: {name:<25} {:>7.1} ms, {:>5.2}× a threshold run{target}, {:.2} kW",
+            "{label}: {name:<25} {:>7.1} ms, {:>5.2}× a threshold run{target}, {:.2} kW",
             w * 1e3,
             r,
             power[i] / 1e3
         );
     }
     println!(
-        "predictive: medians of {ROUNDS} interleaved rounds (ratio: to the same round's threshold run)"
+        "{label}: medians of {ROUNDS} interleaved rounds (ratio: to the same round's threshold run)"
     );
-    println!("predictive: load after {}", load());
+    println!("{label}: load after {}", load());
     Ok(())
 }

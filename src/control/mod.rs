@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::{Error, Result};
 
+pub mod kalman;
 pub mod plan_settings;
 pub mod predictive;
 pub mod predictor;

@@ -54,6 +54,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::kalman::{Covariance, steady_forecast};
 pub use super::plan_settings::{
     OPTIMAL_HORIZON_PERIODS, OPTIMAL_STEPS_PER_PERIOD, PREDICTIVE_HORIZON_PERIODS,
     PREDICTIVE_STEPS_PER_PERIOD, PlannerSettings, resolve, validate,
@@ -168,6 +169,8 @@ pub struct Planner {
     fit: Option<(ArModel, f64, f64)>,
     /// The sliding normal equations the AR model is fitted from.
     sliding: SlidingFit,
+    /// The Kalman filter's covariance and the record sample it has been carried to.
+    kalman: Option<(Covariance, usize)>,
     /// A recorded schedule to replay instead of planning (the bound's polish pass).
     replay: Option<Replay>,
     /// Number of releases planned.
@@ -183,9 +186,24 @@ fn matvec(phi: &[f64], x: &[f64], out: &mut [f64]) {
     }
 }
 
+/// aᵀb summed in order (as `Iterator::sum`, to the bit), four terms a loop: a stroke reads
+/// one such d-long product a step.
 #[inline]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(a, b)| a * b).sum()
+    let n = a.len().min(b.len());
+    let (ca, cb) = (a[..n].chunks_exact(4), b[..n].chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    let mut s = -0.0;
+    for (x, y) in ca.zip(cb) {
+        s += x[0] * y[0];
+        s += x[1] * y[1];
+        s += x[2] * y[2];
+        s += x[3] * y[3];
+    }
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
 }
 
 /// aᵀb over the shorter of the two in four running sums, whose additions do not wait on
@@ -338,6 +356,7 @@ impl Planner {
             end_s: f64::INFINITY,
             fit: None,
             sliding: SlidingFit::new(settings.order),
+            kalman: None,
             replay: None,
             decisions: 0,
         })
@@ -667,7 +686,17 @@ impl Planner {
         let fc = match &self.fit {
             None => vec![0.0; ahead],
             Some((ar, _, var)) => match s.predictor {
-                PredictorKind::Kalman => ar.kalman_forecast(&past, s.noise * var, ahead),
+                PredictorKind::Kalman => {
+                    // The covariance is carried along the record's grid, one step a sample
+                    // from the first fit's window on, with the model of the time.
+                    let (a, q, r) = (&ar.coefficients, ar.residual_variance, s.noise * var);
+                    let (cov, at) = self.kalman.get_or_insert_with(|| {
+                        (Covariance::broad(s.order, *var), available - window)
+                    });
+                    cov.advance(a, q, r, available.saturating_sub(*at));
+                    *at = (*at).max(available);
+                    steady_forecast(a, &cov.gain(a, q, r), &past, ahead)
+                }
                 _ => ar.forecast(&past, ahead),
             },
         };

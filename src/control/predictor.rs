@@ -15,8 +15,9 @@
 //! assert!((f[9] - truth).abs() < 1e-6);
 //! ```
 
-use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
+
+use super::kalman::Covariance;
 
 /// Where the predictive controller's forecast of the excitation comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -94,13 +95,9 @@ impl ArModel {
     /// through the measurements `measured` (oldest first) with measurement-noise variance
     /// `r`, from a broad prior (the measurements' mean square on every component), then
     /// propagated `steps` ahead without measurements. With r → 0 it is
-    /// [`ArModel::forecast`] of the measurements.
-    ///
-    /// O(p²) per measurement without allocation, by the companion form: with u = P a,
-    /// (F P Fᵀ)₀₀ = aᵀu, (F P Fᵀ)₀ₖ = u_{k−1} and (F P Fᵀ)ᵢₖ = P_{i−1,k−1} for i, k ≥ 1 (the
-    /// whole matrix moved by one row and one column: one shift of the row-major array by
-    /// p + 1), and the next u = P a summed row by row as the update forms P (tested against
-    /// the textbook filter on dense matrices).
+    /// [`ArModel::forecast`] of the measurements. O(p²) per measurement without allocation
+    /// ([`Covariance`]); the planner runs the steady-state filter instead
+    /// ([`super::kalman::steady_forecast`]).
     pub fn kalman_forecast(&self, measured: &[f64], r: f64, steps: usize) -> Vec<f64> {
         let p = self.order();
         let a = &self.coefficients;
@@ -108,54 +105,17 @@ impl ArModel {
         let mut x = vec![0.0; p];
         // A broad prior: the signal's own variance on every component.
         let var = measured.iter().map(|v| v * v).sum::<f64>() / measured.len().max(1) as f64;
-        let var = var.max(1e-300);
-        let mut pm = vec![0.0; p * p];
-        for i in 0..p {
-            pm[i * p + i] = var;
-        }
-        // u = P a of the prior.
-        let mut u: Vec<f64> = a.iter().map(|a| var * a).collect();
-        let mut row0 = vec![0.0; p];
+        let mut cov = Covariance::broad(p, var);
         let step = |x: &mut [f64]| {
             let x0: f64 = (0..p).map(|j| a[j] * x[j]).sum();
             x.copy_within(0..p - 1, 1);
             x[0] = x0;
         };
-        for &z in measured {
-            // predict
+        for (i, &z) in measured.iter().enumerate() {
             step(&mut x);
-            if p > 1 {
-                pm.copy_within(0..p * p - p - 1, p + 1);
-            }
-            pm[0] = a.iter().zip(&u).map(|(a, u)| a * u).sum::<f64>() + q;
-            for k in 1..p {
-                pm[k] = u[k - 1];
-                pm[k * p] = u[k - 1];
-            }
-            // update with z = x₀ + v; P symmetric, so P a = Σ_j a_j P_j.
-            let s = pm[0] + r;
-            u.fill(0.0);
-            if s > 0.0 {
-                row0.copy_from_slice(&pm[..p]);
-                let innov = z - x[0];
-                for ((row, xi), (r0i, aj)) in pm
-                    .chunks_exact_mut(p)
-                    .zip(x.iter_mut())
-                    .zip(row0.iter().zip(a))
-                {
-                    let g = r0i / s;
-                    *xi += g * innov;
-                    for ((v, r0), ui) in row.iter_mut().zip(&row0).zip(u.iter_mut()) {
-                        *v -= g * r0;
-                        *ui += aj * *v;
-                    }
-                }
-            } else {
-                for (row, aj) in pm.chunks_exact(p).zip(a) {
-                    for (ui, v) in u.iter_mut().zip(row) {
-                        *ui += aj * v;
-                    }
-                }
+            let innov = z - x[0];
+            for (xi, g) in x.iter_mut().zip(cov.step(a, q, r, i > 0)) {
+                *xi += g * innov;
             }
         }
         let mut out = Vec::with_capacity(steps);
@@ -220,26 +180,50 @@ impl NormalEquations {
         if p == 0 || self.rows == 0 {
             return None;
         }
-        let full = DMatrix::<f64>::from_fn(p, p, |i, j| {
-            if j <= i {
-                self.ata[i * p + j]
-            } else {
-                self.ata[j * p + i]
-            }
-        });
-        let energy: f64 = (0..p).map(|i| full[(i, i)]).sum::<f64>() / p as f64;
+        let ata = &self.ata;
+        let energy: f64 = (0..p).map(|i| ata[i * p + i]).sum::<f64>() / p as f64;
         if !(energy.is_finite() && energy > 0.0) {
             return None;
         }
-        let mut ridged = full.clone();
+        // Cholesky L Lᵀ of the ridged AᵀA (row-major lower triangle), by rows.
+        let ridge = 1e-9 * energy;
+        let mut l = vec![0.0; p * p];
         for i in 0..p {
-            ridged[(i, i)] += 1e-9 * energy;
+            for j in 0..=i {
+                let (li, lj) = (&l[i * p..i * p + j], &l[j * p..j * p + j]);
+                let s = ata[i * p + j] - li.iter().zip(lj).map(|(u, v)| u * v).sum::<f64>();
+                if i == j {
+                    let s = s + ridge;
+                    if !(s.is_finite() && s > 0.0) {
+                        return None;
+                    }
+                    l[i * p + i] = s.sqrt();
+                } else {
+                    l[i * p + j] = s / l[j * p + j];
+                }
+            }
         }
-        let atb = DVector::from_column_slice(&self.atb);
-        let a = ridged.cholesky()?.solve(&atb);
-        let ss = self.bb - 2.0 * a.dot(&atb) + a.dot(&(&full * &a));
+        // L y = Aᵀb, then Lᵀ a = y.
+        let mut a = self.atb.clone();
+        for i in 0..p {
+            let s: f64 = l[i * p..i * p + i].iter().zip(&a).map(|(u, v)| u * v).sum();
+            a[i] = (a[i] - s) / l[i * p + i];
+        }
+        for i in (0..p).rev() {
+            let s: f64 = (i + 1..p).map(|k| l[k * p + i] * a[k]).sum();
+            a[i] = (a[i] - s) / l[i * p + i];
+        }
+        // aᵀ AᵀA a from the lower triangle.
+        let mut quad = 0.0;
+        for i in 0..p {
+            let row = &ata[i * p..i * p + i];
+            let off: f64 = row.iter().zip(&a).map(|(u, v)| u * v).sum();
+            quad += a[i] * (ata[i * p + i] * a[i] + 2.0 * off);
+        }
+        let atb_a: f64 = a.iter().zip(&self.atb).map(|(u, v)| u * v).sum();
+        let ss = self.bb - 2.0 * atb_a + quad;
         Some(ArModel {
-            coefficients: a.iter().copied().collect(),
+            coefficients: a,
             residual_variance: ss.max(0.0) / self.rows as f64,
         })
     }
@@ -345,6 +329,7 @@ pub fn goodness_of_fit(forecast: &[f64], truth: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{DMatrix, DVector};
 
     #[test]
     fn an_ar_fit_recovers_a_known_ar2_process_and_kalman_without_noise_agrees() {

@@ -23,6 +23,7 @@ mod geometry;
 mod h5_writer;
 mod hydro;
 mod integrator;
+mod kalman_predictor;
 mod layers;
 mod multi_body;
 mod nemoh_aqwa;

@@ -13,7 +13,7 @@ use wecstudy::simulation::Model;
 use wecstudy::simulation::config::{DeviceConfig, SimulationConfig};
 use wecstudy::waves::{Normalisation, SeaState, Spectrum, SpectrumShape, WaveExcitation};
 
-fn model() -> Model {
+pub(crate) fn model() -> Model {
     Model::load(&DeviceConfig::default()).unwrap()
 }
 
@@ -173,7 +173,7 @@ fn in_long_regular_waves_the_bound_is_the_best_fixed_duration_latch() {
     regular_cases(&[(2.0, 10.0), (3.0, 12.0), (1.5, 11.0)]);
 }
 
-fn jonswap(gamma: f64) -> SpectrumShape {
+pub(crate) fn jonswap(gamma: f64) -> SpectrumShape {
     SpectrumShape::Jonswap {
         gamma,
         sigma_low: 0.07,
@@ -181,7 +181,7 @@ fn jonswap(gamma: f64) -> SpectrumShape {
     }
 }
 
-fn irregular(
+pub(crate) fn irregular(
     m: &Model,
     hs: f64,
     te: f64,
@@ -198,7 +198,7 @@ fn irregular(
     Arc::new(m.excitation(&comps, cfg).unwrap())
 }
 
-fn irregular_config(seed: u64) -> SimulationConfig {
+pub(crate) fn irregular_config(seed: u64) -> SimulationConfig {
     SimulationConfig {
         duration_s: 900.0,
         rtol: 5e-6,
@@ -305,7 +305,7 @@ fn the_bound_is_converged_in_its_grid_and_horizon() {
 }
 
 /// Heave excitation force of a record at t, N.
-fn heave_force(exc: &WaveExcitation, t: f64) -> f64 {
+pub(crate) fn heave_force(exc: &WaveExcitation, t: f64) -> f64 {
     let mut f = [0.0];
     exc.eval(t, &mut f);
     f[0]
