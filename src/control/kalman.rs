@@ -10,7 +10,7 @@
 //! use wecstudy::control::kalman::{Covariance, steady_forecast};
 //! use wecstudy::control::predictor::ArModel;
 //! // x_k = 2 cos(ωΔ) x_{k−1} − x_{k−2}: a sinusoid, predicted exactly once filtered.
-//! let (w, dt) = (0.7, 0.5);
+//! let (w, dt) = (0.7f64, 0.5f64);
 //! let ar = ArModel { coefficients: vec![2.0 * (w * dt).cos(), -1.0], residual_variance: 1e-6 };
 //! let mut cov = Covariance::broad(2, 0.5);
 //! cov.advance(&ar.coefficients, 1e-6, 1e-9, 200);
