@@ -172,38 +172,16 @@ pub fn steady_forecast(a: &[f64], gain: &[f64], measured: &[f64], steps: usize) 
 mod tests {
     use super::*;
     use crate::control::predictor::ArModel;
+    use crate::control::predictor::tests::companion;
     use nalgebra::{DMatrix, DVector};
 
     /// A two-peaked sea-like signal sampled at T/12 with a little noise, and AR(12) models
     /// fitted on two of its windows (the planner's order).
     fn signal() -> (Vec<f64>, ArModel, ArModel) {
-        let mut s: u64 = 99;
-        let x: Vec<f64> = (0..900)
-            .map(|k| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                let e = ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
-                let t = k as f64 * 0.6667;
-                1e5 * ((0.785 * t).sin() + 0.5 * (0.93 * t + 1.0).sin() + 0.3 * (0.6 * t).cos())
-                    + 2e3 * e
-            })
-            .collect();
+        let x = crate::control::predictor::tests::sea_like_signal();
         let a = ArModel::fit(&x[..600], 12).unwrap();
         let b = ArModel::fit(&x[200..800], 12).unwrap();
         (x, a, b)
-    }
-
-    fn companion(ar: &ArModel) -> DMatrix<f64> {
-        let p = ar.order();
-        let mut f = DMatrix::<f64>::zeros(p, p);
-        for j in 0..p {
-            f[(0, j)] = ar.coefficients[j];
-        }
-        for i in 1..p {
-            f[(i, i - 1)] = 1.0;
-        }
-        f
     }
 
     /// The textbook step on dense matrices: P⁻ = F P Fᵀ + Q, K = P⁻ Hᵀ / (H P⁻ Hᵀ + r),

@@ -327,7 +327,7 @@ pub fn goodness_of_fit(forecast: &[f64], truth: &[f64]) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use nalgebra::{DMatrix, DVector};
 
@@ -366,9 +366,9 @@ mod tests {
         assert_eq!(goodness_of_fit(&[1.0, 2.0], &[1.0, 2.0]), 1.0);
     }
 
-    /// The textbook Kalman filter on dense matrices (F P Fᵀ + Q, K = P Hᵀ / (H P Hᵀ + r),
-    /// P ← (I − K H) P), the reference for the companion-form shortcuts.
-    fn dense_kalman(ar: &ArModel, measured: &[f64], r: f64, steps: usize) -> Vec<f64> {
+    /// The AR model's companion matrix F (first row the coefficients, ones below the diagonal),
+    /// dense (the Kalman tests' too).
+    pub(crate) fn companion(ar: &ArModel) -> DMatrix<f64> {
         let p = ar.order();
         let mut f = DMatrix::<f64>::zeros(p, p);
         for j in 0..p {
@@ -377,6 +377,14 @@ mod tests {
         for i in 1..p {
             f[(i, i - 1)] = 1.0;
         }
+        f
+    }
+
+    /// The textbook Kalman filter on dense matrices (F P Fᵀ + Q, K = P Hᵀ / (H P Hᵀ + r),
+    /// P ← (I − K H) P), the reference for the companion-form shortcuts.
+    fn dense_kalman(ar: &ArModel, measured: &[f64], r: f64, steps: usize) -> Vec<f64> {
+        let p = ar.order();
+        let f = companion(ar);
         let mut qm = DMatrix::<f64>::zeros(p, p);
         qm[(0, 0)] = ar.residual_variance;
         let var = measured.iter().map(|v| v * v).sum::<f64>() / measured.len() as f64;
@@ -399,11 +407,11 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn the_companion_form_kalman_filter_forecasts_as_the_textbook_filter() {
-        // A two-peaked sea-like signal with a little noise, AR(12) on it as the planner fits.
+    /// A two-peaked sea-like signal sampled at T/12 (900 samples) with a little noise, as the
+    /// planner's AR(12) fits (the Kalman tests' too).
+    pub(crate) fn sea_like_signal() -> Vec<f64> {
         let mut s: u64 = 99;
-        let x: Vec<f64> = (0..900)
+        (0..900)
             .map(|k| {
                 s = s
                     .wrapping_mul(6364136223846793005)
@@ -413,7 +421,12 @@ mod tests {
                 1e5 * ((0.785 * t).sin() + 0.5 * (0.93 * t + 1.0).sin() + 0.3 * (0.6 * t).cos())
                     + 2e3 * e
             })
-            .collect();
+            .collect()
+    }
+
+    #[test]
+    fn the_companion_form_kalman_filter_forecasts_as_the_textbook_filter() {
+        let x = sea_like_signal();
         let ar = ArModel::fit(&x[..600], 12).unwrap();
         let ms = x[..600].iter().map(|v| v * v).sum::<f64>() / 600.0;
         for (tail, noise) in [(48, 1e-3), (400, 1e-3), (48, 1e-1), (48, 1e-6)] {
