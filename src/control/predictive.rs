@@ -173,6 +173,8 @@ pub struct Planner {
     kalman: Option<(Covariance, usize)>,
     /// A recorded schedule to replay instead of planning (the bound's polish pass).
     replay: Option<Replay>,
+    /// The hold search's coarse stride, in grid steps ([`Planner::with_coarse_stride`]).
+    stride: usize,
     /// Number of releases planned.
     pub decisions: usize,
 }
@@ -358,6 +360,7 @@ impl Planner {
             sliding: SlidingFit::new(settings.order),
             kalman: None,
             replay: None,
+            stride: 1,
             decisions: 0,
         })
     }
@@ -366,6 +369,16 @@ impl Planner {
     /// the end of the record).
     pub fn with_end(mut self, end_s: f64) -> Planner {
         self.end_s = end_s;
+        self
+    }
+
+    /// The same planner searching its holds coarse to fine: the value of every `stride`-th
+    /// hold, then of every hold within `stride` of the best of those (1: every hold, the
+    /// default). The value of a hold is smooth in it on a fine grid (the linear model's
+    /// strokes), so the coarse pass finds the peak and the fine one places it; the search
+    /// costs about n/stride + 2 stride values instead of n.
+    pub fn with_coarse_stride(mut self, stride: usize) -> Planner {
+        self.stride = stride.max(1);
         self
     }
 
@@ -422,13 +435,30 @@ impl Planner {
             }
         }
         let terminal = n == self.steps;
-        for j in 0..n {
+        let stride = self.stride;
+        if stride > 1 {
+            self.values[..n].fill(f64::NEG_INFINITY);
+        }
+        for j in (0..n).step_by(stride) {
             self.values[j] = self.value_of(j as f64, n, terminal);
         }
         let (mut best, mut bv) = (0, f64::NEG_INFINITY);
         for (j, &v) in self.values[..n].iter().enumerate() {
             if v > bv {
                 (best, bv) = (j, v);
+            }
+        }
+        if stride > 1 {
+            // The fine pass: every hold between the best coarse one's neighbours.
+            let lo = best.saturating_sub(stride - 1);
+            let hi = (best + stride).min(n);
+            for j in lo..hi {
+                if j % stride != 0 {
+                    self.values[j] = self.value_of(j as f64, n, terminal);
+                    if self.values[j] > bv {
+                        (best, bv) = (j, self.values[j]);
+                    }
+                }
             }
         }
         let mut frac = 0.0;

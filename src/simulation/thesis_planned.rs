@@ -47,8 +47,11 @@
 //! −1.69 % at (2.26 m, 8 s), −3.62 % at (2 m, 7 s). Not the model: with the same flywheel
 //! share ½ the releases planned on T/128 land within 20 ms of the best duration, and perfect
 //! prediction is then within 0.3 % of the bound in every regular wave tested
-//! (docs/predictive-latching.md). A plan costs about the square of its steps: a
-//! perfect-prediction run went from 1.1× to 1.95× a threshold run.
+//! (docs/predictive-latching.md). A full search costs about the square of its steps (a
+//! perfect-prediction run went from 1.1× to 2.7× a threshold run), so the holds are searched
+//! coarse to fine ([`Planner::with_coarse_stride`]): every fourth (the T/32 grid's) first,
+//! then every one within four steps of the best, with the T/128 grid's strokes; the same
+//! releases in the regular waves tested, at 1.6–1.8× a threshold run.
 //!
 //! # The bound
 //! `latch_optimal` on the thesis PTO runs the bound's starts on the true system and polishes
@@ -202,13 +205,19 @@ pub(crate) fn run(
     let mu_damp = if damping_mode { ctl.damping() } else { 0.0 };
     let planner = match ctl.planner_settings() {
         Some(mut s) => {
-            if matches!(ctl.strategy(), Strategy::LatchPredictive { .. }) {
+            let predictive = matches!(ctl.strategy(), Strategy::LatchPredictive { .. });
+            if predictive {
                 s.dt_s *= PREDICTIVE_STEPS_PER_PERIOD / STEPS_PER_PERIOD;
             }
             let lin = linear_heave(dev, matches!(ctl.strategy(), Strategy::LatchOptimal { .. }))?;
             // No work after the averaging window counts: the planner's horizon ends there.
             let end = super::averaging_window(sim, info.regular_period)?.1;
-            let p = Planner::new(&lin, s)?.with_end(end);
+            let mut p = Planner::new(&lin, s)?.with_end(end);
+            if predictive {
+                // The holds searched on the ideal PTO's grid first, then finely about the
+                // best (module docs, "The planning grid").
+                p = p.with_coarse_stride((STEPS_PER_PERIOD / PREDICTIVE_STEPS_PER_PERIOD) as usize);
+            }
             Some(match replay {
                 Some(r) => p.with_replay(r),
                 None => p,
