@@ -59,7 +59,7 @@ fn the_study_page_opens_with_its_summary_and_a_cells_records_show_their_bounds()
     );
     let rows = tab.wait(
         "!document.querySelector('#cell-detail').hidden && document.querySelector('#cell-detail td.falnes') && \
-         [...document.querySelectorAll('#cell-detail tr')].slice(1).map(tr => [tr.cells[10].textContent, tr.querySelector('.falnes').textContent, tr.querySelector('.stroke').textContent])",
+         [...document.querySelectorAll('#cell-detail tr')].slice(1).map(tr => [tr.querySelector('.pmech').textContent, tr.querySelector('.falnes').textContent, tr.querySelector('.stroke').textContent])",
         20,
         "no records",
         "document.querySelector('#cell-detail').outerHTML.slice(0, 300)",
