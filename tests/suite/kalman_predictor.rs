@@ -69,19 +69,36 @@ fn the_kalman_forecast_predicts_the_record_as_well_as_the_filter_it_replaced() {
     }
 }
 
+/// The carried-covariance filter absorbs what the per-latch filter it replaced did (its mean
+/// powers on these records, measured on that filter: 8.367, 49.041, 160.758 kW; the change
+/// moves them by 0.08 % at most), and no more than perfect prediction (+0.5 %, the suite's
+/// tolerance between planned strategies).
 #[test]
-fn kalman_mean_power_on_the_suites_records() {
+fn kalman_prediction_absorbs_what_the_per_latch_filter_did_and_no_more_than_perfect() {
     let m = model();
-    for (hs, te, seed) in [(1.0, 6.0, 1), (2.0, 8.0, 2), (3.5, 10.0, 3)] {
+    let before = [8.367e3, 49.041e3, 160.758e3];
+    for ((hs, te, seed), old) in [(1.0, 6.0, 1), (2.0, 8.0, 2), (3.5, 10.0, 3)]
+        .into_iter()
+        .zip(before)
+    {
         let cfg = irregular_config(seed);
         let exc = irregular(&m, hs, te, 3.3, &cfg);
         let at = (hs, te, None);
-        let ar = power(&m, &exc, at, &predictive(PredictorKind::Ar), &cfg);
         let k = power(&m, &exc, at, &predictive(PredictorKind::Kalman), &cfg);
-        println!(
-            "Hs {hs} Te {te} seed {seed}: AR {:.3} kW, Kalman {:.3} kW",
-            ar / 1e3,
-            k / 1e3
+        let p = power(&m, &exc, at, &predictive(PredictorKind::Perfect), &cfg);
+        eprintln!(
+            "Hs {hs} Te {te} seed {seed}: Kalman {:.3} kW (per-latch filter {:.3}), perfect {:.3} kW",
+            k / 1e3,
+            old / 1e3,
+            p / 1e3
+        );
+        assert!(
+            (k / old - 1.0).abs() < 2e-3,
+            "Hs {hs} Te {te}: Kalman {k} W against the per-latch filter's {old} W"
+        );
+        assert!(
+            k <= 1.005 * p,
+            "Hs {hs} Te {te}: Kalman {k} W above perfect {p} W"
         );
     }
 }
