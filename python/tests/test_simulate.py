@@ -105,9 +105,9 @@ def test_the_engine_runs_with_the_gil_released(tmp_path):
     import time
 
     study = tmp_path / "design.toml"
-    # A long record with small steps: the run lasts well over a second by construction.
+    # A long record with small steps (1.2 million of them): about a second on a fast machine.
     study.write_text(DESIGN_WAVE.replace("duration_s = 300.0",
-                                         "duration_s = 600.0\nmax_step_s = 0.002"))
+                                         "duration_s = 600.0\nmax_step_s = 0.0005"))
     done = threading.Event()
     t = threading.Thread(target=lambda: (wecstudy.simulate(
         study, sea={"height": 2.26, "period": 8.0}), done.set()))
@@ -120,5 +120,7 @@ def test_the_engine_runs_with_the_gil_released(tmp_path):
     t.join()
     elapsed = time.perf_counter() - t0
     assert done.is_set()
-    # Held for the run, the GIL would stop this loop for all of it: it ran through it.
-    assert elapsed > 0.3 and ticks > 50, (elapsed, ticks)
+    # Held for the run, the GIL would stop this loop for all of it (a tick or two before the
+    # run enters Rust, none during it): it ran through it. No bound on the elapsed time,
+    # which depends on the machine; a run too short to show the release fails this too.
+    assert ticks > 50, (elapsed, ticks)
