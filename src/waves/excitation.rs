@@ -103,9 +103,9 @@ pub trait FroudeKrylovTransfer {
     fn has_surge(&self) -> bool {
         false
     }
-    /// The surge force per metre of amplitude, waves along x, at every node and its
-    /// derivative in s, [ρ g G₁(s₀), ρ g G₁′(s₀), …] (docs/nonlinear-hydrostatics.md [NL-5],
-    /// [NL-7]), into `out` (length 2 × nodes); left as it is without a surge table.
+    /// The surge force and the slope term per metre of amplitude, waves along x, at every
+    /// node with their s-derivatives, [ρ g G₁, ρ g G₁′, ρ g H, ρ g H′ at s₀, …] (docs/
+    /// nonlinear-hydrostatics.md [NL-5], [NL-7], [NL-11]), into `out` (4 × nodes); left as it is.
     fn surge_node_values(&self, _omega: f64, _out: &mut [f64]) {}
     /// ρ g G₁(ω, 0), N/m: the linear FK surge force on the mean wetted surface is i cos β
     /// times it per metre of amplitude [NL-6] (0 without a surge table).
@@ -233,7 +233,10 @@ impl WaveExcitation {
         // carry them with |h00| + |h01| = 1 and (|h10| + |h11|)/Δt ≤ 1/4.
         let rel_bound = (w_max * dt).powi(4) / 384.0 + eps * (1.0 + 0.25 * w_max * dt);
         let (froude_krylov, plane) = match (transfer, heave, surge) {
-            (Some(t), Some(_), Some(_)) => (None, Some(plane_tables(components, t, hydro, ramp)?)),
+            (Some(t), Some(_), Some(_)) => (
+                None,
+                Some(super::fk_surge::plane_tables(components, t, hydro, ramp)?),
+            ),
             (Some(t), Some(h), None) => (Some(fk_signals(components, t, h, dt, n_points)?), None),
             _ => (None, None),
         };
@@ -647,43 +650,6 @@ impl HeightIndex {
         let u = ((s - lo) / len).min(1.0);
         Some((m, u, len))
     }
-}
-
-/// The surge + heave tables of `components` from `transfer` (both tables per component and
-/// node, [`super::fk_surge::PlaneFroudeKrylov::new`]) at the data's heading and depth.
-fn plane_tables(
-    components: &WaveComponents,
-    transfer: &dyn FroudeKrylovTransfer,
-    hydro: &HydroData,
-    ramp: Ramp,
-) -> Result<super::fk_surge::PlaneFroudeKrylov> {
-    let m = transfer.heights().len();
-    let (mut heave, mut surge) = (vec![0.0; 2 * m], vec![0.0; 2 * m]);
-    let mut values = Vec::with_capacity(components.len());
-    let mut k = Vec::with_capacity(components.len());
-    for &w in &components.omega {
-        transfer.node_values(w, &mut heave);
-        transfer.surge_node_values(w, &mut surge);
-        values.push(
-            (0..m)
-                .map(|j| {
-                    [
-                        heave[2 * j],
-                        heave[2 * j + 1],
-                        surge[2 * j],
-                        surge[2 * j + 1],
-                    ]
-                })
-                .collect(),
-        );
-        k.push(crate::hydro::dispersion::wave_number(
-            w,
-            hydro.g,
-            hydro.depth,
-        ));
-    }
-    let beta = hydro.heading_deg.to_radians();
-    super::fk_surge::PlaneFroudeKrylov::new(components, &k, beta, transfer.heights(), &values, ramp)
 }
 
 /// One signal Σₙ cₙ e^{iωₙ t} and its derivative on the grid, [F, F'] per point [3.5].

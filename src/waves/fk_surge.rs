@@ -6,12 +6,13 @@
 //! use wecstudy::waves::{Ramp, WaveComponents};
 //! use wecstudy::waves::fk_surge::PlaneFroudeKrylov;
 //! # fn main() -> wecstudy::Result<()> {
-//! // One component, a 1 m³ "hull" whose tables are constant in s (two nodes, no slope).
+//! // One component, a "hull" whose tables are constant in s (two nodes, no slope in s).
 //! let c = WaveComponents { omega: vec![0.8], amplitude: vec![1.5], phase: vec![0.3] };
 //! let k = 0.8_f64 * 0.8 / 9.81;
 //! let nodes = [-6.0, 3.0];
-//! // Per component and node: [ρ g G, ρ g dG/ds, ρ g G₁, ρ g dG₁/ds].
-//! let values = vec![vec![[2.0e5, 0.0, 1.0e4, 0.0], [2.0e5, 0.0, 1.0e4, 0.0]]];
+//! // Per component and node: [ρ g G, ρ g dG/ds, ρ g G₁, ρ g dG₁/ds, ρ g H, ρ g dH/ds].
+//! let row = [2.0e5, 0.0, 1.0e4, 0.0, 8.0e3, 0.0];
+//! let values = vec![vec![row, row]];
 //! let fk = PlaneFroudeKrylov::new(&c, &[k], 0.0, &nodes, &values, Ramp { duration: 0.0 })?;
 //! let (t, x) = (12.0, 7.9);
 //! let psi = 0.8 * t + 0.3 - k * x;
@@ -19,7 +20,9 @@
 //! let f = fk.eval(t, x, 0.0, &mut hint);
 //! assert!((f.eta - 1.5 * psi.cos()).abs() < 1e-12);
 //! assert!((f.heave - 1.5 * 2.0e5 * psi.cos()).abs() < 1e-6);
-//! assert!((f.surge + 1.5 * 1.0e4 * psi.sin()).abs() < 1e-6);
+//! // [NL-10] and the slope term [NL-11]: η_x = a k sin ψ times a H cos ψ.
+//! let slope = 1.5 * k * psi.sin() * 1.5 * 8.0e3 * psi.cos();
+//! assert!((f.surge + 1.5 * 1.0e4 * psi.sin() - slope).abs() < 1e-6);
 //! # Ok(()) }
 //! ```
 //!
@@ -28,13 +31,19 @@
 //! phase, ψₙ − kₙ X cos β [NL-8]. The heave-only record sums the components once into time
 //! signals per node height (one inverse FFT each), which fixes X = 0; here the sum is taken at
 //! each right-hand side instead, exactly in X: per component one sin/cos and the Hermite
-//! interpolation in s of its four tabulated values ([NL-3]'s G and [NL-5]'s G₁ with their
-//! s-derivatives) between the two nodes around the surface height s = η_X − q₃, η_X the
-//! elevation on the displaced axis. The interpolation in s is linear in the node values, so the
-//! components are summed per node and the interpolation applied once. Cost O(components) per
-//! right-hand side (docs: ~1 µs per 100 components), no memory beyond the tables.
+//! interpolation in s of its six tabulated values ([NL-3]'s G, [NL-5]'s G₁ and [NL-11]'s H
+//! with their s-derivatives) between the two nodes around the surface height s = η_X − q₃,
+//! η_X the elevation on the displaced axis. The interpolation in s is linear in the node
+//! values, so the components are summed per node and the interpolation applied once. The
+//! surface slope on the axis, η_x = Σ aₘ kₘ cos β sin ψₘ,X, comes out of the same pass and
+//! multiplies the slope table's sum [NL-11]: the pressure stretched to the local surface
+//! rather than the axis's. Cost O(components) per right-hand side (docs: ~1 µs per 100
+//! components), no memory beyond the tables.
 
+use super::excitation::FroudeKrylovTransfer;
 use super::{Ramp, WaveComponents};
+use crate::hydro::HydroData;
+use crate::hydro::dispersion::wave_number;
 use crate::{Error, Result};
 
 /// The force of [`PlaneFroudeKrylov::eval`]: the elevation on the displaced axis and the FK
@@ -45,7 +54,8 @@ pub struct PlaneForce {
     pub eta: f64,
     /// F_z = r(t) Σₙ aₙ ρ g G(ωₙ, s) cos(ψₙ − kₙ X cos β) [NL-3], N.
     pub heave: f64,
-    /// F_x = −r(t) cos β Σₙ aₙ ρ g G₁(ωₙ, s) sin(ψₙ − kₙ X cos β) [NL-5], N.
+    /// F_x = −r(t) cos β Σₙ aₙ ρ g G₁(ωₙ, s) sin ψₙ,X [NL-5]
+    /// + r(t)² η_x Σₙ aₙ ρ g H(ωₙ, s) cos ψₙ,X [NL-11], ψₙ,X = ψₙ − kₙ X cos β, N.
     pub surge: f64,
 }
 
@@ -63,25 +73,32 @@ pub struct PlaneFroudeKrylov {
     cos_beta: f64,
     /// The node heights s_m, m, ascending (repeated where a table jumps or kinks).
     heights: Vec<f64>,
-    /// Per component n, per node m: aₙ [ρ g G, ρ g dG/ds, ρ g G₁, ρ g dG₁/ds] at 4 (n M + m).
+    /// aₙ kₙ cos β, 1: the amplitude of component n's surface slope along x.
+    slope: Vec<f64>,
+    /// Per component n, per node m: aₙ [ρ g G, ρ g dG/ds, ρ g G₁, ρ g dG₁/ds, ρ g H,
+    /// ρ g dH/ds] at 6 (n M + m).
     table: Vec<f64>,
     ramp: Ramp,
 }
 
-/// The per-node sums of one interval: [ΣcG_m, ΣcG′_m, ΣsG₁_m, ΣsG₁′_m, the same at m + 1].
-type Sums = [f64; 8];
+/// Columns per node of the table.
+const COLUMNS: usize = 6;
+
+/// The per-node sums of one interval: [ΣcG_m, ΣcG′_m, ΣsG₁_m, ΣsG₁′_m, ΣcH_m, ΣcH′_m, the
+/// same at m + 1].
+type Sums = [f64; 2 * COLUMNS];
 
 impl PlaneFroudeKrylov {
     /// The force of `components` with wave numbers `k` at heading `beta` (rad), from the
     /// tables `values` (per component, per node of `heights`: [ρ g G, ρ g dG/ds, ρ g G₁,
-    /// ρ g dG₁/ds]); ramped by `ramp`. Errors: lengths that do not match, fewer than two
-    /// distinct node heights.
+    /// ρ g dG₁/ds, ρ g H, ρ g dH/ds]); ramped by `ramp`. Errors: lengths that do not match,
+    /// fewer than two distinct node heights.
     pub fn new(
         components: &WaveComponents,
         k: &[f64],
         beta: f64,
         heights: &[f64],
-        values: &[Vec<[f64; 4]>],
+        values: &[Vec<[f64; COLUMNS]>],
         ramp: Ramp,
     ) -> Result<PlaneFroudeKrylov> {
         let n = components.len();
@@ -98,7 +115,7 @@ impl PlaneFroudeKrylov {
             ));
         }
         let cos_beta = beta.cos();
-        let mut table = Vec::with_capacity(4 * n * m);
+        let mut table = Vec::with_capacity(COLUMNS * n * m);
         for (a, row) in components.amplitude.iter().zip(values) {
             for v in row {
                 table.extend(v.iter().map(|g| a * g));
@@ -109,6 +126,12 @@ impl PlaneFroudeKrylov {
             phase: components.phase.clone(),
             amplitude: components.amplitude.clone(),
             k_cos: k.iter().map(|k| k * cos_beta).collect(),
+            slope: components
+                .amplitude
+                .iter()
+                .zip(k)
+                .map(|(a, k)| a * k * cos_beta)
+                .collect(),
             cos_beta,
             heights: heights.to_vec(),
             table,
@@ -162,7 +185,7 @@ impl PlaneFroudeKrylov {
     pub fn eval(&self, t: f64, x: f64, q3: f64, hint: &mut usize) -> PlaneForce {
         let nodes = self.heights.len();
         let m0 = (*hint).min(nodes - 2);
-        let (eta_u, mut sums) = self.sums(t, x, m0, true);
+        let (eta_u, slope_u, mut sums) = self.sums(t, x, m0, true);
         let r = self.ramp.factor(t);
         let eta = r * eta_u;
         let s = eta - q3;
@@ -174,7 +197,7 @@ impl PlaneFroudeKrylov {
             };
         };
         if m != m0 {
-            sums = self.sums(t, x, m, false).1;
+            sums = self.sums(t, x, m, false).2;
             *hint = m;
         }
         let (u2, u3) = (u * u, u * u * u);
@@ -184,44 +207,81 @@ impl PlaneFroudeKrylov {
             -2.0 * u3 + 3.0 * u2,
             (u3 - u2) * len,
         ];
-        let heave = w[0] * sums[0] + w[1] * sums[1] + w[2] * sums[4] + w[3] * sums[5];
-        let surge = w[0] * sums[2] + w[1] * sums[3] + w[2] * sums[6] + w[3] * sums[7];
+        let at = |c: usize| {
+            w[0] * sums[c]
+                + w[1] * sums[c + 1]
+                + w[2] * sums[c + COLUMNS]
+                + w[3] * sums[c + 1 + COLUMNS]
+        };
+        let (heave, surge, slope) = (at(0), at(2), at(4));
         PlaneForce {
             eta,
             heave: r * heave,
-            surge: -r * self.cos_beta * surge,
+            // [NL-10] + [NL-11]: the slope and the pressure each carry the ramp.
+            surge: -r * self.cos_beta * surge + r * r * slope_u * slope,
         }
     }
 
-    /// Σₙ aₙ cos ψₙ,X (when `with_eta`, else 0) and the per-node sums of interval `m`
-    /// (unramped): Σₙ cos ψₙ,X × the heave columns and Σₙ sin ψₙ,X × the surge columns of
-    /// nodes m and m + 1.
+    /// Σₙ aₙ cos ψₙ,X and Σₙ aₙ kₙ cos β sin ψₙ,X (when `with_eta`, else 0) and the
+    /// per-node sums of interval `m` (unramped): Σₙ cos ψₙ,X × the heave and slope columns
+    /// and Σₙ sin ψₙ,X × the surge columns of nodes m and m + 1.
     #[inline(always)]
-    fn sums(&self, t: f64, x: f64, m: usize, with_eta: bool) -> (f64, Sums) {
-        let stride = 4 * self.heights.len();
-        let mut eta = 0.0;
-        let mut acc: Sums = [0.0; 8];
+    fn sums(&self, t: f64, x: f64, m: usize, with_eta: bool) -> (f64, f64, Sums) {
+        let stride = COLUMNS * self.heights.len();
+        let (mut eta, mut slope) = (0.0, 0.0);
+        let mut acc: Sums = [0.0; 2 * COLUMNS];
         for n in 0..self.omega.len() {
             let (s, c) = self.phase_at(n, t, x).sin_cos();
             if with_eta {
                 eta += self.amplitude[n] * c;
+                slope += self.slope[n] * s;
             }
-            let o = n * stride + 4 * m;
-            let v: &[f64; 8] = match self.table[o..o + 8].try_into() {
+            let o = n * stride + COLUMNS * m;
+            let v: &[f64; 2 * COLUMNS] = match self.table[o..o + 2 * COLUMNS].try_into() {
                 Ok(v) => v,
                 Err(_) => continue,
             };
-            acc[0] += c * v[0];
-            acc[1] += c * v[1];
-            acc[2] += s * v[2];
-            acc[3] += s * v[3];
-            acc[4] += c * v[4];
-            acc[5] += c * v[5];
-            acc[6] += s * v[6];
-            acc[7] += s * v[7];
+            for j in [0, COLUMNS] {
+                acc[j] += c * v[j];
+                acc[j + 1] += c * v[j + 1];
+                acc[j + 2] += s * v[j + 2];
+                acc[j + 3] += s * v[j + 3];
+                acc[j + 4] += c * v[j + 4];
+                acc[j + 5] += c * v[j + 5];
+            }
         }
-        (eta, acc)
+        (eta, slope, acc)
     }
+}
+
+/// The surge + heave tables of `components` from `transfer` (the heave, surge and slope
+/// tables per component and node, [`PlaneFroudeKrylov::new`]) at `hydro`'s heading and
+/// depth.
+pub(super) fn plane_tables(
+    components: &WaveComponents,
+    transfer: &dyn FroudeKrylovTransfer,
+    hydro: &HydroData,
+    ramp: Ramp,
+) -> Result<PlaneFroudeKrylov> {
+    let m = transfer.heights().len();
+    let (mut heave, mut surge) = (vec![0.0; 2 * m], vec![0.0; 4 * m]);
+    let mut values = Vec::with_capacity(components.len());
+    let mut k = Vec::with_capacity(components.len());
+    for &w in &components.omega {
+        transfer.node_values(w, &mut heave);
+        transfer.surge_node_values(w, &mut surge);
+        values.push(
+            (0..m)
+                .map(|j| {
+                    let (h, s) = (&heave[2 * j..2 * j + 2], &surge[4 * j..4 * j + 4]);
+                    [h[0], h[1], s[0], s[1], s[2], s[3]]
+                })
+                .collect(),
+        );
+        k.push(wave_number(w, hydro.g, hydro.depth));
+    }
+    let beta = hydro.heading_deg.to_radians();
+    PlaneFroudeKrylov::new(components, &k, beta, transfer.heights(), &values, ramp)
 }
 
 #[cfg(test)]
@@ -230,7 +290,8 @@ mod tests {
 
     #[test]
     #[allow(clippy::needless_range_loop)]
-    fn the_force_is_the_sum_of_each_components_interpolated_tables_at_the_shifted_phase() {
+    fn the_force_is_the_sum_of_each_components_interpolated_tables_at_the_shifted_phase_with_the_slope_term()
+     {
         // Three components, three nodes with tables linear in s (Hermite reproduces them).
         let c = WaveComponents {
             omega: vec![0.5, 0.8, 1.3],
@@ -240,14 +301,15 @@ mod tests {
         let k: Vec<f64> = c.omega.iter().map(|w| w * w / 9.81).collect();
         let heights = [-6.0, 0.0, 3.0];
         let line = |a: f64, b: f64, s: f64| [a + b * s, b];
-        let values: Vec<Vec<[f64; 4]>> = (0..3)
+        let values: Vec<Vec<[f64; 6]>> = (0..3)
             .map(|n| {
                 let (a, b) = (1e5 * (n + 1) as f64, 3e3 * n as f64);
                 heights
                     .iter()
                     .map(|&s| {
                         let (g, g1) = (line(a, b, s), line(0.1 * a, -b, s));
-                        [g[0], g[1], g1[0], g1[1]]
+                        let h = line(0.05 * a, 0.5 * b, s);
+                        [g[0], g[1], g1[0], g1[1], h[0], h[1]]
                     })
                     .collect()
             })
@@ -262,11 +324,24 @@ mod tests {
                 .collect();
             let eta: f64 = r * (0..3).map(|n| c.amplitude[n] * psi[n].cos()).sum::<f64>();
             let s = eta - q3;
+            // The surface slope along x on the displaced axis, by a central difference.
+            let d = 1e-6;
+            let eta_x = r
+                * (0..3)
+                    .map(|n| {
+                        let at = |x: f64| {
+                            let p = c.omega[n] * t + c.phase[n] - k[n] * x * beta.cos();
+                            c.amplitude[n] * p.cos()
+                        };
+                        (at(x + d) - at(x - d)) / (2.0 * d)
+                    })
+                    .sum::<f64>();
             let (mut fz, mut fx) = (0.0, 0.0);
             for n in 0..3 {
                 let (a, b) = (1e5 * (n + 1) as f64, 3e3 * n as f64);
                 fz += r * c.amplitude[n] * (a + b * s) * psi[n].cos();
                 fx -= r * beta.cos() * c.amplitude[n] * (0.1 * a - b * s) * psi[n].sin();
+                fx += eta_x * r * c.amplitude[n] * (0.05 * a + 0.5 * b * s) * psi[n].cos();
             }
             for start in [0, 1, 7] {
                 let mut hint = start;
@@ -298,7 +373,7 @@ mod tests {
             phase: vec![0.3, 1.7],
         };
         let k: Vec<f64> = c.omega.iter().map(|w| w * w / 9.81).collect();
-        let values = vec![vec![[0.0; 4]; 2]; 2];
+        let values = vec![vec![[0.0; 6]; 2]; 2];
         let ramp = Ramp { duration: 20.0 };
         let fk = PlaneFroudeKrylov::new(&c, &k, 0.0, &[-1.0, 1.0], &values, ramp).unwrap();
         let (x0, v) = (2.0, 1.3);

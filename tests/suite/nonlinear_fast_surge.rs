@@ -95,8 +95,9 @@ fn fast_and_panel_evaluations_agree_in_surge_and_heave_in_the_design_wave_and_in
     // the local surface on an inscribed polygon. In heave alone they agree to 0.09 % (design
     // wave) and 0.37 % (6 m) of the force range at 48 sectors (nonlinear_panel.rs); here both
     // DOFs' forces along the fast run's trajectory (surge half range ~8 m in 6 m, where a
-    // first-order treatment of X would be 12 % off) are held to the 1 % of their range
-    // (surge in H 6 m excepted, below).
+    // first-order treatment of X would be 12 % off) are held to the 1 % of their range;
+    // the fast surge force carries the slope term [NL-11] that stretches its pressure to the
+    // local surface across the hull, as the panel path does.
     // The mean power is printed: from the same forces the two runs latch differently from the
     // first second (the panel run's heave is caught at rest by its first velocity zero at
     // 0.5 s, the fast and the linear runs' at 2 s) and settle into different periodic cycles
@@ -149,12 +150,10 @@ fn fast_and_panel_evaluations_agree_in_surge_and_heave_in_the_design_wave_and_in
         );
         assert_eq!(rf.summary.hydrostatics_evaluation, Some("fast"));
         assert_eq!(rp.summary.hydrostatics_evaluation, Some("panel"));
-        // Surge in H 6 m is not held: measured 2.09 % of the range (design wave 0.79 %), from
-        // the fast path's stretching to the surface on the axis rather than the local one (a
-        // k a effect on the J₁ harmonic that grows with the wave; heave's is 0.37 %).
-        if h < 3.0 {
-            assert!(dx <= 0.01, "H {h}: surge force difference {dx}");
-        }
+        // Without the slope term [NL-11] (the pressure stretched to the surface on the axis,
+        // not the local one: a k a effect on the J₁ harmonic) surge was 2.09 % of the range
+        // in H 6 m and 0.79 % in the design wave.
+        assert!(dx <= 0.01, "H {h}: surge force difference {dx}");
         assert!(dz <= 0.01, "H {h}: heave force difference {dz}");
         assert!(
             rf.summary.energy_residual < 1e-4,
