@@ -1,8 +1,8 @@
 //! The fast evaluation of nonlinear hydrostatics and Froude–Krylov force in surge + heave
 //! (`device.dofs = ["surge", "heave"]`, `device.hull.evaluation = "fast"`, the thesis PTO,
 //! whose taut wire restores surge): the per-component sums with each component's phase at the
-//! body's surge [NL-3, NL-5, NL-8], the surge diffraction force split from the same geometry
-//! [NL-6]. Held true against the panel evaluation (the reference) along the same trajectory
+//! body's surge and the surge force's slope term [NL-3, NL-5, NL-8, NL-11], the surge
+//! diffraction force split from the same geometry [NL-6]. Held true against the panel evaluation (the reference) along the same trajectory
 //! in the design wave, in H 6 m and in an irregular sea, against the linear model in small
 //! waves, and by the energy balance of every run. The mean power of fast and panel runs in
 //! the design wave is printed, not held: the two settle into different periodic latching
