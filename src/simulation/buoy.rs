@@ -112,7 +112,7 @@ pub struct ForceParts {
 /// hydrodynamic forces (for energy accumulators) and the constraint force.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BuoyRates {
-    /// η(t), m.
+    /// η(t) at the body's mean position (x = 0), m: what the controller and the series read.
     pub eta: f64,
     /// τexc · q̇, W (work done on the buoy by the incident wave).
     pub p_exc: f64,
@@ -507,7 +507,7 @@ impl Buoy {
         let (v, z) = rest.split_at(n);
         let z = &z[..nr];
         let p = &mut self.parts;
-        let (mut eta, fk) = match (&self.grid, &self.body.nonlinear) {
+        let (eta, fk) = match (&self.grid, &self.body.nonlinear) {
             (Some(w), Some(_)) => {
                 let r = w.eval_with_froude_krylov(
                     t,
@@ -534,11 +534,12 @@ impl Buoy {
                 // Surge + heave: the FK force and η on the displaced axis summed per
                 // component [NL-3, NL-5, NL-8]; the record's τexc is the diffraction force in
                 // both DOFs; the still water has no surge part [NL-4] (fast_surge).
+                // The returned η stays the record's at X = 0 (what the controller and the
+                // recorder read, as on the panel path); the forces use η on the hull.
                 let r = f.eval(t, q[x], q3, &mut self.fk_hint);
-                eta = r.eta;
-                self.last_eta = (t, eta);
+                self.last_eta = (t, r.eta);
                 self.last_x = q[x];
-                let (still, surface) = nl.forces(q3, eta);
+                let (still, surface) = nl.forces(q3, r.eta);
                 p.hydrostatic[h] = still;
                 p.hydrostatic[x] = 0.0;
                 p.excitation[h] += surface + r.heave;

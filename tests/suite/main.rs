@@ -29,6 +29,7 @@ mod layers;
 mod multi_body;
 mod nemoh_aqwa;
 mod nonlinear_fast_surge;
+mod nonlinear_fast_surge_power;
 mod nonlinear_hydrostatics;
 mod nonlinear_panel;
 mod nonlinear_panel_dofs;

@@ -4,9 +4,8 @@
 //! body's surge [NL-3, NL-5, NL-8], the surge diffraction force split from the same geometry
 //! [NL-6]. Held true against the panel evaluation (the reference) along the same trajectory
 //! in the design wave, in H 6 m and in an irregular sea, against the linear model in small
-//! waves, and by the energy balance of every run. The mean power of fast and panel runs in
-//! the design wave is printed, not held: the two settle into different periodic latching
-//! cycles (docs/nonlinear-hydrostatics.md, "Surge on the fast path, measured").
+//! waves, and by the energy balance of every run. The mean power of fast and panel runs is
+//! printed here and held in `nonlinear_fast_surge_power.rs`.
 //!
 //! Cost: the panel runs integrate the pressure over every wet triangle at every right-hand
 //! side, so they are short regular records on the 48-sector mesh (the coarsest the 1 % check
@@ -97,11 +96,7 @@ fn fast_and_panel_evaluations_agree_in_surge_and_heave_in_the_design_wave_and_in
     // DOFs' forces along the fast run's trajectory (surge half range ~8 m in 6 m, where a
     // first-order treatment of X would be 12 % off) are held to the 1 % of their range
     // (surge in H 6 m excepted, below).
-    // The mean power is printed: from the same forces the two runs latch differently from the
-    // first second (the panel run's heave is caught at rest by its first velocity zero at
-    // 0.5 s, the fast and the linear runs' at 2 s) and settle into different periodic cycles
-    // (measured at 100, 200 and 300 s: 181.1 against 192.6 kW in the design wave, the same
-    // to 0.01 % at each length), so the 0.5 % is not met and not held here.
+    // The mean power is printed here and held in nonlinear_fast_surge_power.rs.
     let fast = Model::load(&surge_heave(Hydrostatics::Nonlinear, None)).unwrap();
     let panel = Model::load(&surge_heave(Hydrostatics::Nonlinear, Some(48))).unwrap();
     for h in [2.26, 6.0] {
