@@ -168,8 +168,8 @@ fn in_small_waves_the_fast_surge_heave_run_gives_the_linear_mean_power_and_motio
     // (and the panel path has too). Measured at T 8 s: H 0.2 m −0.117 % in power (−0.033 %
     // with the FK force taken at X = 0), H 0.1 m a quarter of it. So the 0.1 % in power
     // and 1 % in each DOF's motion are held at H 0.1 m, T 6, 8 and 10 s; at rtol 1e-6, where
-    // the power has converged (at the default 1e-5 the surge + heave run is 0.11 % lower at
-    // H 0.2 m, the heave-only run 0.001 %).
+    // the power has converged (the default 1e-5 is within 1.1e-5 of it at H 0.2 m,
+    // nonlinear_fast_surge_power.rs).
     let lin = Model::load(&surge_heave(Hydrostatics::Linear, None)).unwrap();
     let fast = Model::load(&surge_heave(Hydrostatics::Nonlinear, None)).unwrap();
     for t in [6.0, 8.0, 10.0] {
