@@ -69,11 +69,21 @@ impl Covariance {
     /// P, returns the gain K = P⁻ Hᵀ / (H P⁻ Hᵀ + r) the state update uses, and updates P.
     /// `rebased`: u = P a is already of this model (it is after a step with the same `a`).
     pub fn step(&mut self, a: &[f64], q: f64, r: f64, rebased: bool) -> &[f64] {
-        let p = self.p;
+        // The planner's order, compiled with its loops' lengths known (the same sums).
+        if self.p == 12 {
+            self.step_of_order(12, a, q, r, rebased);
+        } else {
+            self.step_of_order(self.p, a, q, r, rebased);
+        }
+        &self.gain
+    }
+
+    #[inline(always)]
+    fn step_of_order(&mut self, p: usize, a: &[f64], q: f64, r: f64, rebased: bool) {
         if !rebased {
             self.rebase(a);
         }
-        let (pm, u) = (&mut self.pm, &mut self.u);
+        let (pm, u, a) = (&mut self.pm[..p * p], &mut self.u[..p], &a[..p]);
         // predict
         if p > 1 {
             pm.copy_within(0..p * p - p - 1, p + 1);
@@ -86,29 +96,28 @@ impl Covariance {
         // update with z = x₀ + v; P symmetric, so P a = Σ_j a_j P_j.
         let s = pm[0] + r;
         u.fill(0.0);
+        let gain = &mut self.gain[..p];
         if s > 0.0 {
-            self.row0.copy_from_slice(&pm[..p]);
-            for ((row, gi), (r0i, aj)) in pm
-                .chunks_exact_mut(p)
-                .zip(self.gain.iter_mut())
-                .zip(self.row0.iter().zip(a))
-            {
-                let g = r0i / s;
-                *gi = g;
-                for ((v, r0), ui) in row.iter_mut().zip(&self.row0).zip(u.iter_mut()) {
-                    *v -= g * r0;
-                    *ui += aj * *v;
+            let row0 = &mut self.row0[..p];
+            row0.copy_from_slice(&pm[..p]);
+            for i in 0..p {
+                let g = row0[i] / s;
+                gain[i] = g;
+                let (row, aj) = (&mut pm[i * p..(i + 1) * p], a[i]);
+                for c in 0..p {
+                    row[c] -= g * row0[c];
+                    u[c] += aj * row[c];
                 }
             }
         } else {
-            self.gain.fill(0.0);
-            for (row, aj) in pm.chunks_exact(p).zip(a) {
-                for (ui, v) in u.iter_mut().zip(row) {
-                    *ui += aj * v;
+            gain.fill(0.0);
+            for i in 0..p {
+                let (row, aj) = (&pm[i * p..(i + 1) * p], a[i]);
+                for c in 0..p {
+                    u[c] += aj * row[c];
                 }
             }
         }
-        &self.gain
     }
 
     /// `steps` measurements of the model `a` (their values do not enter the covariance).

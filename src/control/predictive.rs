@@ -56,6 +56,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::kalman::{Covariance, steady_forecast};
+
+mod search;
 pub use super::plan_settings::{
     OPTIMAL_HORIZON_PERIODS, OPTIMAL_STEPS_PER_PERIOD, PREDICTIVE_HORIZON_PERIODS,
     PREDICTIVE_STEPS_PER_PERIOD, PlannerSettings, resolve, validate,
@@ -134,7 +136,7 @@ pub struct Planner {
     /// Free transition Φ_f (row-major d×d) and force input Γ_f.
     phi_f: Vec<f64>,
     gam_f: Vec<f64>,
-    /// Powers Φ_fᵐ, m = 0 … steps (each row-major d×d): a free stroke is propagated in
+    /// Powers Φ_fᵐ, m = 0 … steps (each column-major d×d): a free stroke is propagated in
     /// closed form from its release (module docs, "Cost").
     pow_f: Vec<f64>,
     /// The velocity rows of those powers, (Φ_fᵐ)₁., m = 0 … steps, one after another: what
@@ -178,57 +180,6 @@ pub struct Planner {
     stride: usize,
     /// Number of releases planned.
     pub decisions: usize,
-}
-
-/// x ← Φ x (row-major Φ of size n) into `out`.
-#[inline]
-fn matvec(phi: &[f64], x: &[f64], out: &mut [f64]) {
-    let n = x.len();
-    for i in 0..n {
-        out[i] = dot(&phi[i * n..(i + 1) * n], x);
-    }
-}
-
-/// aᵀb summed in order (as `Iterator::sum`, to the bit), four terms a loop: a stroke reads
-/// one such d-long product a step.
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (ca, cb) = (a[..n].chunks_exact(4), b[..n].chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    let mut s = -0.0;
-    for (x, y) in ca.zip(cb) {
-        s += x[0] * y[0];
-        s += x[1] * y[1];
-        s += x[2] * y[2];
-        s += x[3] * y[3];
-    }
-    for (x, y) in ra.iter().zip(rb) {
-        s += x * y;
-    }
-    s
-}
-
-/// aᵀb over the shorter of the two in four running sums, whose additions do not wait on
-/// each other's (the drag's sum over a stroke's kicks, up to a horizon long).
-#[inline]
-fn dot4(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    let mut s = [0.0; 4];
-    for (x, y) in ca.zip(cb) {
-        s[0] += x[0] * y[0];
-        s[1] += x[1] * y[1];
-        s[2] += x[2] * y[2];
-        s[3] += x[3] * y[3];
-    }
-    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
-    for (x, y) in ra.iter().zip(rb) {
-        t += x * y;
-    }
-    t
 }
 
 /// The powers Φ⁰ … Φ^`m` of the row-major n×n `phi`, one after another.
@@ -329,6 +280,15 @@ impl Planner {
                 col_rev[i * (steps + 1) + steps - j] = pow_f[j * dd + i * d + 1];
             }
         }
+        // Each power by columns: a latch forms the state Φᵐ y as Σ_c (Φᵐ)_{·c} y_c.
+        let mut pow_f = pow_f;
+        for pm in pow_f.chunks_exact_mut(dd) {
+            for i in 0..d {
+                for c in 0..i {
+                    pm.swap(i * d + c, c * d + i);
+                }
+            }
+        }
         Ok(Planner {
             settings,
             d,
@@ -409,68 +369,12 @@ impl Planner {
             return r.hold_at(t0);
         }
         self.fill_forecast(t0, force);
-        let (d, n) = (self.d, self.horizon_steps(t0));
+        let n = self.horizon_steps(t0);
         if n < 2 {
             return 0.0;
         }
         self.fill_base_policy(n);
-        // Held states: q, q̇ frozen, z decaying.
-        let nr = d - 2;
-        for j in 0..=n {
-            let h = &mut self.held[j * d..(j + 1) * d];
-            h[0] = x0[0];
-            h[1] = 0.0;
-            matvec(
-                &self.pow_h[j * nr * nr..(j + 1) * nr * nr],
-                &x0[2..d],
-                &mut h[2..d],
-            );
-        }
-        // The forced response from rest: P₀ = 0, P_{k+1} = Φ P_k + Γ f_k.
-        self.part[..d].fill(0.0);
-        for k in 0..n {
-            let (a, b) = self.part.split_at_mut((k + 1) * d);
-            matvec(&self.phi_f, &a[k * d..], &mut b[..d]);
-            for (v, g) in b[..d].iter_mut().zip(&self.gam_f) {
-                *v += g * self.forecast[k];
-            }
-        }
-        let terminal = n == self.steps;
-        let stride = self.stride;
-        if stride > 1 {
-            self.values[..n].fill(f64::NEG_INFINITY);
-        }
-        for j in (0..n).step_by(stride) {
-            self.values[j] = self.value_of(j as f64, n, terminal);
-        }
-        let (mut best, mut bv) = (0, f64::NEG_INFINITY);
-        for (j, &v) in self.values[..n].iter().enumerate() {
-            if v > bv {
-                (best, bv) = (j, v);
-            }
-        }
-        if stride > 1 {
-            // The fine pass: every hold between the best coarse one's neighbours.
-            let lo = best.saturating_sub(stride - 1);
-            let hi = (best + stride).min(n);
-            for j in lo..hi {
-                if j % stride != 0 {
-                    self.values[j] = self.value_of(j as f64, n, terminal);
-                    if self.values[j] > bv {
-                        (best, bv) = (j, self.values[j]);
-                    }
-                }
-            }
-        }
-        let mut frac = 0.0;
-        if best > 0 && best + 1 < n {
-            let (a, b, c) = (self.values[best - 1], bv, self.values[best + 1]);
-            let den = a - 2.0 * b + c;
-            if den < 0.0 {
-                frac = (0.5 * (a - c) / den).clamp(-0.5, 0.5);
-            }
-        }
-        ((best as f64 + frac) * self.settings.dt_s).max(0.0)
+        self.search_holds(x0, n)
     }
 
     /// The planning steps from `t0`: the horizon, cut at the window's end.
@@ -480,174 +384,6 @@ impl Planner {
             left.max(0.0) as usize
         } else {
             self.steps
-        }
-    }
-
-    /// The value of holding `j` steps now over `n` steps, with the better of the two
-    /// continuations (module docs); the energy left at the end counts when `terminal`.
-    /// Both continuations share the first stroke, which is propagated once.
-    fn value_of(&mut self, j: f64, n: usize, terminal: bool) -> f64 {
-        let d = self.d;
-        let mut x = std::mem::take(&mut self.x);
-        let mut x1 = std::mem::take(&mut self.x1);
-        let start = (j.floor() as usize).min(n - 1);
-        x.copy_from_slice(&self.held[start * d..(start + 1) * d]);
-        let mut k = start;
-        let (first, latch) = self.stroke(&mut x, &mut k, n, terminal);
-        let v = match latch {
-            None => first + self.left(&x, terminal),
-            Some(at) => {
-                let mut best = f64::NEG_INFINITY;
-                for same in [false, true] {
-                    x1.copy_from_slice(&x);
-                    let mut kk = k;
-                    let mut at = at;
-                    let mut e = first;
-                    loop {
-                        self.hold(&mut x1, &mut kk, at, j, same, n);
-                        if kk >= n {
-                            break;
-                        }
-                        let (de, next) = self.stroke(&mut x1, &mut kk, n, terminal);
-                        e += de;
-                        match next {
-                            Some(a) => at = a,
-                            None => break,
-                        }
-                    }
-                    best = best.max(e + self.left(&x1, terminal));
-                }
-                best
-            }
-        };
-        self.x = x;
-        self.x1 = x1;
-        v
-    }
-
-    /// The mechanical energy ½(M+A∞)q̇² + ½(C+K)q² of `x` when `terminal`, else 0.
-    fn left(&self, x: &[f64], terminal: bool) -> f64 {
-        if terminal {
-            0.5 * self.mass * x[1] * x[1] + 0.5 * self.stiffness * x[0] * x[0]
-        } else {
-            0.0
-        }
-    }
-
-    /// The free stroke released at step `k` from `x`, to its next velocity zero or the
-    /// `n`th step: returns the damper's work B∫q̇² and, at a velocity zero, the fraction θ
-    /// of its step where it fell and the stroke's direction; `x` and `k` are left at the
-    /// stroke's end (latched: velocity 0), `x` formed only when needed (at a latch, or at
-    /// the end when `terminal`).
-    ///
-    /// The stroke is propagated in closed form: with y = x_r − P_r (r the release step),
-    /// x_{r+m} = P_{r+m} + Φᵐ y + Σ_{i ≤ m} Φ^{m−i} e₂ δ_i (δ_i the drag's kicks to the
-    /// velocity), so each step costs a d-long dot product for the velocity (and an m-long
-    /// one, of adjacent numbers, for the drag).
-    fn stroke(
-        &mut self,
-        x: &mut [f64],
-        k: &mut usize,
-        n: usize,
-        terminal: bool,
-    ) -> (f64, Option<(f64, f64)>) {
-        let d = self.d;
-        let dd = d * d;
-        let dt = self.settings.dt_s;
-        let mut y = std::mem::take(&mut self.y);
-        let mut kicks = std::mem::take(&mut self.kicks);
-        let r = *k;
-        for i in 0..d {
-            y[i] = x[i] - self.part[r * d + i];
-        }
-        kicks.clear();
-        kicks.push(0.0);
-        let mut energy = 0.0;
-        let mut v_prev = x[1];
-        let mut dir = 0.0;
-        let mut m = 0;
-        let mut latched = None;
-        let s = self.steps;
-        let s1 = s + 1;
-        // (Φ_f^{s−j})₁₁, j = 0 … s: the kicks' effect on the velocity, reversed.
-        let h_rev = &self.col_rev[s1..2 * s1];
-        while *k < n {
-            m += 1;
-            *k += 1;
-            let mut v = self.part[*k * d + 1] + dot(&self.pow_v[m * d..(m + 1) * d], &y);
-            if self.drag_step > 0.0 {
-                // Σ_{l=1}^{m−1} (Φ_f^{m−l})₁₁ δ_l (kicks holds δ_0 = 0 … δ_{m−1}).
-                v += dot4(&h_rev[s1 - m..s], &kicks[1..m]);
-                let vk = v / (1.0 + self.drag_step * v.abs());
-                kicks.push(vk - v);
-                v = vk;
-            }
-            energy += 0.5 * self.damping * dt * (v_prev * v_prev + v * v);
-            if dir == 0.0 {
-                dir = v.signum();
-            } else if v * dir < 0.0 {
-                latched = Some((v_prev / (v_prev - v), dir));
-                break;
-            }
-            v_prev = v;
-        }
-        if latched.is_some() || terminal {
-            let pm = &self.pow_f[m * dd..(m + 1) * dd];
-            // δ_1 … δ_m (none without drag).
-            let dl = kicks.get(1..m + 1).unwrap_or(&[]);
-            for i in 0..d {
-                let mut v = self.part[(r + m) * d + i] + dot(&pm[i * d..(i + 1) * d], &y);
-                if !dl.is_empty() {
-                    let c = &self.col_rev[i * (s + 1)..(i + 1) * (s + 1)];
-                    v += dot4(&c[s1 - dl.len()..], dl);
-                }
-                x[i] = v;
-            }
-            if latched.is_some() {
-                x[1] = 0.0;
-            }
-        }
-        self.y = y;
-        self.kicks = kicks;
-        (energy, latched)
-    }
-
-    /// The latch at step `k` (θ, direction `at` from [`Planner::stroke`]) held by a
-    /// continuation: as long as the first hold `hold` (`same`, to ±Δ/2: the zero falls at
-    /// θ of its step, so the hold ends round(hold − 1 + θ) steps after the step's end) or
-    /// released by the base policy ([`Planner::fill_base_policy`]); `x`'s radiation states
-    /// decay meanwhile and `k` moves to the release (at most `n`).
-    fn hold(
-        &mut self,
-        x: &mut [f64],
-        k: &mut usize,
-        at: (f64, f64),
-        hold: f64,
-        same: bool,
-        n: usize,
-    ) {
-        let (theta, dir) = at;
-        let d = self.d;
-        let nr = d - 2;
-        let next = if dir > 0.0 {
-            &self.release_down
-        } else {
-            &self.release_up
-        };
-        let until = if same {
-            *k + (hold - 1.0 + theta).round().max(0.0) as usize
-        } else {
-            next[(*k).min(n - 1)].max(*k)
-        };
-        let l = until.min(n) - *k;
-        if l > 0 {
-            self.y[..nr].copy_from_slice(&x[2..d]);
-            matvec(
-                &self.pow_h[l * nr * nr..(l + 1) * nr * nr],
-                &self.y[..nr],
-                &mut x[2..d],
-            );
-            *k += l;
         }
     }
 

@@ -156,12 +156,14 @@ impl NormalEquations {
     pub fn row(&mut self, x: &[f64], k: usize, sign: f64) {
         let p = self.p;
         let xk = x[k];
-        for i in 0..p {
-            let xi = sign * x[k - 1 - i];
+        // x_{k−p} … x_{k−1}: read newest first, x_{k−1−j} is lags' j-th from the end.
+        let lags = &x[k - p..k];
+        for (i, &l) in lags.iter().rev().enumerate() {
+            let xi = sign * l;
             self.atb[i] += xi * xk;
             let r = &mut self.ata[i * p..i * p + i + 1];
-            for (j, v) in r.iter_mut().enumerate() {
-                *v += xi * x[k - 1 - j];
+            for (v, lj) in r.iter_mut().zip(lags.iter().rev()) {
+                *v += xi * lj;
             }
         }
         self.bb += sign * xk * xk;
