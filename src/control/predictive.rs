@@ -30,8 +30,9 @@
 //! convolution): a step costs a d-long dot product instead of a d×d product. The numbers a
 //! stroke reads step by step lie side by side (the velocity rows of Φᵐ, and its velocity
 //! columns reversed, so that the drag's convolution is one dot product in four running sums):
-//! the bound's planned run took 813 → 695 million instructions on the bench's core case, and
-//! 658 M with the stroke's dot product four terms a loop (`wecstudy bench predictive`;
+//! the bound's planned run took 813 → 695 million instructions on the bench's core case,
+//! 658 M with the stroke's dot product four terms a loop, and 508 M with the search compiled
+//! for each state size (`search`: the same sums; `wecstudy bench predictive`;
 //! docs/predictive-latching.md, "Cost", has the whole run's figures). The AR model
 //! is fitted on a fixed grid of the record's samples whose normal equations slide with the
 //! window ([`super::predictor::SlidingFit`]), so a refit costs O(p²) per new sample.
