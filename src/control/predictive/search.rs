@@ -339,3 +339,62 @@ impl Planner {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::plan_settings::PlannerSettings;
+    use crate::control::predictive::LinearHeave;
+    use crate::control::predictor::PredictorKind;
+    use nalgebra::{DMatrix, DVector};
+
+    /// A buoy with five radiation states (d = 7, as the built-in buoy's fit), drag `drag`.
+    fn model(drag: f64) -> LinearHeave {
+        let mut rad_a = DMatrix::<f64>::zeros(5, 5);
+        for i in 0..5 {
+            rad_a[(i, i)] = -0.4 - 0.3 * i as f64;
+            if i + 1 < 5 {
+                rad_a[(i, i + 1)] = 0.9 - 0.2 * i as f64;
+                rad_a[(i + 1, i)] = -(0.9 - 0.2 * i as f64);
+            }
+        }
+        LinearHeave {
+            mass: 85e3,
+            stiffness: 5e5,
+            damping: 1e5,
+            rad_a,
+            rad_b: DVector::from_vec(vec![1.0, 0.5, -0.3, 0.2, 0.1]),
+            rad_c: DVector::from_vec(vec![2e4, -1e4, 5e3, 3e3, -2e3]),
+            drag,
+        }
+    }
+
+    #[test]
+    fn the_search_compiled_for_the_state_size_releases_as_the_run_time_one_to_the_bit() {
+        let force = |t: f64| 1e5 * (0.785 * t).sin() + 4e4 * (1.1 * t + 0.3).cos();
+        for (drag, stride) in [(0.0, 1), (0.0, 4), (400.0, 1)] {
+            let s = PlannerSettings::for_period(PredictorKind::Perfect, 8.0, 1.0, 32.0);
+            let mut p = Planner::new(&model(drag), s)
+                .unwrap()
+                .with_coarse_stride(stride);
+            assert_eq!(p.dim(), 7);
+            let mut inside = 0;
+            for i in 0..40 {
+                let t0 = 3.0 + 0.77 * i as f64;
+                let z = 0.05 * (i as f64).sin();
+                let x0 = [0.6 * (0.4 * i as f64).cos(), 0.0, z, -z, 0.5 * z, 0.0, z];
+                p.fill_forecast(t0, &force);
+                let n = p.horizon_steps(t0);
+                p.fill_base_policy(n);
+                let fixed = p.search(Fixed::<7>, &x0, n);
+                let any = p.search(Runtime(7), &x0, n);
+                assert_eq!(fixed.to_bits(), any.to_bits(), "t0 {t0}: {fixed} vs {any}");
+                if fixed > 0.0 && fixed < 7.5 {
+                    inside += 1;
+                }
+            }
+            // Releases inside the horizon, not only its ends: the comparison sees the values.
+            assert!(inside >= 20, "drag {drag}, stride {stride}: {inside} of 40");
+        }
+    }
+}
