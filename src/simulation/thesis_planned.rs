@@ -54,10 +54,10 @@
 //! releases in the regular waves tested, at 1.6–1.8× a threshold run.
 //!
 //! # The bound
-//! `latch_optimal` on the thesis PTO runs the bound's starts on the true system and polishes
-//! the best ([`crate::simulation::bound::best_start`], the ideal PTO's path too): the bound's
-//! own plan (its horizon, grid and the drag in its model) and perfect prediction's plans
-//! (on T/128, below). On
+//! `latch_optimal` on the thesis PTO runs the bound's starts on the true system, crosses them
+//! piece by piece and polishes the best ([`crate::simulation::bound::best_start`], the ideal
+//! PTO's path too): the bound's own plan (its horizon, grid and the drag in its model) and
+//! perfect prediction's plans (on T/128, below). On
 //! the thesis PTO the linear model is rough, and the bound's finer plan was not always the
 //! better (JONSWAP Hs 3.5 m, Te 10 s, seed 3: 174.9 kW against perfect prediction's
 //! 178.9 kW). With these starts the bound is never below perfect prediction at their
@@ -174,10 +174,16 @@ pub(crate) fn simulate(
         );
     }
     // The bound's starts, the best polished on the true system (module docs, "The bound").
+    // The polish reads each run's PTO work from its series.
+    let kept = SimulationConfig {
+        keep_series: true,
+        ..sim.clone()
+    };
     super::bound::best_start(
-        &mut |s, replay| run(device, exc, Controller::new(s, ctx)?, sim, info, replay),
+        &mut |s, replay| run(device, exc, Controller::new(s, ctx)?, &kept, info, replay),
         strategy,
         ctx.wave_period_s,
+        sim.keep_series,
     )
 }
 
