@@ -24,8 +24,8 @@
 //! so what follows up to the next such point depends on that piece's holds and only weakly
 //! (through the radiation memory and, on the thesis PTO, the flywheels' speeds) on what came
 //! before. The best start is crossed with each other start in turn: per piece between meeting
-//! points, the holds of the run whose PTO absorbed more in it (its cumulative work `w_pto`,
-//! read from the run's series), and the combined schedule replayed ([`Replay`]) on the true
+//! points, the holds of the run whose PTO absorbed more in it (its cumulative work at the
+//! latches, `LatchInterval::w_pto`), and the combined schedule replayed ([`Replay`]) on the true
 //! system; it replaces the best only if the whole run's mean power is higher. Where the plans
 //! differ by horizon piece by piece, the crossover keeps the better piece of each, which no
 //! single plan does: on the thesis-PTO records where perfect prediction at some horizon in
@@ -57,8 +57,6 @@
 //!     horizon_s: Some(8.0), order: None, window_s: None, damping_n_s_per_m: None };
 //! let p = model.simulate(&sea, &perfect, &cfg)?.summary.mean_power_mech_w;
 //! assert!(r.summary.mean_power_mech_w >= p);
-//! // The series the crossover reads are dropped when the caller does not keep them.
-//! assert!(r.series.is_none());
 //! # Ok(()) }
 //! ```
 
@@ -154,15 +152,11 @@ fn recorded(starts: &[f64], t: f64, tol: f64) -> Option<usize> {
         .filter(|&k| (starts[k] - t).abs() <= tol)
 }
 
-/// The PTO's cumulative work at `t`, J, linearly between the samples `(ts, w)`.
-fn work_at(ts: &[f64], w: &[f64], t: f64) -> f64 {
-    let i = ts.partition_point(|&s| s < t).clamp(1, ts.len().max(2) - 1);
-    match (ts.get(i - 1), ts.get(i), w.get(i - 1), w.get(i)) {
-        (Some(&t0), Some(&t1), Some(&w0), Some(&w1)) if t1 > t0 => {
-            w0 + (w1 - w0) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
-        }
-        _ => f64::NAN,
-    }
+/// The PTO's work of `r` from its start to its latch `i`, J; to its end for `i` past its
+/// last latch (the run's PTO energy: on the thesis PTO it counts the speed limit's brake too,
+/// which only the last piece's choice sees, and the replay checks every choice).
+fn work_to(r: &Response, i: usize) -> f64 {
+    r.latches.get(i).map_or(r.summary.energy.pto, |l| l.w_pto)
 }
 
 /// Two latches of two runs are the same point of the record (a crossover may switch from one
@@ -186,16 +180,9 @@ fn schedule(r: &Response) -> (Vec<f64>, Vec<f64>) {
 /// cut at the base's latches every other run shares (within [`SYNC_TIME_S`] and
 /// [`SYNC_HEAVE_M`]), each piece inside the averaging window from the run whose PTO absorbed
 /// the most in it, the others from the base. Returns the combined schedule (latch times,
-/// holds), `None` when it is one of the runs, or when any run has no series.
+/// holds), `None` when it is one of the runs.
 pub fn crossover(runs: &[&Response]) -> Option<(Vec<f64>, Vec<f64>)> {
     let base = runs.first()?;
-    let work: Vec<(&[f64], &[f64])> = runs
-        .iter()
-        .map(|r| {
-            let s = r.series.as_ref()?;
-            Some((s.column("t")?, s.column("w_pto")?))
-        })
-        .collect::<Option<_>>()?;
     let latch_times: Vec<Vec<f64>> = runs
         .iter()
         .map(|r| r.latches.iter().map(|l| l.start).collect())
@@ -235,10 +222,12 @@ pub fn crossover(runs: &[&Response]) -> Option<(Vec<f64>, Vec<f64>)> {
             let t1 = latch_times[r].get(i1).copied().unwrap_or(w1);
             (i0, i1, t0, t1)
         };
+        // The PTO's work over the piece, from the latches' records (the piece that holds the
+        // window's start counted whole).
         let energy = |r: usize| {
-            let (_, _, t0, t1) = piece(r);
-            let (ts, w) = work[r];
-            work_at(ts, w, t1.min(w1)) - work_at(ts, w, t0.max(w0))
+            let (i0, i1, _, _) = piece(r);
+            let w0 = if k == 0 { 0.0 } else { work_to(runs[r], i0) };
+            work_to(runs[r], i1) - w0
         };
         let in_window = piece(0).3 > w0;
         let pick = if in_window {
@@ -293,15 +282,13 @@ pub fn starts(strategy: &Strategy, t: f64) -> Vec<Strategy> {
 }
 
 /// The bound `strategy` (a `latch_optimal`) in a sea of period `t`: `run(s, None)` is the
-/// planned run of start `s`, `run(s, Some(replay))` a replay of a schedule, both with their
-/// time series kept (the crossover reads the PTO's work from them). Runs every start of
-/// [`starts`], crosses the best finished one with each other ([`crossover`]) and returns the
-/// best run, with its series only when `keep_series`.
+/// planned run of start `s`, `run(s, Some(replay))` a replay of a schedule. Runs every start
+/// of [`starts`], crosses the best finished one with each other ([`crossover`]), polishes the
+/// best ([`polish`]) and returns the best run.
 pub fn best_start(
     run: &mut dyn FnMut(&Strategy, Option<Replay>) -> Result<Response>,
     strategy: &Strategy,
     t: f64,
-    keep_series: bool,
 ) -> Result<Response> {
     let mut planned: Vec<(Strategy, Response)> = Vec::new();
     for s in starts(strategy, t) {
@@ -343,11 +330,7 @@ pub fn best_start(
         }
     }
     let dt = resolve(&s, t).dt_s;
-    let mut best = polish(best, &mut |replay| run(&s, Some(replay)), dt)?;
-    if !keep_series {
-        best.series = None;
-    }
-    Ok(best)
+    polish(best, &mut |replay| run(&s, Some(replay)), dt)
 }
 
 /// The polish pass on `planned`, a finished planned run (else returned as it is):

@@ -83,6 +83,9 @@ pub struct LatchInterval {
     /// Heave velocity at the located event before it was set to 0, m/s (the event's
     /// location error: of the order of the event time tolerance times q̈₃).
     pub v3_at_latch: f64,
+    /// The PTO's work from the run's start to the latch, J (what the bound's crossover
+    /// compares runs by, piece by piece between latches).
+    pub w_pto: f64,
 }
 
 /// Offsets of the energy accumulators after the buoy's states.
@@ -373,12 +376,14 @@ impl HybridSystem for IdealSystem {
                             self.impulse_energy +=
                                 before - self.buoy.body().kinetic_energy(&y[n..2 * n]);
                         }
+                        let w_pto = y[self.energy_offset() + W_PTO];
                         self.latches.push(LatchInterval {
                             side: latch.side,
                             start: t,
                             end: None,
                             q3: y[h],
                             v3_at_latch: v3,
+                            w_pto,
                         });
                         self.mode = Mode::Latched(latch);
                     }

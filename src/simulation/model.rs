@@ -380,18 +380,12 @@ impl Model {
         }
         let exc: Arc<dyn Excitation> = exc.clone();
         if matches!(strategy, Strategy::LatchOptimal { .. }) {
-            // The polish reads each run's PTO work from its series.
-            let kept = SimulationConfig {
-                keep_series: true,
-                ..config.clone()
-            };
             return super::bound::best_start(
                 &mut |s, replay| {
-                    self.run_with(exc.clone(), (h, t), regular_period, s, &kept, None, replay)
+                    self.run_with(exc.clone(), (h, t), regular_period, s, config, None, replay)
                 },
                 strategy,
                 t,
-                config.keep_series,
             );
         }
         self.run(exc, h, t, regular_period, strategy, config, None)

@@ -240,12 +240,15 @@ impl ThesisSystem<'_> {
         self.mode.engaged = [false, false];
         self.mode.limited = [false, false];
         self.latch = Some(l);
+        // The PTO's work as the series' w_pto (friction, damping, generators).
+        let a = self.acc;
         self.latches.push(LatchInterval {
             side: l.side,
             start: t,
             end: None,
             q3: y[self.dev.heave],
             v3_at_latch: y[n + self.dev.heave],
+            w_pto: y[a + A_FRIC] + y[a + A_DAMP] + y[a + A_GEN],
         });
         true
     }

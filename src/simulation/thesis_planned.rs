@@ -174,16 +174,10 @@ pub(crate) fn simulate(
         );
     }
     // The bound's starts, the best polished on the true system (module docs, "The bound").
-    // The polish reads each run's PTO work from its series.
-    let kept = SimulationConfig {
-        keep_series: true,
-        ..sim.clone()
-    };
     super::bound::best_start(
-        &mut |s, replay| run(device, exc, Controller::new(s, ctx)?, &kept, info, replay),
+        &mut |s, replay| run(device, exc, Controller::new(s, ctx)?, sim, info, replay),
         strategy,
         ctx.wave_period_s,
-        sim.keep_series,
     )
 }
 
