@@ -1,9 +1,13 @@
-//! The bound is never below perfect prediction in a study (issue 28): on the records of
-//! `studies/north_sea_predictive.toml` where perfect prediction beat the bound before the
-//! bound started from perfect prediction's plans (Hs 3.5 and 4 m at Te 11 s, seeds 2 and 3:
-//! the bound's own plan was below perfect prediction at every horizon either is tuned over),
-//! the bound at every horizon its `tune` tries is at least perfect prediction at every
-//! horizon its `tune` covers, less the bound's stated 0.2 %.
+//! The bound is never below perfect prediction in a study (issue 28), on both PTOs: on the
+//! records where perfect prediction beat the bound before, the bound at every horizon its
+//! `tune` tries is at least perfect prediction at its best horizon over the range its `tune`
+//! covers (1 s apart, and where the tuner looks first), less the bound's stated 0.2 %.
+//! - `studies/north_sea_predictive.toml` (ideal PTO), Hs 3.5 and 4 m at Te 11 s, seeds 2 and
+//!   3: before the bound started from perfect prediction's plans, its own plan was below
+//!   perfect prediction at every horizon either is tuned over.
+//! - `studies/north_sea_thesis_pto_predictive.toml` (thesis PTO), Hs 1.5 and 0.5 m at Te 11 s,
+//!   seeds 1–3: perfect prediction was above the bound polished by one common offset only, by
+//!   up to 1.5 %, before the bound crossed its starts piece by piece.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -36,10 +40,36 @@ fn golden(a: f64, b: f64) -> [f64; 2] {
 
 #[test]
 fn in_the_north_sea_study_the_bound_is_at_least_perfect_prediction_at_every_tuned_horizon() {
-    let study = Study::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/north_sea_predictive.toml"),
-    )
-    .unwrap();
+    bound_at_least_perfect(
+        "studies/north_sea_predictive.toml",
+        &[
+            (3.5, 11.0, 2),
+            (3.5, 11.0, 3),
+            (4.0, 11.0, 2),
+            (4.0, 11.0, 3),
+        ],
+    );
+}
+
+#[test]
+fn with_the_thesis_pto_the_bound_is_at_least_perfect_prediction_at_its_best_horizon() {
+    bound_at_least_perfect(
+        "studies/north_sea_thesis_pto_predictive.toml",
+        &[
+            (1.5, 11.0, 1),
+            (1.5, 11.0, 2),
+            (1.5, 11.0, 3),
+            (0.5, 11.0, 1),
+            (0.5, 11.0, 2),
+            (0.5, 11.0, 3),
+        ],
+    );
+}
+
+/// The check of the module docs on the study `file`'s device, records and tuning ranges, at
+/// the sea states `records` (Hs, Te, seed).
+fn bound_at_least_perfect(file: &str, records: &[(f64, f64, u64)]) {
+    let study = Study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(file)).unwrap();
     let m = Model::load(&study.device).unwrap();
     let (pa, pb) = tuned_range(&study, "predictive_perfect");
     let (ba, bb) = tuned_range(&study, "bound");
@@ -51,12 +81,7 @@ fn in_the_north_sea_study_the_bound_is_at_least_perfect_prediction_at_every_tune
     perfect_h.extend(golden(pa, pb));
     let bound_h: Vec<f64> = [ba, bb].into_iter().chain(golden(ba, bb)).collect();
     let mut failures = Vec::new();
-    for (hs, te, seed) in [
-        (3.5, 11.0, 2),
-        (3.5, 11.0, 3),
-        (4.0, 11.0, 2),
-        (4.0, 11.0, 3),
-    ] {
+    for &(hs, te, seed) in records {
         let cfg = SimulationConfig {
             seed,
             ..study.simulation.clone()

@@ -50,7 +50,6 @@ mod study_file_errors;
 mod study_planned_errors;
 mod study_planned_keys;
 mod study_simulated;
-mod thesis_bound_beaten;
 mod thesis_planned;
 mod thesis_wec;
 mod thesis_wire;
