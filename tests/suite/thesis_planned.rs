@@ -1,5 +1,5 @@
 //! The planned strategies with the thesis PTO (issue 28): in regular waves the bound
-//! (`latch_optimal`) is never below the best fixed-duration latch of the thesis system and
+//! (`latch_optimal`) equals the best fixed-duration latch of the thesis system within 0.2 % and
 //! perfect prediction reaches the bound within 1 %; on an irregular record the [2.60]
 //! threshold ≤ predictive(perfect) ≤ the bound and AR ≤ perfect; every run closes the thesis
 //! system's energy balance.
@@ -22,9 +22,12 @@ fn model() -> Model {
 
 const REGULAR: [(f64, f64); 4] = [(1.0, 6.0), (2.26, 8.0), (3.0, 10.0), (2.0, 7.0)];
 
+/// A long regular record (900 s averaged after 100 s): the bound also shapes the holds near
+/// the window's end, which a fixed duration cannot, by more than 0.2 % on a short one (at
+/// 400 s, (2.26 m, 8 s): +0.237 %, where 1000 s gives +0.079 %).
 fn regular_config() -> SimulationConfig {
     SimulationConfig {
-        duration_s: 400.0,
+        duration_s: 1000.0,
         rtol: 1e-6,
         atol: 1e-8,
         ..SimulationConfig::default()
@@ -56,17 +59,18 @@ fn regular_case(m: &Model, h: f64, t: f64) -> (f64, f64, f64, f64) {
     (d, best, bound, perfect)
 }
 
-/// In regular waves (four H, T) the thesis system's bound is no more than 0.2 % below its
-/// best fixed-duration latch (scan + golden section): the polish pass on the true system
-/// removes the linear model's hold bias.
+/// The must-show "in regular waves the bound equals the best fixed-duration latch within
+/// 0.2 %" with the thesis PTO, in four regular waves (the best duration by scan + golden
+/// section): the polish pass on the true system removes the linear model's hold bias.
+/// Measured 25 Dec 2026: +0.015, +0.079, −0.040 and +0.036 %.
 #[test]
-fn with_the_thesis_pto_the_bound_is_never_below_the_best_fixed_duration_latch() {
+fn with_the_thesis_pto_the_bound_equals_the_best_fixed_duration_latch() {
     let m = model();
     for (h, t) in REGULAR {
         let (_, best, bound, _) = regular_case(&m, h, t);
         assert!(
-            bound >= best * (1.0 - 2e-3),
-            "H {h} T {t}: bound {bound} W below the best duration {best} W"
+            (bound / best - 1.0).abs() <= 2e-3,
+            "H {h} T {t}: bound {bound} W against the best duration {best} W"
         );
     }
 }
@@ -75,7 +79,7 @@ fn with_the_thesis_pto_the_bound_is_never_below_the_best_fixed_duration_latch() 
 /// regular waves. It fails on the planner's old T/32 grid (−1.49 % at (1 m, 6 s), −1.69 % at
 /// (2.26 m, 8 s), −3.62 % at (2 m, 7 s): releases 15–30 ms off a peak about 0.1 s wide); on
 /// the thesis PTO's T/128 grid (`simulation::thesis_planned::STEPS_PER_PERIOD`) it measured
-/// −0.18, 0.00, −0.09 and 0.00 % (25 Dec 2026).
+/// −0.163, −0.016, −0.052 and −0.002 % (25 Dec 2026, 1000 s records).
 #[test]
 fn with_the_thesis_pto_perfect_prediction_reaches_the_bound_within_one_percent() {
     let m = model();
