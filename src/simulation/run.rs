@@ -154,6 +154,14 @@ pub fn run<S: PtoSystem>(
     let surface = sys.surface();
     let body = sys.body();
     let mut wetting = WettingClock::new(body.draft_m, body.freeboard_m, (a, b), h, vh);
+    if let Some(x) = body
+        .dofs
+        .iter()
+        .position(|d| *d == crate::hydro::Dof::Surge)
+    {
+        // A surging hull is wetted by the surface on its displaced axis (wetting_clock).
+        wetting = wetting.with_surge(layout.q().start + x, layout.v().start + x);
+    }
     let clock = Instant::now();
     let outcome = solver.integrate(&mut sys, 0.0, &mut y, config.duration_s, |s| {
         rec.observe(s);

@@ -15,10 +15,23 @@
 //! A crossing and its return inside one step are not seen (as on an output grid, but at
 //! the integrator's far finer steps); the located crossing is accurate to the dense
 //! output's 4th order. The re-entry speed is −ṙ = η̇ − q̇₃ where r falls through the draft.
+//!
+//! A surging hull under nonlinear hydrostatics ([`WettingClock::with_surge`]) is wetted by
+//! the surface on its displaced axis, η(X, t), which is what its forces see: the clock reads
+//! η there (from the record's surge + heave sums on the fast path, from the incident field on
+//! the panel path), and the re-entry speed is then dη/dt along the surge motion. A linear run
+//! keeps η at the mean position, where its model takes the wave.
+
+use std::any::Any;
 
 use crate::body::Wetting;
 use crate::integrator::Step;
 use crate::simulation::buoy::Excitation;
+use crate::waves::WaveExcitation;
+
+/// The step of the central difference for dη/dt on the panel path's incident field, s:
+/// its error (ω δ)²/6 ≤ 10⁻⁸ of η̇ for ω ≤ 7 rad/s.
+const RATE_STEP_S: f64 = 3e-5;
 
 /// Bisection iterations to locate a crossing inside a step: 2⁻⁶⁰ of the step.
 const LOCATE_ITERATIONS: usize = 60;
@@ -30,6 +43,8 @@ pub struct WettingClock {
     levels: [f64; 2],
     window: (f64, f64),
     heave: (usize, usize),
+    /// Surge and its velocity in the state, where the surface is read on the displaced axis.
+    surge: Option<(usize, usize)>,
     buf: Vec<f64>,
     /// (t, r) at the end of the last step seen.
     prev: Option<(f64, f64)>,
@@ -46,12 +61,24 @@ impl WettingClock {
             levels: [-freeboard_m, draft_m],
             window,
             heave: (q3, v3),
+            surge: None,
             buf: vec![0.0; q3.max(v3) + 1],
             prev: None,
             submerged: 0.0,
             emerged: 0.0,
             reentry: None,
         }
+    }
+
+    /// The same clock reading the surface on the hull's axis displaced to surge (state
+    /// indices `q1`, `v1` of surge and its velocity) where the record carries the wave in
+    /// space: the fast path's surge + heave sums or the panel path's incident field (module
+    /// docs). Elsewhere (a linear run, a measured record) η stays the one at the body.
+    pub fn with_surge(mut self, q1: usize, v1: usize) -> Self {
+        self.surge = Some((q1, v1));
+        let top = self.buf.len().max(q1.max(v1) + 1);
+        self.buf.resize(top, 0.0);
+        self
     }
 
     /// Time over the window fully submerged (r below −freeboard), s.
@@ -72,7 +99,50 @@ impl WettingClock {
     /// r = q₃ − η at `t` of `step`.
     fn relative(&mut self, step: &Step, surface: &dyn Excitation, t: f64) -> f64 {
         step.interpolate(t, &mut self.buf);
-        self.buf[self.heave.0] - surface.elevation(t)
+        self.buf[self.heave.0] - self.elevation(surface, t)
+    }
+
+    /// η at `t` where the hull is, from the state in `buf` (module docs).
+    fn elevation(&self, surface: &dyn Excitation, t: f64) -> f64 {
+        match (
+            self.surge,
+            (surface as &dyn Any).downcast_ref::<WaveExcitation>(),
+        ) {
+            (Some((q1, _)), Some(w)) => {
+                let x = self.buf[q1];
+                if let Some(f) = w.plane_froude_krylov() {
+                    f.elevation(t, x)
+                } else if let Some(field) = w.incident_wave() {
+                    field.elevation(x, 0.0, t)
+                } else {
+                    surface.elevation(t)
+                }
+            }
+            _ => surface.elevation(t),
+        }
+    }
+
+    /// dη/dt where the hull is, along its surge velocity, from the state in `buf`.
+    fn elevation_rate(&self, surface: &dyn Excitation, t: f64) -> f64 {
+        match (
+            self.surge,
+            (surface as &dyn Any).downcast_ref::<WaveExcitation>(),
+        ) {
+            (Some((q1, v1)), Some(w)) => {
+                let (x, v) = (self.buf[q1], self.buf[v1]);
+                if let Some(f) = w.plane_froude_krylov() {
+                    f.elevation_rate(t, x, v)
+                } else if let Some(field) = w.incident_wave() {
+                    let d = RATE_STEP_S;
+                    (field.elevation(x + v * d, 0.0, t + d)
+                        - field.elevation(x - v * d, 0.0, t - d))
+                        / (2.0 * d)
+                } else {
+                    surface.elevation_rate(t)
+                }
+            }
+            _ => surface.elevation_rate(t),
+        }
     }
 
     /// Takes one accepted step of the run, with the incident surface at the body.
@@ -98,7 +168,8 @@ impl WettingClock {
             if (r0 - level) * (r1 - level) < 0.0 {
                 let tc = self.locate(step, surface, level, (t0, r0), (t1, r1));
                 if i == 1 && r1 < level && tc >= self.window.0 && tc <= self.window.1 {
-                    let speed = surface.elevation_rate(tc) - self.velocity(step, tc);
+                    let v3 = self.velocity(step, tc);
+                    let speed = self.elevation_rate(surface, tc) - v3;
                     self.reentry = Some(self.reentry.map_or(speed, |v| v.max(speed)));
                 }
                 cuts[n] = (tc, level);

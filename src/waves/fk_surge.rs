@@ -37,10 +37,14 @@
 //! values, so the components are summed per node and the interpolation applied once. The
 //! surface slope on the axis, η_x = Σ aₘ kₘ cos β sin ψₘ,X, comes out of the same pass and
 //! multiplies the slope table's sum [NL-11]: the pressure stretched to the local surface
-//! rather than the axis's. Cost O(components) per right-hand side (docs: ~1 µs per 100
-//! components), no memory beyond the tables.
+//! rather than the axis's. Cost O(components) per right-hand side, no memory beyond the
+//! tables: the phases go a block at a time through [`super::sincos`]'s vectorised sin/cos,
+//! and each node interval keeps its twelve columns as rows over the components, so that the
+//! sums read them straight through (about 10 ns per component here, docs/
+//! nonlinear-hydrostatics.md, "Surge on the fast path, measured").
 
 use super::excitation::FroudeKrylovTransfer;
+use super::sincos::{BLOCK, sin_cos_block};
 use super::{Ramp, WaveComponents};
 use crate::hydro::HydroData;
 use crate::hydro::dispersion::wave_number;
@@ -62,7 +66,10 @@ pub struct PlaneForce {
 /// The components and their tables on the node heights (module docs).
 #[derive(Debug, Clone)]
 pub struct PlaneFroudeKrylov {
-    /// ωₙ, rad/s.
+    /// Number of wave components.
+    n: usize,
+    /// The components padded with silent ones (a = 0, ω = θ = k = 0) to whole blocks of
+    /// [`BLOCK`]: ωₙ, rad/s.
     omega: Vec<f64>,
     /// θₙ, rad.
     phase: Vec<f64>,
@@ -75,8 +82,10 @@ pub struct PlaneFroudeKrylov {
     heights: Vec<f64>,
     /// aₙ kₙ cos β, 1: the amplitude of component n's surface slope along x.
     slope: Vec<f64>,
-    /// Per component n, per node m: aₙ [ρ g G, ρ g dG/ds, ρ g G₁, ρ g dG₁/ds, ρ g H,
-    /// ρ g dH/ds] at 6 (n M + m).
+    /// Per node interval m, per column j of [`Sums`], the components' values in a row:
+    /// aₙ × [ρ g G, ρ g dG/ds, ρ g G₁, ρ g dG₁/ds, ρ g H, ρ g dH/ds] of node m (j < 6) and
+    /// m + 1 (j ≥ 6) at (2 COLUMNS m + j) P + n, P the padded count: an interval's sums read
+    /// twelve rows straight through, which the compiler vectorises.
     table: Vec<f64>,
     ramp: Ramp,
 }
@@ -84,9 +93,34 @@ pub struct PlaneFroudeKrylov {
 /// Columns per node of the table.
 const COLUMNS: usize = 6;
 
+/// Columns of [`Sums`] multiplied by sin ψ (the surge table's); the rest take cos ψ.
+const SINE_COLUMN: [bool; 2 * COLUMNS] = [
+    false, false, true, true, false, false, false, false, true, true, false, false,
+];
+
+/// Independent partial sums per row: what lets the compiler keep a row's sum in vector
+/// registers (the order of the additions is fixed, so the result does not depend on it).
+const LANES: usize = 4;
+
 /// The per-node sums of one interval: [ΣcG_m, ΣcG′_m, ΣsG₁_m, ΣsG₁′_m, ΣcH_m, ΣcH′_m, the
 /// same at m + 1].
 type Sums = [f64; 2 * COLUMNS];
+
+/// Σᵢ w[i] v[i] over a block, added into the lanes `acc`.
+#[inline(always)]
+fn dot_into(acc: &mut [f64; LANES], w: &[f64; BLOCK], v: &[f64]) {
+    for (wc, vc) in w.chunks_exact(LANES).zip(v.chunks_exact(LANES)) {
+        for l in 0..LANES {
+            acc[l] += wc[l] * vc[l];
+        }
+    }
+}
+
+/// The sum of the lanes.
+#[inline(always)]
+fn total(acc: &[f64; LANES]) -> f64 {
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
 
 impl PlaneFroudeKrylov {
     /// The force of `components` with wave numbers `k` at heading `beta` (rad), from the
@@ -115,23 +149,33 @@ impl PlaneFroudeKrylov {
             ));
         }
         let cos_beta = beta.cos();
-        let mut table = Vec::with_capacity(COLUMNS * n * m);
-        for (a, row) in components.amplitude.iter().zip(values) {
-            for v in row {
-                table.extend(v.iter().map(|g| a * g));
+        let padded = n.div_ceil(BLOCK) * BLOCK;
+        let pad = |v: Vec<f64>| {
+            let mut v = v;
+            v.resize(padded, 0.0);
+            v
+        };
+        let mut table = vec![0.0; (m - 1) * 2 * COLUMNS * padded];
+        for (c, (a, row)) in components.amplitude.iter().zip(values).enumerate() {
+            for interval in 0..m - 1 {
+                for j in 0..2 * COLUMNS {
+                    let node = interval + j / COLUMNS;
+                    table[(2 * COLUMNS * interval + j) * padded + c] = a * row[node][j % COLUMNS];
+                }
             }
         }
         Ok(PlaneFroudeKrylov {
-            omega: components.omega.clone(),
-            phase: components.phase.clone(),
-            amplitude: components.amplitude.clone(),
-            k_cos: k.iter().map(|k| k * cos_beta).collect(),
-            slope: components
+            n,
+            omega: pad(components.omega.clone()),
+            phase: pad(components.phase.clone()),
+            amplitude: pad(components.amplitude.clone()),
+            k_cos: pad(k.iter().map(|k| k * cos_beta).collect()),
+            slope: pad(components
                 .amplitude
                 .iter()
                 .zip(k)
                 .map(|(a, k)| a * k * cos_beta)
-                .collect(),
+                .collect()),
             cos_beta,
             heights: heights.to_vec(),
             table,
@@ -146,35 +190,62 @@ impl PlaneFroudeKrylov {
 
     /// Number of wave components.
     pub fn n_components(&self) -> usize {
-        self.omega.len()
+        self.n
     }
 
-    /// The phase of component `n` on the axis at surge `x`: ψₙ(t) − kₙ x cos β [NL-8].
+    /// sin and cos of the phases ψₙ(t) − kₙ x cos β [NL-8] of block `b`.
     #[inline(always)]
-    fn phase_at(&self, n: usize, t: f64, x: f64) -> f64 {
-        self.omega[n] * t + self.phase[n] - self.k_cos[n] * x
+    fn block_trig(&self, b: usize, t: f64, x: f64) -> ([f64; BLOCK], [f64; BLOCK]) {
+        let r = b * BLOCK..(b + 1) * BLOCK;
+        let mut psi = [0.0; BLOCK];
+        for ((p, (w, th)), k) in psi
+            .iter_mut()
+            .zip(self.omega[r.clone()].iter().zip(&self.phase[r.clone()]))
+            .zip(&self.k_cos[r])
+        {
+            *p = w * t + th - k * x;
+        }
+        let (mut s, mut c) = ([0.0; BLOCK], [0.0; BLOCK]);
+        sin_cos_block(&psi, &mut s, &mut c);
+        (s, c)
+    }
+
+    /// Number of blocks.
+    fn blocks(&self) -> usize {
+        self.omega.len() / BLOCK
     }
 
     /// η_X(t), m: the elevation on the axis displaced to surge `x` (ramped).
     pub fn elevation(&self, t: f64, x: f64) -> f64 {
-        let mut e = 0.0;
-        for n in 0..self.omega.len() {
-            e += self.amplitude[n] * self.phase_at(n, t, x).cos();
+        let mut e = [0.0; LANES];
+        for b in 0..self.blocks() {
+            let (_, c) = self.block_trig(b, t, x);
+            dot_into(&mut e, &c, &self.amplitude[b * BLOCK..(b + 1) * BLOCK]);
         }
-        self.ramp.factor(t) * e
+        self.ramp.factor(t) * total(&e)
     }
 
     /// dη_X/dt along the body's surge velocity `x_dot`, m/s: ∂η/∂t + ∂η/∂X Ẋ (the ramp's
     /// rate included).
     pub fn elevation_rate(&self, t: f64, x: f64, x_dot: f64) -> f64 {
-        let (mut e, mut d) = (0.0, 0.0);
-        for n in 0..self.omega.len() {
-            let (s, c) = self.phase_at(n, t, x).sin_cos();
-            let a = self.amplitude[n];
-            e += a * c;
-            d -= a * s * (self.omega[n] - self.k_cos[n] * x_dot);
+        let (mut e, mut d) = ([0.0; LANES], [0.0; LANES]);
+        for b in 0..self.blocks() {
+            let r = b * BLOCK..(b + 1) * BLOCK;
+            let (s, c) = self.block_trig(b, t, x);
+            dot_into(&mut e, &c, &self.amplitude[r.clone()]);
+            // a (ω − k cos β Ẋ) per component of the block.
+            let mut rate = [0.0; BLOCK];
+            for (q, ((a, w), k)) in rate.iter_mut().zip(
+                self.amplitude[r.clone()]
+                    .iter()
+                    .zip(&self.omega[r.clone()])
+                    .zip(&self.k_cos[r]),
+            ) {
+                *q = a * (w - k * x_dot);
+            }
+            dot_into(&mut d, &s, &rate);
         }
-        self.ramp.factor(t) * d + self.ramp.rate(t) * e
+        -self.ramp.factor(t) * total(&d) + self.ramp.rate(t) * total(&e)
     }
 
     /// η_X, F_z and F_x at time `t` for the body at surge `x` and heave `q3` (module docs),
@@ -227,30 +298,23 @@ impl PlaneFroudeKrylov {
     /// and Σₙ sin ψₙ,X × the surge columns of nodes m and m + 1.
     #[inline(always)]
     fn sums(&self, t: f64, x: f64, m: usize, with_eta: bool) -> (f64, f64, Sums) {
-        let stride = COLUMNS * self.heights.len();
-        let (mut eta, mut slope) = (0.0, 0.0);
-        let mut acc: Sums = [0.0; 2 * COLUMNS];
-        for n in 0..self.omega.len() {
-            let (s, c) = self.phase_at(n, t, x).sin_cos();
+        let p = self.omega.len();
+        let rows = &self.table[2 * COLUMNS * m * p..2 * COLUMNS * (m + 1) * p];
+        let (mut eta, mut slope) = ([0.0; LANES], [0.0; LANES]);
+        let mut acc = [[0.0; LANES]; 2 * COLUMNS];
+        for b in 0..self.blocks() {
+            let r = b * BLOCK..(b + 1) * BLOCK;
+            let (s, c) = self.block_trig(b, t, x);
             if with_eta {
-                eta += self.amplitude[n] * c;
-                slope += self.slope[n] * s;
+                dot_into(&mut eta, &c, &self.amplitude[r.clone()]);
+                dot_into(&mut slope, &s, &self.slope[r.clone()]);
             }
-            let o = n * stride + COLUMNS * m;
-            let v: &[f64; 2 * COLUMNS] = match self.table[o..o + 2 * COLUMNS].try_into() {
-                Ok(v) => v,
-                Err(_) => continue,
-            };
-            for j in [0, COLUMNS] {
-                acc[j] += c * v[j];
-                acc[j + 1] += c * v[j + 1];
-                acc[j + 2] += s * v[j + 2];
-                acc[j + 3] += s * v[j + 3];
-                acc[j + 4] += c * v[j + 4];
-                acc[j + 5] += c * v[j + 5];
+            for (j, a) in acc.iter_mut().enumerate() {
+                let w = if SINE_COLUMN[j] { &s } else { &c };
+                dot_into(a, w, &rows[j * p + r.start..j * p + r.end]);
             }
         }
-        (eta, slope, acc)
+        (total(&eta), total(&slope), acc.map(|a| total(&a)))
     }
 }
 

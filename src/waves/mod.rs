@@ -22,6 +22,7 @@
 //! - [`field`]: the incident field in space: η(x, y, t) and the pressure p(x, y, z, t).
 //! - [`fk_surge`]: the Froude–Krylov force on a surging and heaving axisymmetric hull, summed
 //!   per component at run time (the fast evaluation in surge + heave).
+//! - [`sincos`]: sin and cos of a block of phases, vectorised (what those sums spend on).
 //!
 //! Warnings (energy lost outside the BEM range, …) are returned as data in
 //! [`Discretised::warnings`]; nothing here prints.
@@ -31,6 +32,7 @@ pub mod field;
 pub mod fk_surge;
 pub mod flux;
 pub mod measured;
+pub mod sincos;
 pub mod spectrum;
 pub mod synthesis;
 

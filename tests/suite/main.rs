@@ -35,6 +35,7 @@ mod nonlinear_panel;
 mod nonlinear_panel_dofs;
 mod nonlinear_panel_thesis;
 mod nonlinear_planned;
+mod nonlinear_surge_wetting;
 mod planned_refusals;
 mod prediction_figures;
 mod predictive_latching;

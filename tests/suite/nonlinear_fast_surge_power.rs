@@ -4,11 +4,12 @@
 //! the fast run lets go of its latch where the elevation at the hull's mean position reaches
 //! the threshold, as the linear and the panel runs do (the controller reads the wave there,
 //! docs/nonlinear-hydrostatics.md, "Surge on the fast path"), and its mean power at the
-//! default tolerance has converged.
+//! default tolerance has converged; in small waves the panel run's power converges to the
+//! fast run's as its mesh is refined.
 //!
 //! Cost: two 100 s panel runs on the 48-sector mesh (the coarsest the 1 % check against the
-//! data accepts), 8–16 s each on this 2-core machine (load 1–7); the fast runs take
-//! milliseconds.
+//! data accepts), 8–16 s each on this 2-core machine (load 1–7), and two 120 s runs on 64 and
+//! 128 sectors (12 and 44 s); the fast runs take milliseconds.
 
 use std::sync::Arc;
 
@@ -20,11 +21,11 @@ use wecstudy::waves::SeaState;
 
 use super::nonlinear_panel_dofs::{device, latch};
 
-const DOFS: [&str; 2] = ["surge", "heave"];
-const PERIOD: f64 = 8.0;
+pub(crate) const DOFS: [&str; 2] = ["surge", "heave"];
+pub(crate) const PERIOD: f64 = 8.0;
 
 /// The surge + heave device: linear, fast (the built-in hull's profile) or panel (`sectors`).
-fn surge_heave(h: Hydrostatics, sectors: Option<usize>) -> DeviceConfig {
+pub(crate) fn surge_heave(h: Hydrostatics, sectors: Option<usize>) -> DeviceConfig {
     let mut d = device(&DOFS, h, sectors.unwrap_or(48));
     if sectors.is_none() {
         d.hull = HullConfig::default();
@@ -34,7 +35,7 @@ fn surge_heave(h: Hydrostatics, sectors: Option<usize>) -> DeviceConfig {
 
 /// 100 s of phase control in the regular wave of height `h`, averaged over the last 5
 /// periods, every accepted step in the series (the releases are step ends).
-fn config(rtol: f64) -> SimulationConfig {
+pub(crate) fn config(rtol: f64) -> SimulationConfig {
     SimulationConfig {
         duration_s: 100.0,
         transient_s: 100.0 - 5.0 * PERIOD,
@@ -44,14 +45,14 @@ fn config(rtol: f64) -> SimulationConfig {
     }
 }
 
-fn wave(h: f64) -> SeaState {
+pub(crate) fn wave(h: f64) -> SeaState {
     SeaState::Regular {
         height: h,
         period: PERIOD,
     }
 }
 
-fn run(m: &Model, h: f64, cfg: &SimulationConfig) -> Response {
+pub(crate) fn run(m: &Model, h: f64, cfg: &SimulationConfig) -> Response {
     let r = m.simulate(&wave(h), &latch(), cfg).unwrap();
     assert_eq!(r.summary.status, "finished");
     assert!(
@@ -63,7 +64,7 @@ fn run(m: &Model, h: f64, cfg: &SimulationConfig) -> Response {
 }
 
 /// The series' column `name`.
-fn col<'a>(r: &'a Response, name: &str) -> &'a [f64] {
+pub(crate) fn col<'a>(r: &'a Response, name: &str) -> &'a [f64] {
     r.series.as_ref().unwrap().column(name).unwrap()
 }
 
@@ -170,6 +171,51 @@ fn fast_and_panel_surge_heave_runs_give_the_same_mean_power_within_half_a_percen
         }
         assert_eq!(tf.len(), tp.len(), "H {h}: releases {tf:?} against {tp:?}");
     }
+}
+
+#[test]
+fn in_small_waves_the_panel_surge_heave_power_converges_to_the_fast_paths_as_the_mesh_is_refined() {
+    // In H 0.2 m the fast surge + heave run is −0.118 % of the linear run's mean power
+    // (nonlinear_fast_surge.rs holds the linear limit at H 0.1 m): the surge X shifts each
+    // component's phase by k X [NL-8], a second-order effect the linear model leaves out.
+    // The panel path, the reference, must show the same departure once its mesh is fine
+    // enough: its inscribed polygon errs as N⁻² in the sectors N (measured 64, 96, 128, 192
+    // sectors: +0.098, +0.043, +0.024, +0.010 % of the fast run's power), so the Richardson
+    // extrapolation of 64 and 128 sectors must meet the fast run to within the next term,
+    // O(N⁻⁴) ≈ 0.006 % (measured 0.001 %): 0.02 % is held, and the order of the convergence,
+    // the ratio of the two meshes' differences (measured 4.1), is held to 3–5.5. Before this
+    // was measured the departure was put down to the fast path, at 64 sectors 0.1 % apart.
+    let h = 0.2;
+    let cfg = SimulationConfig {
+        duration_s: 120.0,
+        transient_s: 80.0,
+        ..SimulationConfig::default()
+    };
+    let power = |m: &Model| run(m, h, &cfg).summary.mean_power_mech_w;
+    let pf = power(&Model::load(&surge_heave(Hydrostatics::Nonlinear, None)).unwrap());
+    let pl = power(&Model::load(&surge_heave(Hydrostatics::Linear, None)).unwrap());
+    let p64 = power(&Model::load(&surge_heave(Hydrostatics::Nonlinear, Some(64))).unwrap());
+    let p128 = power(&Model::load(&surge_heave(Hydrostatics::Nonlinear, Some(128))).unwrap());
+    let extrapolated = p128 + (p128 - p64) / 3.0;
+    let (d64, d128) = (p64 / pf - 1.0, p128 / pf - 1.0);
+    println!(
+        "surge + heave, H {h} m T {PERIOD} s: linear {pl:.3} W, fast {pf:.3} W ({:+.4} %); panel 64 sectors \
+         {p64:.3} W ({:+.4} % of fast), 128 sectors {p128:.3} W ({:+.4} %), extrapolated {extrapolated:.3} W \
+         ({:+.4} %); ratio {:.2}",
+        100.0 * (pf / pl - 1.0),
+        100.0 * d64,
+        100.0 * d128,
+        100.0 * (extrapolated / pf - 1.0),
+        d64 / d128
+    );
+    assert!(
+        (extrapolated / pf - 1.0).abs() <= 2e-4,
+        "extrapolated panel {extrapolated} W against fast {pf} W"
+    );
+    assert!(
+        (3.0..=5.5).contains(&(d64 / d128)),
+        "panel against fast: {d64} at 64 sectors, {d128} at 128"
+    );
 }
 
 #[test]
