@@ -166,7 +166,8 @@ fn in_small_waves_the_fast_surge_heave_run_gives_the_linear_mean_power_and_motio
     // profile's stiffness is the data's C33 to 0.018 %. What is left is second order: the
     // surge X shifts each component's phase by k X [NL-8], which the linear model leaves out
     // (and the panel path has too). Measured at T 8 s: H 0.2 m −0.117 % in power (−0.033 %
-    // with the FK force taken at X = 0), H 0.1 m a quarter of it. So the 0.1 % in power
+    // with the FK force taken at X = 0), H 0.1 m a third of it (−0.039 %; the panel path converges
+    // to the same, nonlinear_fast_surge_power.rs). So the 0.1 % in power
     // and 1 % in each DOF's motion are held at H 0.1 m, T 6, 8 and 10 s; at rtol 1e-6, where
     // the power has converged (the default 1e-5 is within 1.1e-5 of it at H 0.2 m,
     // nonlinear_fast_surge_power.rs).
