@@ -40,7 +40,7 @@
 //! rather than the axis's. Cost O(components) per right-hand side, no memory beyond the
 //! tables: the phases go a block at a time through [`super::sincos`]'s vectorised sin/cos,
 //! and each node interval keeps its twelve columns as rows over the components, so that the
-//! sums read them straight through (about 10 ns per component here, docs/
+//! sums read them straight through (at most 17 ns per component here, docs/
 //! nonlinear-hydrostatics.md, "Surge on the fast path, measured").
 
 use super::excitation::FroudeKrylovTransfer;
