@@ -18,12 +18,13 @@
 //! # Method
 //! fdlibm's: the phase is reduced to r = x − n π/2, |r| ≤ π/4, with n the nearest integer to
 //! 2x/π and π/2 split in three 33-bit parts (Cody–Waite), so that each n × part is exact for
-//! |n| < 2²⁰ (|x| < 1.6·10⁶ rad, beyond a 10⁵ s record's fastest component); sin r and cos r
-//! are fdlibm's minimax polynomials on [−π/4, π/4] (|error| < 2⁻⁵⁸); the quadrant n mod 4
-//! swaps them and sets their signs by bit operations. Absolute error ≤ 4·10⁻¹⁶ where |x| ≤ 10⁴
-//! (tested against the library's sin/cos), where libm's `sincos` takes a branch per argument
-//! and does not vectorise (glibc's is some 20 ns per call here, the block about 3 ns per
-//! phase).
+//! |n| < 2²⁰ (|x| < 1.6·10⁶ rad, beyond a 10⁵ s record's fastest component; past it the
+//! reduction errs by about |x| 2⁻⁵³, 10⁻⁹ rad at 10⁷ rad); sin r and cos r are fdlibm's
+//! minimax polynomials on [−π/4, π/4] (|error| < 2⁻⁵⁸); the quadrant n mod 4 swaps them and
+//! sets their signs by bit operations. Absolute error ≤ 4·10⁻¹⁶ where |x| ≤ 10⁴ (tested
+//! against the library's sin/cos), where libm's `sincos` takes a branch per argument and does
+//! not vectorise (measured stand-alone on 1312 phases, under load: glibc's 17.4–17.8 ns per
+//! call, the block 5.5–5.8 ns per phase with the phases' sum).
 
 /// Phases per block: enough for the vector units, small enough for the stack.
 pub const BLOCK: usize = 32;
@@ -57,8 +58,8 @@ const C: [f64; 6] = [
     f64::from_bits(0xBDA8_FAE9_BE88_38D4),
 ];
 
-/// sin xᵢ and cos xᵢ of every phase of `x` (|xᵢ| < 1.6·10⁶ rad) into `s` and `c` (module
-/// docs).
+/// sin xᵢ and cos xᵢ of every phase of `x` into `s` and `c` (exact reduction for
+/// |xᵢ| < 1.6·10⁶ rad: module docs).
 #[inline]
 pub fn sin_cos_block(x: &[f64; BLOCK], s: &mut [f64; BLOCK], c: &mut [f64; BLOCK]) {
     for i in 0..BLOCK {
