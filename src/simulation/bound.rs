@@ -344,14 +344,7 @@ pub fn polish(
     if planned.summary.status != "finished" || planned.latches.is_empty() {
         return Ok(planned);
     }
-    let end = planned.summary.window_end_s;
-    let starts: Vec<f64> = planned.latches.iter().map(|l| l.start).collect();
-    // A latch still held at the end stays held (to beyond the run).
-    let holds: Vec<f64> = planned
-        .latches
-        .iter()
-        .map(|l| l.end.unwrap_or(end + 1.0) - l.start)
-        .collect();
+    let (starts, holds) = schedule(&planned);
     let tol = match_tol(&starts);
     let f0 = planned.summary.mean_power_mech_w;
     let mut best = planned;
