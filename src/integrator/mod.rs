@@ -87,6 +87,19 @@ impl Step<'_> {
     pub fn dim(&self) -> usize {
         self.r[0].len()
     }
+
+    /// A step over [t0, t1] whose continuous extension has the coefficient vectors `r`
+    /// (y(θ) = r₀ + θ (r₁ + (1 − θ) (r₂ + θ (r₃ + (1 − θ) r₄))), θ = (t − t0)/(t1 − t0)): for
+    /// testing an observer on a state of known form.
+    #[cfg(test)]
+    pub(crate) fn from_coefficients(t0: f64, t1: f64, r: [&[f64]; 5]) -> Step<'_> {
+        Step {
+            t0,
+            t1,
+            h: t1 - t0,
+            r,
+        }
+    }
 }
 
 /// The five coefficient vectors of a step's continuous extension, as slices (a free

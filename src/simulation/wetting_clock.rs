@@ -33,8 +33,13 @@ use crate::waves::WaveExcitation;
 /// its error (ω δ)²/6 ≤ 10⁻⁸ of η̇ for ω ≤ 7 rad/s.
 const RATE_STEP_S: f64 = 3e-5;
 
-/// Bisection iterations to locate a crossing inside a step: 2⁻⁶⁰ of the step.
+/// The most evaluations spent locating a crossing inside a step (bisection's 60 would reach
+/// 2⁻⁶⁰ of the step; the Illinois iteration takes 5–10 on a step's smooth r).
 const LOCATE_ITERATIONS: usize = 60;
+
+/// Where the location stops: its bracket within 10⁻¹² of the step (10⁻¹³ s on a 0.1 s step,
+/// far below the dense output's own error).
+const LOCATE_TOLERANCE: f64 = 1e-12;
 
 /// Accumulates the time submerged and out of the water over a window (module docs).
 #[derive(Debug, Clone)]
@@ -197,27 +202,137 @@ impl WettingClock {
         self.buf[self.heave.1]
     }
 
-    /// Where r crosses `level` between the two ends (of opposite sides), by bisection.
+    /// Where r crosses `level` between the two ends (of opposite sides): regula falsi with
+    /// the Illinois halving (Dowell & Jarratt 1971), which keeps the crossing bracketed as
+    /// bisection does and converges superlinearly on the smooth r of one step — each
+    /// evaluation costs an elevation, one sum over the wave components on the fast surge
+    /// path. It stops when the bracket is within [`LOCATE_TOLERANCE`] of the step, or after
+    /// [`LOCATE_ITERATIONS`] evaluations.
     fn locate(
         &mut self,
         step: &Step,
         surface: &dyn Excitation,
         level: f64,
         (mut ta, ra): (f64, f64),
-        (mut tb, _): (f64, f64),
+        (mut tb, rb): (f64, f64),
     ) -> f64 {
-        let below = ra < level;
+        let tol = LOCATE_TOLERANCE * (tb - ta);
+        let (mut fa, mut fb) = (ra - level, rb - level);
+        // The end kept on the last iteration: -1 a, +1 b, 0 neither yet.
+        let mut kept = 0i8;
         for _ in 0..LOCATE_ITERATIONS {
-            let tm = 0.5 * (ta + tb);
-            if tm <= ta || tm >= tb {
+            if tb - ta <= tol {
                 break;
             }
-            if (self.relative(step, surface, tm) < level) == below {
+            let mut tm = (ta * fb - tb * fa) / (fb - fa);
+            if !(tm > ta && tm < tb) {
+                // Round-off at an end (or a flat r): fall back on the midpoint.
+                tm = 0.5 * (ta + tb);
+                if tm <= ta || tm >= tb {
+                    break;
+                }
+            }
+            let fm = self.relative(step, surface, tm) - level;
+            if fm == 0.0 {
+                return tm;
+            }
+            if (fm < 0.0) == (fa < 0.0) {
                 ta = tm;
+                fa = fm;
+                if kept == 1 {
+                    fb *= 0.5;
+                }
+                kept = 1;
             } else {
                 tb = tm;
+                fb = fm;
+                if kept == -1 {
+                    fa *= 0.5;
+                }
+                kept = -1;
             }
         }
         0.5 * (ta + tb)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// η = a sin(ω t), counting its evaluations.
+    struct Sine {
+        a: f64,
+        w: f64,
+        calls: AtomicUsize,
+    }
+
+    impl Excitation for Sine {
+        fn eval(&self, t: f64, _force: &mut [f64]) -> f64 {
+            self.elevation(t)
+        }
+        fn elevation(&self, t: f64) -> f64 {
+            self.calls.fetch_add(1, Ordering::Relaxed);
+            self.a * (self.w * t).sin()
+        }
+        fn elevation_rate(&self, t: f64) -> f64 {
+            self.a * self.w * (self.w * t).cos()
+        }
+    }
+
+    #[test]
+    fn a_crossing_of_the_keel_is_located_to_1e_12_of_the_step_in_a_few_evaluations() {
+        // Heave falls linearly, q₃ = 7.6 − 2 (t − 10) m over a 0.3 s step, under a swell of
+        // 1.5 m at 0.8 rad/s: r = q₃ − η falls through the 6 m draft inside the step.
+        let (t0, t1) = (10.0, 10.3);
+        let sea = Sine {
+            a: 1.5,
+            w: 0.8,
+            calls: AtomicUsize::new(0),
+        };
+        let q3 = |t: f64| 7.6 - 2.0 * (t - t0);
+        let r = |t: f64| q3(t) - 1.5 * (0.8 * t).sin();
+        // The state (q₃, q̇₃).
+        let (c0, c1) = ([q3(t0), -2.0], [q3(t1) - q3(t0), 0.0]);
+        let zero = [0.0; 2];
+        let step = Step::from_coefficients(t0, t1, [&c0, &c1, &zero, &zero, &zero]);
+        // The crossing by Newton on the closed form, to round-off.
+        let mut exact: f64 = 10.15;
+        for _ in 0..50 {
+            let slope = -2.0 - 1.5 * 0.8 * (0.8 * exact).cos();
+            exact -= (r(exact) - 6.0) / slope;
+        }
+        assert!(r(t0) > 6.0 && r(t1) < 6.0 && exact > t0 && exact < t1);
+
+        let mut clock = WettingClock::new(6.0, 3.0, (0.0, 100.0), 0, 1);
+        let before = sea.calls.load(Ordering::Relaxed);
+        let tc = clock.locate(&step, &sea, 6.0, (t0, r(t0)), (t1, r(t1)));
+        let used = sea.calls.load(Ordering::Relaxed) - before;
+        assert!(
+            (tc - exact).abs() <= 1e-12 * (t1 - t0),
+            "located {tc}, exact {exact}: {:.2e} of the step",
+            (tc - exact).abs() / (t1 - t0)
+        );
+        // Bisection to 2⁻⁶⁰ of the step took 40 evaluations or more; on a smooth r the
+        // Illinois iteration converges superlinearly.
+        assert!(used <= 12, "{used} evaluations");
+
+        // The whole step through observe: out of the water (r above the draft) until the
+        // crossing, and the keel's re-entry at the relative speed η̇ − q̇₃ there.
+        clock.observe(&step, &sea);
+        assert!(
+            (clock.emerged_s() - (exact - t0)).abs() <= 1e-12 && clock.submerged_s() == 0.0,
+            "emerged {} s, submerged {} s, against {} s out",
+            clock.emerged_s(),
+            clock.submerged_s(),
+            exact - t0
+        );
+        let speed = 1.5 * 0.8 * (0.8 * exact).cos() + 2.0;
+        let got = clock.reentry_speed().unwrap_or(f64::NAN);
+        assert!(
+            (got - speed).abs() <= 1e-11,
+            "re-entry {got} m/s, against {speed}"
+        );
     }
 }
