@@ -159,6 +159,9 @@ impl Dopri5 {
         let t1 = t + h;
         let (mut a, mut b) = (start, t1);
         let (mut da, mut db) = (self.dg0[k], self.dg1[k]);
+        if turn_stays_clear(self.g0[k], self.g1[k], (a, da), (b, db)) {
+            return None;
+        }
         // The extremum need not be found to the event tolerance: g is flat there.
         let tol = (1e-9 * h).max(self.opts.event_time_tol);
         let mut side = 0i8;
@@ -266,5 +269,88 @@ impl Dopri5 {
             }
         }
         b
+    }
+}
+
+/// Whether a switching function of one sign at both ends of a step, turning inside it (rates
+/// `da` < 0 < `db` from above, `da` > 0 > `db` from below), certainly stays clear of zero, so
+/// that [`Dopri5::graze`] need not search the turn. The tangents at the two ends meet at e,
+/// beyond a convex turn's extremum (on a parabola g_m + κ (t − t_m)², by κ (t_m − a)(b − t_m)),
+/// so e bounds it there. The turn is cleared when m + 2 (e − m), m the end nearer zero, still
+/// has m's sign: twice that bound's excursion, room for a curvature that varies across the
+/// step. Tested on a swell with a harmonic of up to 8 × its frequency: no turn that reaches
+/// zero is cleared on steps up to h ω_max = 1.5 (a run's error control keeps h ω well under
+/// 1 for what its state carries). In a wave-driven run most turns are far from zero (the
+/// surface metres from the keel), and each search spared is some ten evaluations of the
+/// state's dense output and of every switching rate.
+fn turn_stays_clear(ga: f64, gb: f64, (a, da): (f64, f64), (b, db): (f64, f64)) -> bool {
+    let den = da - db;
+    if !(den != 0.0 && den.is_finite() && ga.is_finite() && gb.is_finite()) {
+        return false;
+    }
+    let te = (gb - ga + da * a - db * b) / den;
+    if !(te >= a && te <= b) {
+        return false;
+    }
+    let e = ga + da * (te - a);
+    // The end nearer zero, and the extremum's excursion beyond it, doubled.
+    let m = if ga.abs() <= gb.abs() { ga } else { gb };
+    let far = m + 2.0 * (e - m);
+    far.is_finite() && far != 0.0 && (far > 0.0) == (m > 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::turn_stays_clear;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn a_turn_is_cleared_only_where_the_function_stays_clear_of_zero_on_a_resolved_step() {
+        // g = c + cos t + A cos(w t + p): a swell and a harmonic of up to 8 × its frequency,
+        // on steps of h w ≤ 1.5, turns from above and from below, near zero and far from it.
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let (mut turns, mut cleared, mut far_turns, mut far_cleared) = (0, 0, 0, 0);
+        for _ in 0..400_000 {
+            let w = 2.0 + 6.0 * rng.random::<f64>();
+            let amp = 0.3 * rng.random::<f64>() / w.powi(rng.random_range(0..3));
+            let p = std::f64::consts::TAU * rng.random::<f64>();
+            let h = (0.01 + 1.49 * rng.random::<f64>()) / w;
+            let a = std::f64::consts::TAU * rng.random::<f64>();
+            let b = a + h;
+            let c = -1.2 + 2.4 * rng.random::<f64>();
+            let g = |t: f64| c + t.cos() + amp * (w * t + p).cos();
+            let dg = |t: f64| -t.sin() - amp * w * (w * t + p).sin();
+            let (ga, gb, da, db) = (g(a), g(b), dg(a), dg(b));
+            let above = ga > 0.0 && gb > 0.0 && da < 0.0 && db > 0.0;
+            let below = ga < 0.0 && gb < 0.0 && da > 0.0 && db < 0.0;
+            if !(above || below) {
+                continue;
+            }
+            turns += 1;
+            // The extremum on a fine grid of the step.
+            let sign = if above { 1.0 } else { -1.0 };
+            let ext = (0..=1000)
+                .map(|i| sign * g(a + h * i as f64 / 1000.0))
+                .fold(f64::INFINITY, f64::min);
+            let clear = turn_stays_clear(ga, gb, (a, da), (b, db));
+            if clear {
+                cleared += 1;
+                assert!(
+                    ext > 0.0,
+                    "cleared a turn that reaches zero: c {c}, harmonic {amp} at {w}, [{a}, {b}]"
+                );
+            }
+            if ext > 0.1 {
+                far_turns += 1;
+                far_cleared += usize::from(clear);
+            }
+        }
+        // The filter does its job: the turns that stay 0.1 from zero are cleared.
+        assert!(turns > 5_000, "{turns} turns");
+        assert!(
+            far_cleared as f64 >= 0.95 * far_turns as f64,
+            "cleared {far_cleared} of {far_turns} turns 0.1 clear of zero ({cleared} of {turns} in all)"
+        );
     }
 }
