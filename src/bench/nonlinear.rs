@@ -5,8 +5,12 @@
 //! the same in surge + heave (the thesis PTO, whose wire restores surge; the fast path's
 //! per-component sums, `waves::fk_surge`), nonlinear against the linear surge + heave run.
 //! Target: the fast path's integration ≤ 1.5× the linear run's (issue 24). The integration is
-//! also timed in the thread's CPU time (Linux: /proc/thread-self/schedstat), which a loaded
-//! machine's waits for a core do not inflate.
+//! also timed in the thread's CPU time (`clock_gettime`'s thread clock), which a loaded
+//! machine's waits for a core do not inflate: the whole simulation call's, so it includes
+//! the run's set-up and its report (with the thesis PTO, the wire's tension re-evaluated at
+//! every output sample for its extremes, a full right-hand side each: in surge + heave, where
+//! that sums over the wave components, the run took 848 ms of CPU against its integration's
+//! 701 ms, measured 25 Dec 2026).
 //!
 //! [`run_once`] (`wecstudy bench nonlinear-once`) runs each integration once, in the functions
 //! [`integrate_linear`] and [`integrate_nonlinear`] (surge + heave:
@@ -115,7 +119,7 @@ fn compare(lin: &Model, nl: &Model, hs: f64, te: f64, label: &str) -> anyhow::Re
     for (k, name) in ["linear", "nonlinear"].into_iter().enumerate() {
         let Some(s) = &last[k] else { continue };
         println!(
-            "nonlinear: {label}Hs {hs} m Te {te} s, {name:>9}: integration best {:.2} ms ({:.2} ms CPU), record build best {:.2} ms; {} steps, {} events, {:.1} kW, submerged {:.1} s, out {:.1} s, residual {:.1e}",
+            "nonlinear: {label}Hs {hs} m Te {te} s, {name:>9}: integration best {:.2} ms (the whole run {:.2} ms of thread CPU), record build best {:.2} ms; {} steps, {} events, {:.1} kW, submerged {:.1} s, out {:.1} s, residual {:.1e}",
             best[k][0] * 1e3,
             best[k][2] * 1e3,
             best[k][1] * 1e3,
@@ -128,7 +132,7 @@ fn compare(lin: &Model, nl: &Model, hs: f64, te: f64, label: &str) -> anyhow::Re
         );
     }
     println!(
-        "nonlinear: {label}Hs {hs} m Te {te} s ({} components): integration ratio {:.2} (target ≤ 1.5; {:.2} in CPU time), record build ratio {:.2}",
+        "nonlinear: {label}Hs {hs} m Te {te} s ({} components): integration ratio {:.2} (target ≤ 1.5; the whole run's CPU {:.2}), record build ratio {:.2}",
         comps.components.len(),
         best[1][0] / best[0][0],
         best[1][2] / best[0][2],
@@ -242,9 +246,18 @@ pub fn integrate_nonlinear(
     )
 }
 
-/// The calling thread's CPU time so far, s (None where the kernel does not say).
+/// The calling thread's CPU time so far, s (None where the platform has no thread clock).
+/// `clock_gettime(CLOCK_THREAD_CPUTIME_ID)` counts to the nanosecond; the kernel's
+/// /proc/thread-self/schedstat, read here before, moved only at the scheduler's ticks on some
+/// kernels (0 or 3.9 ms for a 3 ms run), which made the CPU ratio read 0 or ∞.
+#[cfg(unix)]
 fn thread_cpu_s() -> Option<f64> {
-    let t = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = t.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
+    let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
+    Some(t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9)
+}
+
+/// The calling thread's CPU time: none off Unix.
+#[cfg(not(unix))]
+fn thread_cpu_s() -> Option<f64> {
+    None
 }
