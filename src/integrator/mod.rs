@@ -44,11 +44,12 @@
 //!   ends says g has an extremum between them on the side of zero it would cross from,
 //!   the extremum is located (a root of dg/dt on the dense output and its derivative),
 //!   and if g has crossed there, the first crossing is located as any other. So whether
-//!   an event fires does not depend on the step size or the tolerance, only on g. A turn
-//!   that the tangents at the two ends show to stay well clear of zero (its estimated
-//!   excursion, doubled, leaves g's sign) is not searched: in a wave-driven run most turns
-//!   are metres from their threshold (`events::turn_stays_clear`, tested on steps up to
-//!   h ω = 1.5 of the fastest content of g).
+//!   an event fires does not depend on the step size or the tolerance, only on g, on steps
+//!   that resolve g. A turn that the tangents at the two ends show to stay well clear of
+//!   zero (its estimated excursion, doubled, leaves g's sign) is not searched: in a
+//!   wave-driven run most turns are metres from their threshold
+//!   (`events::turn_stays_clear`, tested on steps up to h ω = 1.5 of the fastest content of
+//!   g; the search itself assumes one extremum in the step, so it too needs g resolved).
 //! - A system should leave each event in a mode whose switching functions are not
 //!   already past their thresholds (e.g. do not latch when the release condition already
 //!   holds): a function that starts on the wrong side never crosses, so never fires.

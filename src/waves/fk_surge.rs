@@ -150,8 +150,7 @@ impl PlaneFroudeKrylov {
         }
         let cos_beta = beta.cos();
         let padded = n.div_ceil(BLOCK) * BLOCK;
-        let pad = |v: Vec<f64>| {
-            let mut v = v;
+        let pad = |mut v: Vec<f64>| {
             v.resize(padded, 0.0);
             v
         };
